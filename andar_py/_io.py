@@ -1,0 +1,117 @@
+"""Atomic output: every file andar_py writes goes to a temporary name and is renamed.
+
+A failure (an exception, a kill) midway leaves the previous file intact and no
+half-written file under the final name. ``os.replace`` is atomic on POSIX and
+Windows when source and destination are on the same file system, which is why
+the temporary file is created in the destination's own folder.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any, BinaryIO
+
+from .errors import FormatError
+
+__all__ = [
+    "atomic_dir",
+    "atomic_open",
+    "write_bytes_atomic",
+    "write_json_atomic",
+    "write_png_atomic",
+    "write_text_atomic",
+]
+
+
+@contextlib.contextmanager
+def atomic_open(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
+    """Open a temporary file beside ``path`` for binary writing; rename it over ``path`` on success.
+
+    On any exception the temporary file is removed and ``path`` is untouched.
+    """
+    dest = Path(path)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, dest)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically and return the path."""
+    with atomic_open(path) as fh:
+        fh.write(data)
+    return Path(path)
+
+
+def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:
+    """Write UTF-8 ``text`` to ``path`` atomically and return the path."""
+    return write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def write_json_atomic(path: str | os.PathLike[str], obj: Any, *, indent: int = 2) -> Path:
+    """Write ``obj`` as JSON to ``path`` atomically and return the path."""
+    return write_text_atomic(path, json.dumps(obj, indent=indent, sort_keys=False) + "\n")
+
+
+def write_png_atomic(path: str | os.PathLike[str], image: Any) -> Path:
+    """Encode ``image`` ((H, W) or (H, W, 3|4) uint8, OpenCV BGR(A) order) as PNG, write atomically."""
+    import cv2
+    import numpy as np
+
+    arr = np.ascontiguousarray(image)
+    if (
+        arr.dtype != np.uint8
+        or arr.ndim not in (2, 3)
+        or (arr.ndim == 3 and arr.shape[2] not in (1, 3, 4))
+    ):
+        raise FormatError(
+            f"cannot write {str(path)!r} as PNG: expected (H, W[, 3|4]) uint8, "
+            f"got shape {arr.shape!r} dtype {arr.dtype!s}"
+        )
+    ok, buf = cv2.imencode(".png", arr)
+    if not ok:
+        raise FormatError(f"OpenCV could not encode {str(path)!r} as PNG")
+    return write_bytes_atomic(path, buf.tobytes())
+
+
+@contextlib.contextmanager
+def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
+    """Yield a temporary folder beside ``path``; on success it replaces ``path`` whole.
+
+    An existing ``path`` is moved aside and deleted only after the new folder is in
+    place, so a failure at any point leaves either the old folder or the new one.
+    """
+    dest = Path(path)
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
+    try:
+        yield tmp
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    old = None
+    if dest.exists():
+        old = dest.with_name(f".{dest.name}.old.{os.getpid()}")
+        os.replace(dest, old)
+    try:
+        os.replace(tmp, dest)
+    except BaseException:
+        if old is not None:
+            os.replace(old, dest)
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)

@@ -1,0 +1,92 @@
+"""Shared fixtures: strict numerics, hypothesis profiles, a checked GL context.
+
+Hypothesis profiles (choose with ``HYPOTHESIS_PROFILE=...``):
+
+- ``ci`` (default): few examples, derandomized, no deadline — fast and repeatable.
+- ``thorough``: many examples, for local runs before a release.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, settings
+
+settings.register_profile(
+    "ci",
+    max_examples=40,
+    derandomize=True,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+settings.register_profile(
+    "thorough",
+    max_examples=2000,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _find_fixtures() -> Path:
+    """The shared ARToolKit fixtures: $ANDAR_FIXTURES, else ../shared/fixtures beside the repo."""
+    env = os.environ.get("ANDAR_FIXTURES")
+    candidates = [Path(env)] if env else []
+    candidates += [REPO.parent / "shared" / "fixtures", REPO / "shared" / "fixtures"]
+    for c in candidates:
+        if (c / "artoolkit").is_dir():
+            return c
+    raise RuntimeError(
+        "ARToolKit fixtures not found: set ANDAR_FIXTURES to the folder holding 'artoolkit/' "
+        f"(looked in {[str(c) for c in candidates]})"
+    )
+
+
+@pytest.fixture(scope="session")
+def fixtures_dir() -> Path:
+    """Path of ``shared/fixtures`` (holds ``artoolkit/{andar,artoolkitx,nyartoolkit}``)."""
+    return _find_fixtures()
+
+
+@pytest.fixture(autouse=True)
+def _strict_numerics() -> Iterator[None]:
+    old = np.seterr(all="raise")
+    try:
+        yield
+    finally:
+        np.seterr(**old)
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    """A real headless moderngl context (EGL; Mesa llvmpipe here).
+
+    Fails — never skips — with instructions when no EGL driver is available.
+    """
+    moderngl = pytest.importorskip("moderngl")
+    try:
+        ctx = moderngl.create_standalone_context(backend="egl")
+    except Exception as exc:  # pragma: no cover - depends on the machine
+        pytest.fail(
+            "no EGL OpenGL context could be created "
+            f"({exc}); install Mesa's EGL and llvmpipe: "
+            "'apt-get install libegl-mesa0 libgl1-mesa-dri' (Debian/Ubuntu)"
+        )
+    yield ctx
+    ctx.release()
+
+
+@pytest.fixture
+def gl(gl_context):
+    """The session GL context, checked for GL errors before and after each test."""
+    err = gl_context.error
+    assert err == "GL_NO_ERROR", f"GL error left by an earlier test: {err}"
+    yield gl_context
+    err = gl_context.error
+    assert err == "GL_NO_ERROR", f"GL error after the test: {err}"
