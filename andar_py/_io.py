@@ -68,7 +68,7 @@ def write_json_atomic(path: str | os.PathLike[str], obj: Any, *, indent: int = 2
 
 
 def write_png_atomic(path: str | os.PathLike[str], image: Any) -> Path:
-    """Encode ``image`` ((H, W) or (H, W, 3|4) uint8, OpenCV BGR(A) order) as PNG, write atomically."""
+    """Encode ``image`` ((H, W) or (H, W, 3|4) uint8, BGR(A)) as PNG and write it atomically."""
     import cv2
     import numpy as np
 

@@ -1,4 +1,4 @@
-"""Bundled data files (see SOURCES.md): the default camera, the Hiro and Kanji patterns, a Hiro image."""
+"""Bundled data files (see SOURCES.md): default camera, Hiro and Kanji patterns, a Hiro image."""
 
 from pathlib import Path
 
