@@ -1,0 +1,52 @@
+# Every program the renderer builds, and every #define set it builds it with.
+# Read by andar_py.render (to build programs), andar validate (to check each variant on each
+# device profile) and the Android asset bundle. A variant with `requires` applies only on
+# profiles that have all the listed extensions.
+programs:
+  background:  # camera frame -> screen
+    vertex: background.vert
+    fragment: background.frag
+    variants:
+      - defines: {}
+      - defines: {CAMERA_YUV: 1}
+      - defines: {CAMERA_YUV: 1, CHROMA_VU: 1}
+  cube_fold:  # camera frame -> one cube-map face (Ropinski)
+    vertex: cube_fold.vert
+    fragment: cube_fold.frag
+    variants:
+      - defines: {}
+      - defines: {CAMERA_YUV: 1}
+      - defines: {CAMERA_YUV: 1, CHROMA_VU: 1}
+  diffuse:  # Lambert shading
+    vertex: object.vert
+    fragment: diffuse.frag
+    variants:
+      - defines: {}
+  reflect:  # cube-map reflection
+    vertex: object.vert
+    fragment: reflect.frag
+    variants:
+      - defines: {}
+      - defines: {FRESNEL: 1}
+  refract_back:  # Wyman pass 1: back normals / packed depth
+    vertex: object.vert
+    fragment: refract_back.frag
+    variants:
+      - defines: {}
+      - defines: {DEPTH_PACKED: 1}
+  refract_front:  # Wyman pass 2: two-interface refraction
+    vertex: object.vert
+    fragment: refract_front.frag
+    variants:
+      - defines: {DEPTH_TEXTURE: 1}
+        requires: [GL_OES_depth_texture]
+      - defines: {DEPTH_TEXTURE: 1, THICKNESS_DN: 1}
+        requires: [GL_OES_depth_texture]
+      - defines: {DEPTH_TEXTURE: 1, FRESNEL: 1}
+        requires: [GL_OES_depth_texture]
+      - defines: {DEPTH_TEXTURE: 1, FRESNEL: 1, THICKNESS_DN: 1}
+        requires: [GL_OES_depth_texture]
+      - defines: {DEPTH_PACKED: 1}
+      - defines: {DEPTH_PACKED: 1, THICKNESS_DN: 1}
+      - defines: {DEPTH_PACKED: 1, FRESNEL: 1}
+      - defines: {DEPTH_PACKED: 1, FRESNEL: 1, THICKNESS_DN: 1}

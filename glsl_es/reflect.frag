@@ -1,0 +1,35 @@
+#version 100
+// Reflection pass (the paper's reflection shader): the eye ray is reflected about
+// the interpolated normal and looks up the cube map folded from the camera frame.
+// u_env_from_eye maps eye-space directions into the cube map's frame, in which the
+// back face (-Z) is exactly the scaled SSBB as seen from the eye (see
+// andar_py/render/passes/cube_map.py). FRESNEL mixes u_base and the reflection by
+// Schlick's term with reflectance u_f0 at normal incidence.
+
+precision mediump float;
+
+#include "safe.glsl"
+
+uniform samplerCube u_env;
+uniform mat3 u_env_from_eye;
+uniform vec3 u_tint;
+#ifdef FRESNEL
+uniform vec3 u_base;
+uniform float u_f0;
+#endif
+
+varying vec3 v_eye_position;
+varying vec3 v_eye_normal;
+
+void main()
+{
+    vec3 view = safe_normalize(v_eye_position, vec3(0.0, 0.0, -1.0));
+    vec3 n = safe_normalize(v_eye_normal, -view);
+    vec3 r = reflect(view, n);
+    vec3 env = textureCube(u_env, u_env_from_eye * r).rgb * u_tint;
+#ifdef FRESNEL
+    float f = fresnel_schlick(clamp(dot(-view, n), 0.0, 1.0), u_f0);
+    env = mix(u_base, env, f);
+#endif
+    gl_FragColor = vec4(env, 1.0);
+}
