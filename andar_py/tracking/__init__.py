@@ -1,0 +1,31 @@
+"""Square-marker tracking: AndAR's camera-frame → marker → pose → OpenGL-matrix pipeline.
+
+Modules: :mod:`.patterns` (``.patt`` files, training, matching), :mod:`.candidates` (threshold,
+contours, quads, subpixel corners), :mod:`.pose` (estimators), :mod:`.tracker` (the
+:class:`Tracker`), :mod:`.smoothing` (pose filters), :mod:`.synth` (synthetic frames).
+
+Conventions
+-----------
+- Image: origin top-left, x right, y down, pixel centres at integer coordinates.
+- Marker frame: origin at the square's centre, x right, y up, z toward the viewer, mm. Corners
+  TL, TR, BR, BL as printed: ``(-s/2, +s/2, 0)``, ``(+s/2, +s/2, 0)``, ``(+s/2, -s/2, 0)``,
+  ``(-s/2, -s/2, 0)``.
+- Camera frame: x right, y down, z forward; ``rotation`` / ``translation`` map marker → camera.
+- ``MarkerPose.modelview`` is the (4, 4) row-major ``arglCameraViewRH`` matrix; JSON and GL get
+  it column-major (16 floats).
+
+Example::
+
+    import andar_py as ar
+    cam = ar.CameraParams.load("camera_para.dat")
+    tracker = ar.Tracker(cam, [ar.MarkerSpec("hiro", ar.Pattern.load("patt.hiro"), 80.0)])
+    result = tracker.process(frame)
+    hiro = result.get("hiro")
+"""
+
+from __future__ import annotations
+
+from .patterns import MatchMode, Pattern
+from .tracker import MarkerPose, MarkerSpec, Tracker, TrackingResult
+
+__all__ = ["MarkerPose", "MarkerSpec", "MatchMode", "Pattern", "Tracker", "TrackingResult"]

@@ -1,0 +1,404 @@
+"""Synthetic camera frames of a square marker at a known pose.
+
+:func:`render_marker_frame` ray-casts every output pixel onto the marker's plane: observed pixel →
+ideal pixel (the camera's undistortion, through :class:`~andar_py.tracking.candidates.Lens`'s
+table) → plane point through the inverse of ``K [r1 r2 t]`` → the marker image, a white paper
+margin around it, and beyond that the background (a screen-space image, a procedural wooden
+table lying in the marker's plane, or flat grey). Rendering is supersampled and area-averaged, so
+edges are anti-aliased with their true sub-pixel position; then a lighting gradient, Gaussian
+blur and Gaussian noise are applied, all from one seed. The returned corners are the marker
+corners projected through :meth:`CameraParams.project` (with distortion), the ground truth.
+
+Conventions: marker frame origin at the square's centre, x right, y up, z toward the viewer,
+millimetres; corners TL, TR, BR, BL as printed, i.e. ``(-s/2, +s/2)``, ``(+s/2, +s/2)``,
+``(+s/2, -s/2)``, ``(-s/2, -s/2)``. ``rotation`` / ``translation`` map marker to camera
+(x right, y down, z forward). Images: origin top-left, pixel centres at integers. The marker
+image spans the square exactly: its pixel ``(x, y)`` covers ``[x - 0.5, x + 0.5]`` of ``W`` px.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import cv2
+import numpy as np
+
+from ..errors import ConfigError
+from .candidates import Lens
+
+if TYPE_CHECKING:
+    from ..camera import CameraParams
+
+__all__ = [
+    "DEFAULT_SIZE_MM",
+    "SynthFrame",
+    "default_camera",
+    "default_frame",
+    "look_at",
+    "marker_corners_3d",
+    "render_marker_frame",
+    "table_texture",
+]
+
+DEFAULT_SIZE_MM = 80.0  # mm, AndAR's sample marker width
+PAPER_MARGIN = 0.25  # white paper around the marker, × marker side, per side
+PAPER_GREY = 236  # grey level of the paper
+SUPERSAMPLE = 2  # samples per output pixel per axis
+BACKGROUND_GREY = 128  # grey level of the plain background
+_LUT_STEP = 8  # px, spacing of the coarse undistortion grid for non-table-size frames
+
+
+@dataclass(frozen=True)
+class SynthFrame:
+    """A rendered frame and its ground truth.
+
+    Attributes
+    ----------
+    image : (H, W, 3) uint8
+        BGR frame.
+    corners : (4, 2) float64
+        Observed pixels of the marker's TL, TR, BR, BL corners.
+    rotation : (3, 3) float64
+        Marker → camera rotation.
+    translation : (3,) float64
+        Marker → camera translation, mm.
+    size_mm : float
+        Marker side, mm.
+    """
+
+    image: np.ndarray
+    corners: np.ndarray
+    rotation: np.ndarray
+    translation: np.ndarray
+    size_mm: float
+
+
+def marker_corners_3d(size_mm: float) -> np.ndarray:
+    """Marker-frame corners TL, TR, BR, BL, (4, 3) float64 mm (z = 0)."""
+    h = 0.5 * float(size_mm)
+    return np.array([[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]])
+
+
+def look_at(
+    eye_mm: Any, target_mm: Any = (0.0, 0.0, 0.0), up: Any = (0.0, 1.0, 0.0)
+) -> tuple[np.ndarray, np.ndarray]:
+    """Marker → camera pose of a camera at ``eye_mm`` (marker frame) looking at ``target_mm``.
+
+    ``up`` (marker frame) appears upward in the image. Returns ``(rotation (3, 3), translation
+    (3,))`` float64 with ``p_cam = rotation @ p_marker + translation``.
+    """
+    eye = np.asarray(eye_mm, dtype=np.float64)
+    z = np.asarray(target_mm, dtype=np.float64) - eye
+    nz = np.linalg.norm(z)
+    if not nz > 0:
+        raise ConfigError(f"look_at: eye {eye.tolist()!r} equals the target")
+    z = z / nz
+    x = np.cross(z, np.asarray(up, dtype=np.float64))
+    nx = np.linalg.norm(x)
+    if nx < 1e-9:
+        raise ConfigError(f"look_at: up {up!r} is parallel to the viewing direction")
+    x = x / nx
+    y = np.cross(z, x)
+    rot = np.stack([x, y, z])
+    return rot, -rot @ eye
+
+
+@functools.lru_cache(maxsize=4)
+def _noise_tile(seed: int, size: int = 256) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    tile = rng.standard_normal((size, size)).astype(np.float32)
+    # Blur a 3×3 tiling and keep the middle: a seamless (periodic) smooth noise.
+    big = cv2.GaussianBlur(np.tile(tile, (3, 3)), (0, 0), 3.0)
+    tile = np.ascontiguousarray(big[size : 2 * size, size : 2 * size])
+    return tile / max(float(tile.std()), 1e-6)
+
+
+def table_texture(x_mm: np.ndarray, y_mm: np.ndarray, seed: int = 0) -> np.ndarray:
+    """Procedural wood at plane points (mm): light planks with grain, (…, 3) float32 BGR 0..255.
+
+    Planks run along x, 60 mm wide, each with its own tint; the grain is rings warped by smooth
+    noise. Kept lighter than AndAR's threshold (grey ≈ 150) so only the grain's darkest lines
+    look like ink.
+    """
+    tile = _noise_tile(int(seed))
+    n = tile.shape[0]
+    # Smooth noise sampled with wrap-around at 4 mm per texel, and a fine one at 0.5 mm.
+    u = np.mod(x_mm / 4.0, n).astype(np.float32)
+    v = np.mod(y_mm / 4.0, n).astype(np.float32)
+    coarse = cv2.remap(tile, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP)
+    uf = np.mod(x_mm * 2.0 + 37.0, n).astype(np.float32)
+    vf = np.mod(y_mm * 8.0 + 91.0, n).astype(np.float32)
+    fine = cv2.remap(tile, uf, vf, cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP)
+    plank = np.floor(y_mm / 60.0)
+    tint = np.sin(plank * 12.9898 + seed) * 0.5 + 0.5  # deterministic per plank
+    grain = np.sin((y_mm + 4.0 * coarse) * 0.9 + 2.0 * np.sin(x_mm * 0.01 + plank)) ** 8
+    gap = (np.abs(np.mod(y_mm, 60.0) - 30.0) > 29.3).astype(np.float32)
+    shade = 1.0 - 0.18 * grain - 0.05 * fine - 0.06 * tint - 0.45 * gap
+    base = np.array([118.0, 160.0, 196.0], dtype=np.float32)  # BGR light oak
+    return (shade[..., None] * base).astype(np.float32)
+
+
+def _observed_grid(camera: CameraParams, w: int, h: int, ss: int) -> tuple[np.ndarray, np.ndarray]:
+    """Ideal coordinates of the supersampled pixel grid of a ``w`` × ``h`` frame."""
+    xs = (np.arange(w * ss) + 0.5) / ss - 0.5
+    ys = (np.arange(h * ss) + 0.5) / ss - 0.5
+    if not getattr(camera, "has_distortion", True):
+        gx, gy = np.meshgrid(xs, ys)
+        return gx, gy
+    if (w, h) == (int(camera.width), int(camera.height)):
+        lut = _lens(camera).table()
+        gx, gy = np.meshgrid(xs.astype(np.float32), ys.astype(np.float32))
+        m = cv2.remap(lut, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        # The table covers pixel centres; extrapolation past the outermost half pixel is flat,
+        # which is below the distortion's curvature at that scale.
+        return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
+    cx = np.arange(-_LUT_STEP, w + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
+    cy = np.arange(-_LUT_STEP, h + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
+    px, py = np.meshgrid(cx, cy)
+    ideal = camera.observed_to_ideal(np.stack([px.ravel(), py.ravel()], axis=1))
+    coarse = ideal.reshape(len(cy), len(cx), 2).astype(np.float32)
+    mx = ((xs + _LUT_STEP) / _LUT_STEP).astype(np.float32)
+    my = ((ys + _LUT_STEP) / _LUT_STEP).astype(np.float32)
+    gx, gy = np.meshgrid(mx, my)
+    m = cv2.remap(coarse, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
+
+
+@functools.lru_cache(maxsize=4)
+def _lens(camera: CameraParams) -> Lens:
+    return Lens(camera)
+
+
+def _as_bgr(image: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    img = np.asarray(image)
+    if img.dtype != np.uint8 or img.ndim not in (2, 3) or img.size == 0:
+        raise ConfigError(
+            f"marker image must be (H, W[, 3|4]) uint8, got shape {img.shape!r} dtype {img.dtype!s}"
+        )
+    alpha = None
+    if img.ndim == 2:
+        img = cv2.cvtColor(img, cv2.COLOR_GRAY2BGR)
+    elif img.shape[2] == 4:
+        alpha = img[..., 3]
+        img = img[..., :3]
+    elif img.shape[2] != 3:
+        raise ConfigError(f"marker image must have 1, 3 or 4 channels, got shape {img.shape!r}")
+    return np.ascontiguousarray(img), alpha
+
+
+def render_marker_frame(
+    camera: CameraParams,
+    marker_image: np.ndarray,
+    rotation: Any,
+    translation: Any,
+    size_mm: float = DEFAULT_SIZE_MM,
+    *,
+    size: tuple[int, int] | None = None,
+    background: np.ndarray | str | None = None,
+    paper_margin: float = PAPER_MARGIN,
+    noise_sigma: float = 0.0,
+    blur_sigma: float = 0.0,
+    gradient: float = 0.0,
+    seed: int = 0,
+    supersample: int = SUPERSAMPLE,
+) -> SynthFrame:
+    """Render ``marker_image`` at a pose into a camera frame.
+
+    Parameters
+    ----------
+    camera : CameraParams
+        Intrinsics and distortion (applied: the frame is what the real lens would see).
+    marker_image : (h, w[, 3|4]) uint8
+        The whole marker, black border included, spanning the square; alpha (if any) blends
+        it over the paper.
+    rotation : (3, 3) float64
+        Marker → camera rotation.
+    translation : (3,) float64
+        Marker → camera translation, mm.
+    size_mm : float
+        Marker side, mm.
+    size : (width, height), optional
+        Frame size; defaults to the camera's (the camera is used as is, not resized).
+    background : (H, W, 3) uint8, "table" or None
+        Screen-space image, a wooden table in the marker's plane (wall colour above its
+        horizon), or flat grey.
+    paper_margin : float
+        White paper around the marker, × side, per side (0 for none).
+    noise_sigma : float
+        Gaussian noise, grey levels.
+    blur_sigma : float
+        Gaussian blur, px.
+    gradient : float
+        Lighting fall-off across the frame in a seeded direction, 0..1 (0.4: the darkest
+        corner gets 60 % of the light).
+    seed : int
+        Seeds the noise, the gradient's direction and the table's grain.
+    supersample : int
+        Samples per pixel per axis, 1..4.
+
+    Returns
+    -------
+    SynthFrame
+    """
+    rot = np.asarray(rotation, dtype=np.float64)
+    tr = np.asarray(translation, dtype=np.float64).reshape(-1)
+    if (
+        rot.shape != (3, 3)
+        or tr.shape != (3,)
+        or not (np.all(np.isfinite(rot)) and np.all(np.isfinite(tr)))
+    ):
+        raise ConfigError(
+            f"rotation must be finite (3, 3) and translation finite (3,), got {rot.shape!r} "
+            f"and {tr.shape!r}"
+        )
+    if not float(size_mm) > 0:
+        raise ConfigError(f"size_mm must be > 0, got {size_mm!r}")
+    if not 1 <= int(supersample) <= 4:
+        raise ConfigError(f"supersample must be 1..4, got {supersample!r}")
+    w, h = (int(camera.width), int(camera.height)) if size is None else map(int, size)
+    if w <= 0 or h <= 0:
+        raise ConfigError(f"size must be positive, got {size!r}")
+    ss = int(supersample)
+    s = float(size_mm)
+    marker_bgr, alpha = _as_bgr(marker_image)
+    corners = camera.project((marker_corners_3d(s) @ rot.T) + tr)
+
+    # Pre-shrink the texture to about the on-screen size (bilinear remap cannot minify well).
+    side_px = float(np.max(np.linalg.norm(np.roll(corners, -1, 0) - corners, axis=1))) * ss
+    mh, mw = marker_bgr.shape[:2]
+    target = max(32, int(2 * side_px))
+    if max(mh, mw) > target:
+        k = target / max(mh, mw)
+        nw, nh = max(8, round(mw * k)), max(8, round(mh * k))
+        marker_bgr = cv2.resize(marker_bgr, (nw, nh), interpolation=cv2.INTER_AREA)
+        if alpha is not None:
+            alpha = cv2.resize(alpha, (nw, nh), interpolation=cv2.INTER_AREA)
+        mh, mw = nh, nw
+
+    ix, iy = _observed_grid(camera, w, h, ss)
+    hom = camera.K @ np.column_stack([rot[:, 0], rot[:, 1], tr])
+    try:
+        inv = np.linalg.inv(hom)
+    except np.linalg.LinAlgError:
+        raise ConfigError("the marker plane passes through the camera centre") from None
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        pw = inv[2, 0] * ix + inv[2, 1] * iy + inv[2, 2]
+        front = pw > 1e-12
+        safe = np.where(front, pw, 1.0)
+        px = (inv[0, 0] * ix + inv[0, 1] * iy + inv[0, 2]) / safe
+        py = (inv[1, 0] * ix + inv[1, 1] * iy + inv[1, 2]) / safe
+    px = np.where(front, px, 1e9)
+    py = np.where(front, py, 1e9)
+
+    # Background layer.
+    if isinstance(background, str):
+        if background != "table":
+            raise ConfigError(f"background must be an image, 'table' or None, got {background!r}")
+        wall_top = np.array([92.0, 84.0, 78.0], dtype=np.float32)
+        wall_low = np.array([150.0, 146.0, 140.0], dtype=np.float32)
+        t = np.linspace(0.0, 1.0, h * ss, dtype=np.float32)[:, None, None]
+        wall = np.broadcast_to(wall_top + (wall_low - wall_top) * t, (h * ss, w * ss, 3))
+        far = np.hypot(px, py) > 3000.0  # mm: the table ends; the wall behind it shows
+        wood = table_texture(np.where(far, 0.0, px), np.where(far, 0.0, py), seed)
+        # Fade the wood into the wall with distance, like fog on a long table.
+        dist = np.clip((np.hypot(px, py) - 1500.0) / 1500.0, 0.0, 1.0).astype(np.float32)
+        dist[~front] = 1.0
+        frame = wood * (1.0 - dist[..., None]) + wall * dist[..., None]
+    elif background is None:
+        frame = np.full((h * ss, w * ss, 3), float(BACKGROUND_GREY), dtype=np.float32)
+    else:
+        bg = np.asarray(background)
+        if bg.dtype != np.uint8 or bg.ndim != 3 or bg.shape[2] != 3:
+            raise ConfigError(
+                f"background image must be (H, W, 3) uint8 BGR, got shape {bg.shape!r} "
+                f"dtype {bg.dtype!s}"
+            )
+        frame = cv2.resize(bg, (w * ss, h * ss), interpolation=cv2.INTER_LINEAR).astype(np.float32)
+
+    half = 0.5 * s
+    paper = half * (1.0 + 2.0 * float(paper_margin))
+    on_paper = front & (np.abs(px) <= paper) & (np.abs(py) <= paper)
+    frame[on_paper] = float(PAPER_GREY)
+    # Marker image coordinates: u right (x), v down (-y), spanning the image exactly.
+    mx = ((px + half) / s * mw - 0.5).astype(np.float32)
+    my = ((half - py) / s * mh - 0.5).astype(np.float32)
+    on_marker = front & (np.abs(px) <= half) & (np.abs(py) <= half)
+    tex = cv2.remap(marker_bgr, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    if alpha is None:
+        frame[on_marker] = tex[on_marker]
+    else:
+        a = cv2.remap(alpha, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        a = a.astype(np.float32)[..., None] / 255.0
+        blended = tex.astype(np.float32) * a + frame * (1.0 - a)
+        frame[on_marker] = blended[on_marker]
+
+    if ss > 1:
+        frame = cv2.resize(frame, (w, h), interpolation=cv2.INTER_AREA)
+    rng = np.random.default_rng(int(seed))
+    if gradient:
+        ang = rng.uniform(0.0, 2.0 * np.pi)
+        yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+        ramp = (xx - w / 2) * np.cos(ang) + (yy - h / 2) * np.sin(ang)
+        span = float(np.abs(ramp).max()) or 1.0
+        light = 1.0 - float(gradient) * (ramp / span * 0.5 + 0.5)
+        frame = frame * light[..., None]
+    if blur_sigma and blur_sigma > 0:
+        frame = cv2.GaussianBlur(frame, (0, 0), float(blur_sigma))
+    if noise_sigma and noise_sigma > 0:
+        frame = frame + rng.normal(0.0, float(noise_sigma), frame.shape).astype(np.float32)
+    image = np.clip(np.rint(frame), 0, 255).astype(np.uint8)
+    return SynthFrame(image, corners, rot.copy(), tr.copy(), s)
+
+
+def default_camera() -> CameraParams:
+    """The bundled AndAR camera (``camera_para.dat``, 640×480, ARToolKit v1 distortion)."""
+    from ..camera import CameraParams
+    from ..data import data_path
+
+    return CameraParams.load(data_path("camera_para.dat"))
+
+
+def hiro_image() -> np.ndarray:
+    """The bundled Hiro marker image, (276, 277, 4) uint8 BGRA, black border included."""
+    from ..data import data_path
+
+    img = cv2.imread(str(data_path("hiro.png")), cv2.IMREAD_UNCHANGED)
+    if img is None:  # pragma: no cover - broken install
+        raise ConfigError(f"cannot read the bundled marker image {str(data_path('hiro.png'))!r}")
+    return img
+
+
+@functools.lru_cache(maxsize=1)
+def _default_frame_cached() -> SynthFrame:
+    cam = default_camera()
+    # A camera 330 mm from the marker, 52° from the table's normal, turned 28° about it, aiming
+    # a little past the marker so it sits left of centre with the table receding behind it.
+    tilt, yaw, dist = np.radians(52.0), np.radians(28.0), 330.0
+    eye = dist * np.array([np.sin(tilt) * np.sin(yaw), -np.sin(tilt) * np.cos(yaw), np.cos(tilt)])
+    rot, tr = look_at(eye, target_mm=(22.0, 18.0, 0.0), up=(0.0, 1.0, 0.0))
+    frame = render_marker_frame(
+        cam,
+        hiro_image(),
+        rot,
+        tr,
+        DEFAULT_SIZE_MM,
+        background="table",
+        noise_sigma=1.5,
+        blur_sigma=0.6,
+        gradient=0.25,
+        seed=7,
+        supersample=3,
+    )
+    frame.image.setflags(write=False)
+    return frame
+
+
+def default_frame() -> SynthFrame:
+    """The bundled demo frame: Hiro (80 mm) on a wooden table, 640×480, oblique, lit unevenly.
+
+    Deterministic (fixed seed) and cached; the image is read-only — copy it to draw on it.
+    Rendered with :func:`default_camera`.
+    """
+    return _default_frame_cached()

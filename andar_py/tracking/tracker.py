@@ -1,0 +1,518 @@
+"""The marker tracker: frame → candidates → identities → poses → OpenGL modelviews.
+
+One :meth:`Tracker.process` call does what AndAR's ``artoolkit_detectmarkers`` did per frame
+(``AndAR/jni/AR/arToolKit.c``): ``arDetectMarker`` (candidates, pattern identification), then for
+each registered marker the best-confidence match, ``arGetTransMat`` — or ``arGetTransMatCont``
+seeded with the previous pose in continuous mode — and ``argConvGlpara``. Differences, on
+purpose:
+
+- The interior is sampled through a homography of the *subpixel, undistorted* corners, mapped
+  back through the lens (ARToolKit samples with the raw contour vertices).
+- Each candidate is assigned to at most one marker and each marker to at most one candidate,
+  best confidence first (ARToolKit could report one square as two markers).
+- No "history" re-emission of lost markers (``arDetectMarker``'s ghost detections, §5 of the
+  reference notes): a marker not seen in this frame is not reported.
+- Flat interiors (standard deviation below :data:`~.patterns.MIN_CONTRAST`) are rejected before
+  matching, as ARToolKit5 does; ARToolKit 2 matched them and produced false positives.
+
+Conventions: see :mod:`andar_py.tracking` (image, marker, camera frames; corner order TL, TR,
+BR, BL as printed).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import cv2
+import numpy as np
+
+from ..errors import ConfigError, TrackingError
+from . import candidates as _cand
+from .patterns import (
+    BORDER_FRACTION,
+    DEFAULT_MATCH_MODE,
+    MIN_CONTRAST,
+    MatchMode,
+    Pattern,
+    _mode,
+    interior_grid,
+    normalize_samples,
+)
+
+if TYPE_CHECKING:
+    from ..camera import CameraParams
+
+__all__ = [
+    "DEFAULT_ESTIMATOR",
+    "MIN_CONFIDENCE",
+    "MarkerPose",
+    "MarkerSpec",
+    "Tracker",
+    "TrackingResult",
+]
+
+DEFAULT_ESTIMATOR = "ippe+lm"  # see Tracker: meets the accuracy targets in benchmarks/
+MIN_CONFIDENCE = 0.5  # ARToolKit's cut-off (AR_CONFIDENCE_CUTOFF_DEFAULT)
+SAMPLE_SUPERSAMPLE = 2  # samples per template cell per axis when reading a candidate
+_FALLBACK_ESTIMATORS = ("artoolkit", "ippe", "ippe+lm")
+
+
+# ---------------------------------------------------------------------- value objects
+@dataclass(frozen=True)
+class MarkerSpec:
+    """A marker to track.
+
+    Parameters
+    ----------
+    name : str
+        Its name in results and JSON.
+    pattern : Pattern
+        The template of its interior.
+    size_mm : float
+        Side of the whole square (black border included), mm; AndAR's samples use 80.
+    """
+
+    name: str
+    pattern: Pattern
+    size_mm: float = 80.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ConfigError(f"marker name must be a non-empty string, got {self.name!r}")
+        if not isinstance(self.pattern, Pattern):
+            raise ConfigError(
+                f"marker {self.name!r}: pattern must be a Pattern, "
+                f"got {type(self.pattern).__name__}"
+            )
+        try:
+            size = float(self.size_mm)
+        except (TypeError, ValueError):
+            size = math.nan
+        if not (math.isfinite(size) and size > 0):
+            raise ConfigError(f"marker {self.name!r}: size_mm must be > 0, got {self.size_mm!r}")
+        object.__setattr__(self, "size_mm", size)
+
+
+@dataclass(frozen=True)
+class MarkerPose:
+    """One tracked marker.
+
+    Attributes
+    ----------
+    name : str
+    confidence : float
+        Normalised correlation of the interior with the template, 0..1.
+    corners : (4, 2) float64
+        Observed pixels of the printed TL, TR, BR, BL corners.
+    rotation : (3, 3) float64
+        Marker → camera rotation (camera x right, y down, z forward).
+    translation : (3,) float64
+        Marker → camera translation, mm.
+    modelview : (4, 4) float64
+        OpenGL modelview, row-major (``arglCameraViewRH``: camera y and z negated).
+    error_px : float
+        RMS reprojection error of the corners, pixels.
+    """
+
+    name: str
+    confidence: float
+    corners: np.ndarray
+    rotation: np.ndarray
+    translation: np.ndarray
+    modelview: np.ndarray
+    error_px: float
+
+    def to_json(self) -> dict[str, Any]:
+        """The marker's entry in ``andar track --json`` (modelview column-major, 16 floats)."""
+        from ..geometry import gl_column_major
+
+        return {
+            "name": self.name,
+            "confidence": float(self.confidence),
+            "corners": [[float(x), float(y)] for x, y in self.corners],
+            "rotation": [[float(v) for v in row] for row in self.rotation],
+            "translation": [float(v) for v in self.translation],
+            "modelview": [float(v) for v in gl_column_major(self.modelview)],
+            "error_px": float(self.error_px),
+        }
+
+
+@dataclass(frozen=True)
+class TrackingResult:
+    """The markers found in one frame.
+
+    Attributes
+    ----------
+    markers : tuple of MarkerPose
+        At most one per registered marker, in registration order.
+    width, height : int
+        Frame size, pixels.
+    ms : float
+        Wall time of :meth:`Tracker.process`, milliseconds.
+    camera : CameraParams
+        The camera the poses are relative to.
+    """
+
+    markers: tuple[MarkerPose, ...]
+    width: int
+    height: int
+    ms: float
+    camera: CameraParams = field(repr=False)
+
+    def get(self, name: str) -> MarkerPose | None:
+        """The marker called ``name``, or None when it was not found."""
+        for m in self.markers:
+            if m.name == name:
+                return m
+        return None
+
+    def __len__(self) -> int:
+        return len(self.markers)
+
+    def __iter__(self):
+        return iter(self.markers)
+
+    def to_json(self, frame_name: str) -> dict[str, Any]:
+        """One line of ``andar track --json``::
+
+        {"frame": str, "width": int, "height": int, "ms": float,
+         "markers": [{"name", "confidence", "corners", "rotation", "translation",
+                      "modelview" (16 floats, column-major), "error_px"}]}
+        """
+        return {
+            "frame": str(frame_name),
+            "width": int(self.width),
+            "height": int(self.height),
+            "ms": float(self.ms),
+            "markers": [m.to_json() for m in self.markers],
+        }
+
+
+# ---------------------------------------------------------------------- helpers
+@functools.lru_cache(maxsize=8)
+def _lens_for(camera: CameraParams) -> _cand.Lens:
+    return _cand.Lens(camera)
+
+
+def _estimators() -> tuple[str, ...]:
+    try:
+        from .pose import ESTIMATORS
+    except ImportError:  # pragma: no cover - pose module absent in a trimmed tree
+        return _FALLBACK_ESTIMATORS
+    return tuple(ESTIMATORS)
+
+
+def as_gray_frame(frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
+    """Validate a frame; return ``(gray (H, W) uint8, bgr (H, W, 3) uint8 or None)``.
+
+    Accepts (H, W) or (H, W, 1) grey, (H, W, 3) BGR and (H, W, 4) BGRA (alpha dropped), uint8,
+    any strides. Raises TrackingError naming the shape / dtype otherwise.
+    """
+    if not isinstance(frame, np.ndarray):
+        raise TrackingError(f"frame must be a numpy array, got {type(frame).__name__}")
+    if frame.dtype != np.uint8:
+        raise TrackingError(
+            f"frame must be uint8 (grey or BGR), got dtype {frame.dtype!s} with shape "
+            f"{frame.shape!r}"
+        )
+    if frame.ndim == 3 and frame.shape[2] == 1:
+        frame = frame[..., 0]
+    if frame.ndim == 2:
+        if frame.shape[0] < 3 or frame.shape[1] < 3:
+            raise TrackingError(f"frame is too small to track: shape {frame.shape!r}")
+        return np.ascontiguousarray(frame), None
+    if frame.ndim != 3 or frame.shape[2] not in (3, 4):
+        raise TrackingError(
+            f"frame must be (H, W) grey, (H, W, 3) BGR or (H, W, 4) BGRA, got shape {frame.shape!r}"
+        )
+    if frame.shape[0] < 3 or frame.shape[1] < 3:
+        raise TrackingError(f"frame is too small to track: shape {frame.shape!r}")
+    bgr = np.ascontiguousarray(frame[..., :3])
+    return cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY), bgr
+
+
+def _fallback_pose(
+    corners: np.ndarray, lens: _cand.Lens, camera: CameraParams, size_mm: float
+) -> tuple[np.ndarray, np.ndarray, float] | None:  # pragma: no cover - used only without pose.py
+    h = 0.5 * size_mm
+    obj = np.array([[-h, h, 0], [h, h, 0], [h, -h, 0], [-h, -h, 0]], dtype=np.float64)
+    ideal = lens.to_ideal(corners)
+    ok, rvec, tvec = cv2.solvePnP(obj, ideal, camera.K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE)
+    if not ok:
+        return None
+    rot, _ = cv2.Rodrigues(rvec)
+    proj, _ = cv2.projectPoints(obj, rvec, tvec, camera.K, None)
+    err = float(np.sqrt(np.mean(np.sum((proj.reshape(4, 2) - ideal) ** 2, axis=1))))
+    return rot, tvec.reshape(3), err
+
+
+# ---------------------------------------------------------------------- the tracker
+class Tracker:
+    """Track square markers in camera frames.
+
+    Parameters
+    ----------
+    camera : CameraParams
+        Intrinsics and distortion of the frames (their size must match; see
+        :meth:`CameraParams.resized`).
+    specs : sequence of MarkerSpec
+        The markers to look for (names unique; the same pattern may be used twice).
+    estimator : str
+        A pose estimator of :mod:`andar_py.tracking.pose` by name (``ESTIMATORS``). The default,
+        ``"ippe+lm"`` (IPPE-square, the ambiguity resolved by reprojection error, then
+        Levenberg–Marquardt on the corners), meets the accuracy targets of
+        ``benchmarks/test_tracking.py``.
+    continuous : bool
+        Seed each marker's pose with its previous frame's (``arGetTransMatCont``); resolves the
+        planar ambiguity by agreement with the previous pose. Reset with :meth:`reset`.
+    threshold : int, "otsu" or "adaptive"
+        Binarisation (AndAR: fixed 100).
+    subpixel : bool
+        Refine the sides from grey profiles (else ``arGetLine``'s contour-pixel lines).
+    match_mode : MatchMode or {"gray", "color"}
+        Template correlation mode (default grey; see :mod:`~andar_py.tracking.patterns`).
+    min_confidence : float
+        Matches below this are dropped (ARToolKit: 0.5).
+    max_candidates : int
+        Squares examined per frame, largest first (ARToolKit: 30).
+    min_area : float
+        px², smallest square examined.
+    """
+
+    def __init__(
+        self,
+        camera: CameraParams,
+        specs: Iterable[MarkerSpec],
+        *,
+        estimator: str = DEFAULT_ESTIMATOR,
+        continuous: bool = False,
+        threshold: int | str | _cand.ThresholdMode = _cand.DEFAULT_THRESHOLD,
+        subpixel: bool = True,
+        match_mode: MatchMode | str = DEFAULT_MATCH_MODE,
+        min_confidence: float = MIN_CONFIDENCE,
+        max_candidates: int = _cand.MAX_CANDIDATES,
+        min_area: float = _cand.MIN_AREA_PX,
+    ) -> None:
+        for attr in ("K", "width", "height", "ideal_to_observed", "observed_to_ideal"):
+            if not hasattr(camera, attr):
+                raise ConfigError(
+                    f"camera must be a CameraParams, got {type(camera).__name__} (no {attr!r})"
+                )
+        self.camera = camera
+        self.specs: tuple[MarkerSpec, ...] = tuple(specs)
+        for s in self.specs:
+            if not isinstance(s, MarkerSpec):
+                raise ConfigError(f"specs must be MarkerSpec objects, got {type(s).__name__}")
+        names = [s.name for s in self.specs]
+        dup = {n for n in names if names.count(n) > 1}
+        if dup:
+            raise ConfigError(f"marker names must be unique, repeated: {sorted(dup)!r}")
+        known = _estimators()
+        if estimator not in known:
+            raise ConfigError(f"unknown estimator {estimator!r}; expected one of {list(known)!r}")
+        self.estimator = estimator
+        self.continuous = bool(continuous)
+        self.threshold = _cand.parse_threshold(threshold)
+        self.subpixel = bool(subpixel)
+        self.match_mode = _mode(match_mode)
+        try:
+            mc = float(min_confidence)
+        except (TypeError, ValueError):
+            mc = math.nan
+        if not -1.0 <= mc <= 1.0:
+            raise ConfigError(f"min_confidence must be in [-1, 1], got {min_confidence!r}")
+        self.min_confidence = mc
+        if isinstance(max_candidates, bool) or not isinstance(max_candidates, (int, np.integer)):
+            raise ConfigError(f"max_candidates must be an integer >= 1, got {max_candidates!r}")
+        if max_candidates < 1:
+            raise ConfigError(f"max_candidates must be >= 1, got {max_candidates!r}")
+        self.max_candidates = int(max_candidates)
+        try:
+            ma = float(min_area)
+        except (TypeError, ValueError):
+            ma = math.nan
+        if not (math.isfinite(ma) and ma >= 16.0):
+            raise ConfigError(f"min_area must be >= 16 px², got {min_area!r}")
+        self.min_area = ma
+        self._lens = _lens_for(camera)
+        # Templates grouped by resolution: (rows = spec × orientation) matrices.
+        self._groups: dict[int, tuple[np.ndarray, list[int]]] = {}
+        for res in sorted({s.pattern.resolution for s in self.specs}):
+            idx = [i for i, s in enumerate(self.specs) if s.pattern.resolution == res]
+            mats = np.concatenate([self.specs[i].pattern.templates(self.match_mode) for i in idx])
+            self._groups[res] = (mats, idx)
+        self._grids = {
+            res: interior_grid(res, BORDER_FRACTION, SAMPLE_SUPERSAMPLE).reshape(-1, 2)
+            for res in self._groups
+        }
+        self._previous: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+
+    def reset(self) -> None:
+        """Forget the previous poses (continuous mode starts afresh)."""
+        self._previous.clear()
+
+    # ------------------------------------------------------------------ sampling
+    def _sample(self, image: np.ndarray, cands: Sequence[_cand.Candidate], res: int) -> np.ndarray:
+        """Interiors of the candidates, (M, D) float64 in the template layout of ``res``."""
+        grid = self._grids[res]
+        n = res * SAMPLE_SUPERSAMPLE
+        unit = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
+        pts = np.empty((len(cands), grid.shape[0], 2))
+        g1 = np.column_stack([grid, np.ones(len(grid))])
+        for k, c in enumerate(cands):
+            hmat = cv2.getPerspectiveTransform(unit, c.ideal.astype(np.float32))
+            p = g1 @ hmat.T
+            pts[k] = p[:, :2] / p[:, 2:3]
+        obs = self._lens.to_observed(pts.reshape(-1, 2))
+        mx = obs[:, 0].astype(np.float32).reshape(len(cands) * n, n)
+        my = obs[:, 1].astype(np.float32).reshape(len(cands) * n, n)
+        vals = cv2.remap(image, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        s = SAMPLE_SUPERSAMPLE
+        if vals.ndim == 2:
+            cells = vals.reshape(len(cands), res, s, res, s).astype(np.float64).mean(axis=(2, 4))
+            return cells.reshape(len(cands), -1)
+        cells = vals.reshape(len(cands), res, s, res, s, 3).astype(np.float64).mean(axis=(2, 4))
+        return cells.transpose(0, 3, 1, 2).reshape(len(cands), -1)  # planes B, G, R
+
+    # ------------------------------------------------------------------ main entry
+    def process(self, frame: np.ndarray) -> TrackingResult:
+        """Find the registered markers in one frame.
+
+        Parameters
+        ----------
+        frame : (H, W) uint8 grey, (H, W, 3) uint8 BGR or (H, W, 4) uint8 BGRA
+            Must be the camera's size. Any strides.
+
+        Returns
+        -------
+        TrackingResult
+            Never contains NaN or inf; empty for frames without markers (including constant
+            frames).
+
+        Raises
+        ------
+        TrackingError
+            Wrong dtype, shape, or a size that differs from the camera's.
+        """
+        t0 = time.perf_counter()
+        gray, bgr = as_gray_frame(frame)
+        h, w = gray.shape
+        if (w, h) != (int(self.camera.width), int(self.camera.height)):
+            raise TrackingError(
+                f"frame is {w}x{h} but the camera is {self.camera.width}x{self.camera.height}; "
+                f"use camera.resized({w}, {h})"
+            )
+        markers: list[MarkerPose] = []
+        found: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        if self.specs:
+            cands = _cand.find_candidates(
+                gray,
+                self._lens,
+                threshold=self.threshold,
+                min_area=self.min_area,
+                max_candidates=self.max_candidates,
+                subpixel=self.subpixel,
+            )
+            if cands:
+                markers = self._identify_and_pose(gray, bgr, cands, found)
+        if self.continuous:
+            self._previous = found
+        ms = (time.perf_counter() - t0) * 1e3
+        return TrackingResult(tuple(markers), w, h, ms, self.camera)
+
+    def _identify_and_pose(
+        self,
+        gray: np.ndarray,
+        bgr: np.ndarray | None,
+        cands: list[_cand.Candidate],
+        found: dict[str, tuple[np.ndarray, np.ndarray]],
+    ) -> list[MarkerPose]:
+        color = self.match_mode is MatchMode.COLOR
+        image = bgr if (color and bgr is not None) else gray
+        m = len(cands)
+        n_specs = len(self.specs)
+        conf = np.full((m, n_specs), -np.inf)
+        orient = np.zeros((m, n_specs), dtype=np.int64)
+        for res, (mats, idx) in self._groups.items():
+            vec = self._sample(image, cands, res)
+            if color and image.ndim == 2:
+                vec = np.tile(vec, (1, 3))  # AndAR: grey in all three planes
+            unit, std = normalize_samples(vec)
+            scores = unit @ mats.T  # (m, len(idx) * 4)
+            scores = scores.reshape(m, len(idx), 4)
+            best = scores.argmax(axis=2)
+            val = np.take_along_axis(scores, best[..., None], axis=2)[..., 0]
+            val[std < MIN_CONTRAST] = -np.inf
+            conf[:, idx] = val
+            orient[:, idx] = best
+        # Greedy one-to-one assignment, best confidence first.
+        order = np.argsort(-conf, axis=None)
+        used_c: set[int] = set()
+        used_s: set[int] = set()
+        assigned: dict[int, tuple[int, float, int]] = {}
+        for flat in order:
+            ci, si = divmod(int(flat), n_specs)
+            c = float(conf[ci, si])
+            if not c >= self.min_confidence:
+                break
+            if ci in used_c or si in used_s:
+                continue
+            used_c.add(ci)
+            used_s.add(si)
+            assigned[si] = (ci, c, int(orient[ci, si]))
+        out: list[MarkerPose] = []
+        for si, spec in enumerate(self.specs):
+            if si not in assigned:
+                continue
+            ci, c, j = assigned[si]
+            cand = cands[ci]
+            # Block j matched: the printed top-left is candidate corner (4 - j) % 4.
+            order4 = [(4 - j) % 4, (5 - j) % 4, (6 - j) % 4, (7 - j) % 4]
+            corners = cand.corners[order4]
+            pose = self._pose(corners, spec, self._previous.get(spec.name))
+            if pose is None:
+                continue
+            rot, tr, err = pose
+            mv = _modelview(rot, tr)
+            if not (
+                np.all(np.isfinite(rot))
+                and np.all(np.isfinite(tr))
+                and np.all(np.isfinite(mv))
+                and math.isfinite(err)
+            ):
+                continue
+            found[spec.name] = (rot, tr)
+            out.append(MarkerPose(spec.name, min(1.0, c), corners, rot, tr, mv, err))
+        return out
+
+    def _pose(
+        self,
+        corners: np.ndarray,
+        spec: MarkerSpec,
+        previous: tuple[np.ndarray, np.ndarray] | None,
+    ) -> tuple[np.ndarray, np.ndarray, float] | None:
+        try:
+            from .pose import estimate_pose
+        except ImportError:  # pragma: no cover - only while pose.py is absent
+            return _fallback_pose(corners, self._lens, self.camera, spec.size_mm)
+        prev = previous if self.continuous else None
+        try:
+            est = estimate_pose(
+                corners, self.camera, spec.size_mm, method=self.estimator, previous=prev
+            )
+        except (np.linalg.LinAlgError, FloatingPointError, ValueError, ArithmeticError):
+            return None
+        rot = np.asarray(est.rotation, dtype=np.float64)
+        tr = np.asarray(est.translation, dtype=np.float64).reshape(3)
+        return rot, tr, float(est.error_px)
+
+
+def _modelview(rot: np.ndarray, tr: np.ndarray) -> np.ndarray:
+    from ..geometry import modelview_from_pose
+
+    return np.asarray(modelview_from_pose(rot, tr), dtype=np.float64)
