@@ -1,0 +1,742 @@
+"""Square-marker pose estimation: ARToolKit's ``arGetTransMat``, IPPE-square, IPPE + LM.
+
+Conventions
+-----------
+- ``corners``: (4, 2) **observed** (distorted) image pixels, top-left origin, y down, pixel
+  centres at integers, in ARToolKit order TL, TR, BR, BL as printed on the marker. They are
+  undistorted through the camera (:meth:`CameraParams.observed_to_ideal`) first; every solver
+  works on ideal pixels (ARToolKit's ``AR_FITTING_TO_IDEAL``).
+- Marker frame: origin at the square's centre, x right, y up, z toward the viewer, mm. Corner
+  i is the marker point ``(-s/2, +s/2, 0), (+s/2, +s/2, 0), (+s/2, -s/2, 0), (-s/2, -s/2, 0)``.
+- Camera frame: x right, y down, z forward. ``rotation`` and ``translation`` map marker →
+  camera (the 3×4 of ``arGetTransMat``): ``X_cam = R @ X_marker + t``.
+
+Methods (:data:`ESTIMATORS`)
+----------------------------
+``artoolkit``
+    Port of ARToolKit 2.72's ``arGetTransMat`` (lib/SRC/AR/arGetTransMat.c and friends):
+    initial rotation from the vanishing points of opposite edges (``arGetInitRot``,
+    ``check_dir``, ``check_rotation``), then up to ``AR_GET_TRANS_MAT_MAX_LOOP_COUNT`` rounds of
+    ``arGetTransMat3``/``arGetTransMatSub`` (linear translation, then ``arModifyMatrix``:
+    coordinate descent over the ``arGetAngle``/``arGetRot`` Euler angles, 10° steps halved).
+    With ``previous`` it follows ``arGetTransMatCont``.
+``ippe``
+    Infinitesimal Plane-based Pose Estimation (Collins & Bartoli, IJCV 2014) for the square:
+    the homography's first-order expansion at the marker centre gives both physically valid
+    rotations in closed form; the one with the lower reprojection error wins, and with
+    ``previous`` the one that agrees with the previous rotation (the frontal "pose flip").
+``ippe+lm``
+    IPPE, then Levenberg–Marquardt on the ideal-pixel reprojection error (both branches,
+    and from ``previous`` as well in continuous mode). The default.
+
+No result is ever NaN or infinite: degenerate input (collinear or mirrored corners, a marker
+seen exactly edge-on, points behind the camera) raises :class:`~andar_py.errors.TrackingError`.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..camera import CameraParams
+from ..errors import AndarError, ConfigError, TrackingError
+
+__all__ = [
+    "DEFAULT_ESTIMATOR",
+    "ESTIMATORS",
+    "PoseEstimate",
+    "PoseMethod",
+    "estimate_pose",
+    "marker_points",
+]
+
+
+class PoseMethod(str, enum.Enum):
+    """The pose estimators, by the name the CLI and :class:`Tracker` take."""
+
+    ARTOOLKIT = "artoolkit"
+    IPPE = "ippe"
+    IPPE_LM = "ippe+lm"
+
+
+ESTIMATORS: tuple[str, ...] = tuple(m.value for m in PoseMethod)
+DEFAULT_ESTIMATOR = PoseMethod.IPPE_LM.value
+
+# ARToolKit constants (config.h / arGetTransMat.c)
+AR_GET_TRANS_MAT_MAX_LOOP_COUNT = 5
+AR_GET_TRANS_MAT_MAX_FIT_ERROR = 1.0  # px², mean squared reprojection error
+AR_GET_TRANS_CONT_MAT_MAX_FIT_ERROR = 1.0  # px²
+MODIFY_MATRIX_STEP_DEG = 10.0  # arModifyMatrix's initial step, degrees
+MODIFY_MATRIX_ITERATIONS = 10
+# Levenberg–Marquardt
+LM_MAX_ITERATIONS = 30
+LM_TOL_PX = 1e-10  # stop when the RMS error improves by less than this (px)
+# Ambiguity: a candidate that agrees with the previous pose may cost at most this much more
+# reprojection error than the best one, max(AMBIGUITY_SLACK_PX, AMBIGUITY_RATIO × best).
+AMBIGUITY_SLACK_PX = 1.0  # px RMS
+AMBIGUITY_RATIO = 1.0
+# Degeneracy guards
+MIN_TRIANGLE_AREA_PX2 = 1e-6  # px², each corner's triangle (its two neighbours)
+MIN_TRIANGLE_AREA_RATIO = 1e-7  # × squared perimeter of the quad
+MAX_CONDITION = 1e12  # linear systems worse than this are treated as degenerate
+
+
+def marker_points(size_mm: float) -> np.ndarray:
+    """(4, 3) float64 marker-frame corners TL, TR, BR, BL of a square ``size_mm`` wide."""
+    h = float(size_mm) / 2.0
+    return np.array([[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]])
+
+
+@dataclass(frozen=True, eq=False)
+class PoseEstimate:
+    """A marker → camera pose.
+
+    Parameters
+    ----------
+    rotation : (3, 3) float64
+        Marker → camera rotation (orthonormal, det +1).
+    translation : (3,) float64
+        Marker centre in the camera frame, mm.
+    error_px : float
+        RMS distance in observed pixels between the input corners and the marker corners
+        projected (with distortion) under this pose.
+    alternative : PoseEstimate or None
+        The other branch of the planar ambiguity (IPPE methods), else None.
+    method : str
+        The estimator that produced it.
+    """
+
+    rotation: np.ndarray
+    translation: np.ndarray
+    error_px: float
+    alternative: PoseEstimate | None = None
+    method: str = DEFAULT_ESTIMATOR
+
+    def __post_init__(self) -> None:
+        R = np.array(self.rotation, dtype=np.float64)
+        t = np.array(self.translation, dtype=np.float64).reshape(-1)
+        R.setflags(write=False)
+        t.setflags(write=False)
+        object.__setattr__(self, "rotation", R)
+        object.__setattr__(self, "translation", t)
+        object.__setattr__(self, "error_px", float(self.error_px))
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """(3, 4) float64 ``[R | t]``, ARToolKit's ``conv``."""
+        return np.concatenate([self.rotation, self.translation[:, None]], axis=1)
+
+
+# ---------------------------------------------------------------------------------------------
+# small numeric helpers
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _rodrigues(w: np.ndarray) -> np.ndarray:
+    theta = float(np.linalg.norm(w))
+    if theta < 1e-12:
+        return np.eye(3) + _skew(w)
+    k = w / theta
+    K = _skew(k)
+    return np.eye(3) + math.sin(theta) * K + (1.0 - math.cos(theta)) * (K @ K)
+
+
+def _orthonormalize(R: np.ndarray) -> np.ndarray:
+    U, _, Vt = np.linalg.svd(R)
+    D = np.diag([1.0, 1.0, float(np.sign(np.linalg.det(U @ Vt))) or 1.0])
+    return U @ D @ Vt
+
+
+def rotation_angle_deg(Ra: np.ndarray, Rb: np.ndarray) -> float:
+    """Angle of ``Ra^T Rb`` in degrees (the geodesic distance between two rotations)."""
+    c = (float(np.trace(Ra.T @ Rb)) - 1.0) / 2.0
+    return math.degrees(math.acos(min(1.0, max(-1.0, c))))
+
+
+def _project_ideal(K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray) -> np.ndarray:
+    P = X @ R.T + t
+    z = P[:, 2]
+    if not np.all(z > 0.0):
+        raise TrackingError("pose puts marker corners behind the camera")
+    x, y = P[:, 0] / z, P[:, 1] / z
+    return np.stack([K[0, 0] * x + K[0, 1] * y + K[0, 2], K[1, 1] * y + K[1, 2]], axis=1)
+
+
+def _rms(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
+
+
+def _ideal_error(
+    K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
+) -> float:
+    try:
+        return _rms(_project_ideal(K, R, t, X), u)
+    except TrackingError:
+        return math.inf
+
+
+def _translation_lsq(K: np.ndarray, R: np.ndarray, X: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Least-squares translation for a fixed rotation (the linear step of arGetTransMatSub).
+
+    Each point gives two equations linear in t, from ``u·(w_z + t_z) = (K (w + t))_x``.
+    """
+    W = X @ R.T
+    fx, s, cx = K[0]
+    fy, cy = K[1, 1], K[1, 2]
+    n = len(X)
+    A = np.zeros((2 * n, 3))
+    b = np.zeros(2 * n)
+    A[0::2, 0] = fx
+    A[0::2, 1] = s
+    A[0::2, 2] = cx - u[:, 0]
+    b[0::2] = u[:, 0] * W[:, 2] - fx * W[:, 0] - s * W[:, 1] - cx * W[:, 2]
+    A[1::2, 1] = fy
+    A[1::2, 2] = cy - u[:, 1]
+    b[1::2] = u[:, 1] * W[:, 2] - fy * W[:, 1] - cy * W[:, 2]
+    if np.linalg.cond(A) > MAX_CONDITION:
+        raise TrackingError("translation is undetermined (degenerate corner geometry)")
+    t, *_ = np.linalg.lstsq(A, b, rcond=None)
+    return t
+
+
+# ---------------------------------------------------------------------------------------------
+# ARToolKit
+
+
+def _ar_get_rot(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Port of arGetRot (arGetTransMat2.c), vectorised: angles (N,) → rotations (N, 3, 3)."""
+    sa, ca, sb, cb, sc, cc = np.sin(a), np.cos(a), np.sin(b), np.cos(b), np.sin(c), np.cos(c)
+    A, B, C = sa * ca, sa * sa, ca * ca
+    D, E, F, G = ca * sb, cb * sc, cb * cc, sa * sb
+    R = np.empty((*np.shape(a), 3, 3))
+    R[..., 0, 0] = C * F + B * cc + A * (E - sc)
+    R[..., 0, 1] = -C * E - B * sc + A * (F - cc)
+    R[..., 0, 2] = D
+    R[..., 1, 0] = A * (F - cc) + B * E + C * sc
+    R[..., 1, 1] = A * (-E + sc) + B * F + C * cc
+    R[..., 1, 2] = G
+    R[..., 2, 0] = -D * cc - G * sc
+    R[..., 2, 1] = D * sc - G * cc
+    R[..., 2, 2] = cb
+    return R
+
+
+def _clamp_pair(cosv: float, sinv: float) -> tuple[float, float]:
+    # arGetAngle's clamps: an out-of-range cosine or sine snaps the pair to an axis.
+    if cosv > 1.0:
+        cosv, sinv = 1.0, 0.0
+    if cosv < -1.0:
+        cosv, sinv = -1.0, 0.0
+    if sinv > 1.0:
+        sinv, cosv = 1.0, 0.0
+    if sinv < -1.0:
+        sinv, cosv = -1.0, 0.0
+    return cosv, sinv
+
+
+def _ar_get_angle(R: np.ndarray) -> tuple[float, float, float]:
+    """Port of arGetAngle (arGetTransMat2.c): rotation → the (a, b, c) arGetRot angles.
+
+    ARToolKit only treats ``b ≈ 0`` as degenerate; ``b ≈ π`` (a marker facing the camera
+    squarely, R[2][2] = -1) divides by ~0 there. Both ends use the degenerate branch here.
+    """
+    cosb = min(1.0, max(-1.0, float(R[2, 2])))
+    b = math.acos(cosb)
+    r02, r12 = float(R[0, 2]), float(R[1, 2])
+    n2 = r02 * r02 + r12 * r12
+    sinb = math.sin(b)
+    if abs(sinb) >= 1e-6 and n2 > 1e-12:
+        cosa, sina = _clamp_pair(r02 / sinb, r12 / sinb)
+        a = math.acos(cosa)
+        if sina < 0:
+            a = -a
+        sinc = (float(R[2, 1]) * r02 - float(R[2, 0]) * r12) / n2
+        cosc = -(r02 * float(R[2, 0]) + r12 * float(R[2, 1])) / n2
+        cosc, sinc = _clamp_pair(cosc, sinc)
+        c = math.acos(cosc)
+        if sinc < 0:
+            c = -c
+        return a, b, c
+    a = 0.0
+    if cosb > 0.0:  # b = 0: arGetRot(0, 0, c) = Rz(c)
+        b = 0.0
+        cosc, sinc = float(R[0, 0]), float(R[1, 0])
+    else:  # b = π: arGetRot(0, π, c) has R[1][0] = sin c, R[1][1] = cos c
+        b = math.pi
+        cosc, sinc = float(R[1, 1]), float(R[1, 0])
+    cosc, sinc = _clamp_pair(cosc, sinc)
+    c = math.acos(cosc)
+    if sinc < 0:
+        c = -c
+    return a, b, c
+
+
+_NEIGHBOURS = np.array(
+    [(t1, t2, t3) for t1 in (-1, 0, 1) for t2 in (-1, 0, 1) for t3 in (-1, 0, 1)], dtype=np.float64
+)
+
+
+def _ar_modify_matrix(
+    K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
+) -> tuple[np.ndarray, float]:
+    """Port of arModifyMatrix (arGetTransMat2.c): refine R by coordinate descent on the
+    arGetRot angles with t fixed; returns (R, mean squared reprojection error in px²)."""
+    a, b, c = _ar_get_angle(R)
+    angles = np.array([a, b, c])
+    factor = math.radians(MODIFY_MATRIX_STEP_DEG)
+    best = angles
+    minerr = math.inf
+    for _ in range(MODIFY_MATRIX_ITERATIONS):
+        cand = angles + factor * _NEIGHBOURS  # (27, 3), t3 fastest as in the C loops
+        Rs = _ar_get_rot(cand[:, 0], cand[:, 1], cand[:, 2])
+        P = np.einsum("nij,pj->npi", Rs, X) + t  # (27, 4, 3)
+        z = P[..., 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x, y = P[..., 0] / z, P[..., 1] / z
+            px = K[0, 0] * x + K[0, 1] * y + K[0, 2]
+            py = K[1, 1] * y + K[1, 2]
+            err = np.sum((u[:, 0] - px) ** 2 + (u[:, 1] - py) ** 2, axis=1)
+        err = np.where(np.all(z > 0.0, axis=1) & np.isfinite(err), err, np.inf)
+        k = int(np.argmin(err))  # first minimum, like the C loop's strict "<"
+        minerr = float(err[k])
+        best = cand[k]
+        if k == 13:  # the centre (0, 0, 0) won: halve the step
+            factor *= 0.5
+        angles = best
+    if not math.isfinite(minerr):
+        raise TrackingError("arModifyMatrix found no pose with the marker in front of the camera")
+    return _ar_get_rot(best[0:1], best[1:2], best[2:3])[0], minerr / len(X)
+
+
+def _ar_get_trans_mat_sub(
+    K: np.ndarray, R: np.ndarray, X: np.ndarray, u: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """Port of arGetTransMat3 + arGetTransMatSub: (translation, arModifyMatrix) twice.
+
+    arGetTransMat3 first moves the model points to their bounding-box centre; the square's
+    corners are already centred there, so that offset is zero.
+    """
+    t = _translation_lsq(K, R, X, u)
+    R, _ = _ar_modify_matrix(K, R, t, X, u)
+    t = _translation_lsq(K, R, X, u)
+    R, err = _ar_modify_matrix(K, R, t, X, u)
+    return R, t, err
+
+
+def _ar_init_rot(K: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Port of arGetInitRot (arGetTransMat3.c) with its check_dir / check_rotation.
+
+    ARToolKit fits each edge line to the contour pixels (arGetLine); from corners alone each
+    line runs through two neighbouring corners. Opposite edges meet at a vanishing point whose
+    back-projected ray ``K⁻¹ v`` is the direction of the marker axis parallel to them.
+    """
+    ph = np.concatenate([u, np.ones((4, 1))], axis=1)
+    lines = np.cross(ph, np.roll(ph, -1, axis=0))  # line i runs from corner i to corner i+1
+    Kinv = np.linalg.inv(K)
+    axes = []
+    # j = 0: top/bottom edges (marker x, from TL to TR); j = 1: right/left (marker y, BL → TL)
+    for j, (st, ed) in enumerate(((0, 1), (3, 0))):
+        v = np.cross(lines[j], lines[j + 2])
+        d = Kinv @ v
+        n = float(np.linalg.norm(d))
+        if not n > 0.0 or not math.isfinite(n):
+            raise TrackingError("opposite marker edges coincide (degenerate corners)")
+        d = d / n
+        # check_dir: move along d from a point on the ray through `st` and compare the image
+        # direction with st → ed; flip d if they disagree.
+        w0 = Kinv @ np.array([u[st, 0], u[st, 1], 1.0]) * 10.0
+        w1 = w0 + d
+        h0, h1 = (K[2] @ w0), (K[2] @ w1)
+        if h0 == 0.0 or h1 == 0.0:
+            raise TrackingError("check_dir: vanishing direction projects to infinity")
+        c0 = (K @ w0)[:2] / h0
+        c1 = (K @ w1)[:2] / h1
+        if float(np.dot(u[ed] - u[st], c1 - c0)) < 0.0:
+            d = -d
+        axes.append(d)
+    v1, v2 = axes
+    # check_rotation: make the two axes orthogonal by turning each by (90° - angle)/2 within
+    # their plane (ARToolKit solves the same condition as a pair of quadratics).
+    s, dlt = v1 + v2, v1 - v2
+    ns, nd = float(np.linalg.norm(s)), float(np.linalg.norm(dlt))
+    if not (ns > 1e-9 and nd > 1e-9):
+        raise TrackingError("check_rotation: the marker's edge directions are parallel")
+    s, dlt = s / ns, dlt / nd
+    x_axis = (s + dlt) / math.sqrt(2.0)
+    y_axis = (s - dlt) / math.sqrt(2.0)
+    z_axis = np.cross(x_axis, y_axis)
+    return np.stack([x_axis, y_axis, z_axis / np.linalg.norm(z_axis)], axis=1)
+
+
+def _ar_loop(
+    K: np.ndarray, R: np.ndarray, X: np.ndarray, u: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """arGetTransMat's outer loop: arGetTransMat3 until err < AR_GET_TRANS_MAT_MAX_FIT_ERROR."""
+    t = np.zeros(3)
+    err = math.inf
+    for _ in range(AR_GET_TRANS_MAT_MAX_LOOP_COUNT):
+        R, t, err = _ar_get_trans_mat_sub(K, R, X, u)
+        if err < AR_GET_TRANS_MAT_MAX_FIT_ERROR:
+            break
+    return R, t, err
+
+
+def _solve_artoolkit(
+    K: np.ndarray, X: np.ndarray, u: np.ndarray, previous: tuple[np.ndarray, np.ndarray] | None
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    if previous is None:
+        R, t, _ = _ar_loop(K, _ar_init_rot(K, u), X, u)  # arGetTransMat
+        return [(R, t)]
+    # arGetTransMatCont: start from the previous rotation; if the fit is poor, also solve
+    # from scratch and keep whichever fits better.
+    R, t, err = _ar_loop(K, previous[0], X, u)
+    if err > AR_GET_TRANS_CONT_MAT_MAX_FIT_ERROR:
+        try:
+            R2, t2, err2 = _ar_loop(K, _ar_init_rot(K, u), X, u)
+        except TrackingError:
+            err2 = math.inf
+        if err2 < err:
+            R, t = R2, t2
+    return [(R, t)]
+
+
+# ---------------------------------------------------------------------------------------------
+# IPPE
+
+
+def _homography_dlt(src: np.ndarray, dst: np.ndarray) -> np.ndarray:
+    """Homography with ``dst ~ H @ [src, 1]`` from 4+ correspondences (DLT, SVD)."""
+    n = len(src)
+    A = np.zeros((2 * n, 9))
+    X, Y = src[:, 0], src[:, 1]
+    x, y = dst[:, 0], dst[:, 1]
+    A[0::2, 0], A[0::2, 1], A[0::2, 2] = X, Y, 1.0
+    A[0::2, 6], A[0::2, 7], A[0::2, 8] = -x * X, -x * Y, -x
+    A[1::2, 3], A[1::2, 4], A[1::2, 5] = X, Y, 1.0
+    A[1::2, 6], A[1::2, 7], A[1::2, 8] = -y * X, -y * Y, -y
+    _, sv, Vt = np.linalg.svd(A)
+    if sv[7] <= sv[0] * 1e-12:
+        raise TrackingError("corner homography is degenerate (collinear corners)")
+    return Vt[-1].reshape(3, 3)
+
+
+def _ippe_rotations(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The two IPPE rotations from a model-plane → normalised-image homography.
+
+    Collins & Bartoli, "Infinitesimal Plane-Based Pose Estimation", IJCV 109(3), 2014, §4:
+    at the model origin the homography's image point ``v = (p, q)`` and Jacobian ``J`` fix the
+    rotation up to the sign of its third row's first two entries.
+    """
+    if abs(H[2, 2]) < 1e-300:
+        raise TrackingError("the marker centre projects to infinity")
+    p, q = H[0, 2] / H[2, 2], H[1, 2] / H[2, 2]
+    J = (
+        np.array(
+            [
+                [H[0, 0] - H[2, 0] * p, H[0, 1] - H[2, 1] * p],
+                [H[1, 0] - H[2, 0] * q, H[1, 1] - H[2, 1] * q],
+            ]
+        )
+        / H[2, 2]
+    )
+    # Rv turns the optical axis onto the ray through v (Rodrigues about z × v).
+    s = math.hypot(p, q)
+    nt = math.sqrt(p * p + q * q + 1.0)
+    if s < 1e-15:
+        Rv = np.eye(3)
+    else:
+        k = np.array([-q / s, p / s, 0.0])
+        Kx = _skew(k)
+        Rv = np.eye(3) + (s / nt) * Kx + (1.0 - 1.0 / nt) * (Kx @ Kx)
+    B = np.array([[1.0, 0.0, -p], [0.0, 1.0, -q]]) @ Rv[:, :2]
+    detB = float(np.linalg.det(B))
+    if abs(detB) < 1e-300:
+        raise TrackingError("IPPE: singular back-projection at the marker centre")
+    A = np.linalg.solve(B, J)
+    a, b, c, d = A.ravel()
+    tr = a * a + b * b + c * c + d * d
+    disc = math.sqrt(max(0.0, (a * a + b * b - c * c - d * d) ** 2 + 4.0 * (a * c + b * d) ** 2))
+    gamma = math.sqrt(max(0.0, 0.5 * (tr + disc)))
+    if not gamma > 0.0 or not math.isfinite(gamma):
+        raise TrackingError("IPPE: the marker has no extent in the image")
+    Rt = A / gamma
+    h = np.eye(2) - Rt.T @ Rt
+    b0 = math.sqrt(max(0.0, float(h[0, 0])))
+    b1 = math.sqrt(max(0.0, float(h[1, 1])))
+    if h[0, 1] < 0.0:
+        b1 = -b1
+    out = []
+    for sign in (1.0, -1.0):
+        c0 = np.array([Rt[0, 0], Rt[1, 0], sign * b0])
+        c1 = np.array([Rt[0, 1], Rt[1, 1], sign * b1])
+        c2 = np.cross(c0, c1)
+        R = _orthonormalize(np.stack([c0, c1, c2], axis=1))
+        out.append(Rv @ R)
+    return out[0], out[1]
+
+
+def _solve_ippe(
+    K: np.ndarray, X: np.ndarray, u: np.ndarray, size_mm: float
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Both IPPE poses. The homography is computed for the canonical square (±1) for
+    conditioning; scaling the model by s/2 scales the translation by s/2, rotation unchanged."""
+    Kinv = np.linalg.inv(K)
+    xn = (np.concatenate([u, np.ones((4, 1))], axis=1) @ Kinv.T)[:, :2]
+    canon = X[:, :2] / (size_mm / 2.0)
+    H = _homography_dlt(canon, xn)
+    cands = []
+    for R in _ippe_rotations(H):
+        t = _translation_lsq(K, R, X, u)
+        cands.append((R, t))
+    return cands
+
+
+# ---------------------------------------------------------------------------------------------
+# Levenberg–Marquardt
+
+
+def _lm_refine(
+    K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Levenberg–Marquardt on the ideal-pixel reprojection error, rotation updated on the left
+    (``R ← exp([δ]×) R``). Steps that do not lower the error are rejected (λ grows), so the
+    error never increases and the start is returned if nothing better is found."""
+    fx, sk, cx = K[0]
+    fy, cy = K[1, 1], K[1, 2]
+    n = len(X)
+
+    def residual(Rm: np.ndarray, tv: np.ndarray) -> np.ndarray | None:
+        P = X @ Rm.T + tv
+        z = P[:, 2]
+        if not np.all(z > 1e-9):
+            return None
+        x, y = P[:, 0] / z, P[:, 1] / z
+        r = np.stack([fx * x + sk * y + cx, fy * y + cy], axis=1) - u
+        return r.reshape(-1) if np.all(np.isfinite(r)) else None
+
+    r = residual(R, t)
+    if r is None:
+        return R, t
+    cost = float(r @ r)
+    lam = 1e-3
+    for _ in range(LM_MAX_ITERATIONS):
+        P = X @ R.T + t
+        RX = X @ R.T
+        z = P[:, 2]
+        Jp = np.zeros((2 * n, 3))  # d(pixel)/d(P)
+        Jp[0::2, 0] = fx / z
+        Jp[0::2, 1] = sk / z
+        Jp[0::2, 2] = -(fx * P[:, 0] + sk * P[:, 1]) / z**2
+        Jp[1::2, 1] = fy / z
+        Jp[1::2, 2] = -fy * P[:, 1] / z**2
+        J = np.zeros((2 * n, 6))
+        for i in range(n):
+            dPdw = -_skew(RX[i])  # d(exp([δ]×) R X)/dδ at δ = 0
+            J[2 * i : 2 * i + 2, :3] = Jp[2 * i : 2 * i + 2] @ dPdw
+            J[2 * i : 2 * i + 2, 3:] = Jp[2 * i : 2 * i + 2]
+        JtJ = J.T @ J
+        g = J.T @ r
+        improved = False
+        for _attempt in range(10):
+            Aug = JtJ + lam * np.diag(np.diag(JtJ) + 1e-12)
+            try:
+                delta = -np.linalg.solve(Aug, g)
+            except np.linalg.LinAlgError:
+                lam *= 10.0
+                continue
+            if not np.all(np.isfinite(delta)):
+                lam *= 10.0
+                continue
+            R_new = _rodrigues(delta[:3]) @ R
+            t_new = t + delta[3:]
+            r_new = residual(R_new, t_new)
+            if r_new is not None:
+                c_new = float(r_new @ r_new)
+                if c_new < cost:
+                    gain = math.sqrt(cost / n) - math.sqrt(c_new / n)
+                    R, t, r, cost = _orthonormalize(R_new), t_new, r_new, c_new
+                    lam = max(lam / 10.0, 1e-12)
+                    improved = True
+                    break
+            lam *= 10.0
+        if not improved or gain < LM_TOL_PX:
+            break
+    return R, t
+
+
+# ---------------------------------------------------------------------------------------------
+# public entry point
+
+
+def _as_previous(previous: Any) -> tuple[np.ndarray, np.ndarray] | None:
+    if previous is None:
+        return None
+    if hasattr(previous, "rotation") and hasattr(previous, "translation"):
+        R, t = previous.rotation, previous.translation
+    else:
+        try:
+            R, t = previous
+        except (TypeError, ValueError):
+            raise ConfigError(
+                f"previous must be (rotation, translation) or a pose object, got {previous!r}"
+            ) from None
+    R = np.asarray(R, dtype=np.float64)
+    t = np.asarray(t, dtype=np.float64).reshape(-1)
+    if R.shape != (3, 3) or t.shape != (3,):
+        raise ConfigError(
+            f"previous pose must be rotation (3, 3) and translation (3,), "
+            f"got {R.shape!r} and {t.shape!r}"
+        )
+    if not (np.all(np.isfinite(R)) and np.all(np.isfinite(t))):
+        raise ConfigError("previous pose contains non-finite values")
+    return _orthonormalize(R), t
+
+
+def _check_corners(corners: np.ndarray) -> None:
+    """Reject quads no pose can explain: collinear triples, non-convex or mirrored order."""
+    c = corners
+    per = float(np.sum(np.linalg.norm(c - np.roll(c, -1, axis=0), axis=1)))
+    tol = max(MIN_TRIANGLE_AREA_PX2, MIN_TRIANGLE_AREA_RATIO * per * per)
+    for i in range(4):
+        a, b, d = c[i - 1], c[i], c[(i + 1) % 4]
+        # Signed area with y down: TL, TR, BR, BL runs clockwise on screen, which is positive
+        # for this cross product.
+        area = 0.5 * ((b[0] - a[0]) * (d[1] - b[1]) - (b[1] - a[1]) * (d[0] - b[0]))
+        if not area > tol:
+            raise TrackingError(
+                f"corners {c.round(3).tolist()!r} are not a convex quad in TL, TR, BR, BL "
+                f"order (corner {i} turns by area {area:.3g} px², need > {tol:.3g})"
+            )
+
+
+def _select(
+    cands: list[tuple[np.ndarray, np.ndarray, float]],
+    previous: tuple[np.ndarray, np.ndarray] | None,
+) -> int:
+    errs = [e for _, _, e in cands]
+    best = int(np.argmin(errs))
+    if previous is None:
+        return best
+    limit = errs[best] + max(AMBIGUITY_SLACK_PX, AMBIGUITY_RATIO * errs[best])
+    ok = [i for i, e in enumerate(errs) if e <= limit]
+    return min(ok, key=lambda i: rotation_angle_deg(previous[0], cands[i][0]))
+
+
+def estimate_pose(
+    corners: Any,
+    camera: CameraParams,
+    size_mm: float,
+    *,
+    method: str = DEFAULT_ESTIMATOR,
+    previous: Any = None,
+) -> PoseEstimate:
+    """Estimate a square marker's pose from its four observed corners.
+
+    Parameters
+    ----------
+    corners : (4, 2) float64
+        Observed (distorted) pixels of the corners TL, TR, BR, BL as printed (image y down).
+    camera : CameraParams
+        The camera the corners were seen by (its distortion is removed first).
+    size_mm : float
+        Side of the black square, mm (> 0).
+    method : {"artoolkit", "ippe", "ippe+lm"}
+        The estimator (see the module docstring).
+    previous : (rotation (3, 3), translation (3,)) or pose-like, optional
+        The marker's pose in the previous frame: continuous mode (``arGetTransMatCont`` for
+        ``artoolkit``; branch agreement, and an LM start, for the IPPE methods).
+
+    Returns
+    -------
+    PoseEstimate
+        Finite marker → camera pose; ``alternative`` holds the other IPPE branch.
+
+    Raises
+    ------
+    ConfigError
+        Bad arguments (shape, non-finite values, size, method).
+    TrackingError
+        The corners admit no finite pose (collinear, mirrored, edge-on, behind the camera).
+    """
+    try:
+        m = PoseMethod(method)
+    except ValueError:
+        raise ConfigError(
+            f"unknown pose estimator {method!r} (choose from {ESTIMATORS!r})"
+        ) from None
+    if not isinstance(camera, CameraParams):
+        raise ConfigError(f"camera must be a CameraParams, got {type(camera).__name__}")
+    c = np.asarray(corners, dtype=np.float64)
+    if c.shape != (4, 2):
+        raise ConfigError(f"corners must have shape (4, 2), got {np.shape(corners)!r}")
+    if not np.all(np.isfinite(c)):
+        raise ConfigError(f"corners contain non-finite values: {c.tolist()!r}")
+    try:
+        size = float(size_mm)
+    except (TypeError, ValueError):
+        size = math.nan
+    if not (math.isfinite(size) and size > 0.0):
+        raise ConfigError(f"size_mm must be a finite number > 0, got {size_mm!r}")
+    prev = _as_previous(previous)
+    try:
+        with np.errstate(all="ignore"):
+            return _estimate(c, camera, size, m, prev)
+    except AndarError:
+        raise
+    except (FloatingPointError, ZeroDivisionError, OverflowError, np.linalg.LinAlgError) as exc:
+        raise TrackingError(
+            f"pose estimation failed numerically for corners {c.tolist()!r}: {exc}"
+        ) from None
+
+
+def _estimate(
+    corners: np.ndarray,
+    camera: CameraParams,
+    size: float,
+    method: PoseMethod,
+    prev: tuple[np.ndarray, np.ndarray] | None,
+) -> PoseEstimate:
+    u = camera.observed_to_ideal(corners)
+    _check_corners(u)
+    K = camera.K
+    X = marker_points(size)
+    if method is PoseMethod.ARTOOLKIT:
+        raw = _solve_artoolkit(K, X, u, prev)
+    else:
+        raw = _solve_ippe(K, X, u, size)
+        if method is PoseMethod.IPPE_LM:
+            raw = [_lm_refine(K, R, t, X, u) for R, t in raw]
+            if prev is not None:
+                t0 = _translation_lsq(K, prev[0], X, u)
+                raw.append(_lm_refine(K, prev[0], t0, X, u))
+    cands = []
+    for R, t in raw:
+        e = _ideal_error(K, R, t, X, u)
+        if math.isfinite(e) and np.all(np.isfinite(R)) and np.all(np.isfinite(t)):
+            cands.append((R, t, e))
+    if not cands:
+        raise TrackingError(
+            f"no finite pose with the marker in front of the camera for corners "
+            f"{corners.round(3).tolist()!r}"
+        )
+    k = _select(cands, prev)
+
+    def finish(R: np.ndarray, t: np.ndarray, alt: PoseEstimate | None) -> PoseEstimate:
+        proj = camera.project(X @ R.T + t)
+        return PoseEstimate(R, t, _rms(proj, corners), alt, method.value)
+
+    alternative = None
+    others = [i for i in range(len(cands)) if i != k]
+    if method is not PoseMethod.ARTOOLKIT and others:
+        # The other branch of the ambiguity: the candidate whose rotation differs most.
+        j = max(others, key=lambda i: rotation_angle_deg(cands[k][0], cands[i][0]))
+        if rotation_angle_deg(cands[k][0], cands[j][0]) > 1e-6:
+            alternative = finish(cands[j][0], cands[j][1], None)
+    return finish(cands[k][0], cands[k][1], alternative)
