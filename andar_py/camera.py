@@ -81,6 +81,9 @@ UNDISTORT_MAX_ITERATIONS = 50  # Newton steps at most (quadratic convergence nee
 _JACOBIAN_STEP_PX = 1e-3  # px, central-difference step for the distortion Jacobian
 _FIT_GRID = (21, 16)  # samples across × down the image for the OpenCV approximation fit
 MAX_IMAGE_SIDE_PX = 1 << 16  # px, larger sizes are rejected as corrupt
+MAX_ABS_PARAM = 1e9  # px (or unitless factor), larger magnitudes are rejected as corrupt
+MIN_FOCAL_PX = 1e-3  # px, smaller focal lengths are rejected as corrupt
+MIN_DIST_SCALE = 1e-6  # ARToolKit's distortion scale s below this is rejected as corrupt
 _HEADER = struct.Struct(">ii12d")
 # (version → (file length in bytes, number of distortion factors)), paramFile.c arParamVersionInfo
 DAT_SIZES: Mapping[int, tuple[int, int]] = {
@@ -206,17 +209,27 @@ def _validate_factors(version: int, f: Sequence[float], where: str) -> None:
         raise ConfigError(f"{where}: distortion v{version} needs {n} factors, got {len(f)}")
     if not all(math.isfinite(v) for v in f):
         raise FormatError(f"{where}: non-finite distortion factor in {list(f)!r}")
+    big = [v for v in f if abs(v) > MAX_ABS_PARAM]
+    if big:
+        raise FormatError(
+            f"{where}: implausible distortion factor {big[0]!r} (|value| > {MAX_ABS_PARAM:g})"
+        )
     if version in (1, 2, 3):
         scale = f[3] if version == 1 else f[2]
-        if not scale > 0.0:
-            raise FormatError(f"{where}: distortion scale s must be > 0, got {scale!r}")
-        if version == 3 and not f[3] > 0.0:
-            raise FormatError(f"{where}: distortion aspect ar must be > 0, got {f[3]!r}")
+        if not scale >= MIN_DIST_SCALE:
+            raise FormatError(
+                f"{where}: distortion scale s must be >= {MIN_DIST_SCALE:g}, got {scale!r}"
+            )
+        if version == 3 and not f[3] >= MIN_DIST_SCALE:
+            raise FormatError(
+                f"{where}: distortion aspect ar must be >= {MIN_DIST_SCALE:g}, got {f[3]!r}"
+            )
     else:
         fx, fy, s = f[-5], f[-4], f[-1]
-        if not (fx > 0.0 and fy > 0.0 and s > 0.0):
+        if not (fx >= MIN_FOCAL_PX and fy >= MIN_FOCAL_PX and s >= MIN_DIST_SCALE):
             raise FormatError(
-                f"{where}: distortion fx, fy, s must be > 0, got {fx!r}, {fy!r}, {s!r}"
+                f"{where}: distortion fx, fy must be >= {MIN_FOCAL_PX:g} px and s >= "
+                f"{MIN_DIST_SCALE:g}, got {fx!r}, {fy!r}, {s!r}"
             )
 
 
@@ -272,9 +285,18 @@ class CameraParams:
             raise ConfigError(
                 f"{where}: K must be upper triangular with K[2][2] != 0, got {K.tolist()!r}"
             )
-        K = K / K[2, 2]
-        if not (K[0, 0] > 0.0 and K[1, 1] > 0.0):
-            raise ConfigError(f"{where}: focal lengths must be > 0, got {K[0, 0]!r}, {K[1, 1]!r}")
+        with np.errstate(all="ignore"):
+            K = K / K[2, 2]
+        if not np.all(np.isfinite(K)) or np.any(np.abs(K) > MAX_ABS_PARAM):
+            raise ConfigError(
+                f"{where}: implausible K {K.tolist()!r} (|value| > {MAX_ABS_PARAM:g} after "
+                "normalising K[2][2] to 1)"
+            )
+        if not (K[0, 0] >= MIN_FOCAL_PX and K[1, 1] >= MIN_FOCAL_PX):
+            raise ConfigError(
+                f"{where}: focal lengths must be >= {MIN_FOCAL_PX:g} px, "
+                f"got {K[0, 0]!r}, {K[1, 1]!r}"
+            )
         dist = np.array(self.dist, dtype=np.float64).reshape(-1)
         if dist.shape == (4,):
             dist = np.append(dist, 0.0)
@@ -285,6 +307,8 @@ class CameraParams:
             )
         if not np.all(np.isfinite(dist)):
             raise ConfigError(f"{where}: dist contains non-finite values: {dist.tolist()!r}")
+        if np.any(np.abs(dist) > MAX_ABS_PARAM):
+            raise ConfigError(f"{where}: implausible dist {dist.tolist()!r}")
         model = DistortionModel(self.model)
         factors = tuple(float(v) for v in self.factors)
         version = model.artoolkit_version
@@ -720,20 +744,33 @@ class CameraParams:
 
     def _fit_opencv_dist(self) -> np.ndarray:
         """Least-squares OpenCV [k1, k2, p1, p2, k3] (with this K) for the native model."""
+        where = self.source or "CameraParams"
         ideal = self._fit_grid()
-        ox, oy = self._native_distort(ideal[:, 0], ideal[:, 1])
         K = self.K
-        yn = (ideal[:, 1] - K[1, 2]) / K[1, 1]
-        xn = (ideal[:, 0] - K[0, 2] - K[0, 1] * yn) / K[0, 0]
-        yd = (oy - K[1, 2]) / K[1, 1]
-        xd = (ox - K[0, 2] - K[0, 1] * yd) / K[0, 0]
-        l = xn * xn + yn * yn
-        # xd - xn = xn(k1 l + k2 l² + k3 l³) + 2 p1 xn yn + p2 (l + 2 xn²), and likewise for y.
-        ax = np.stack([xn * l, xn * l**2, 2 * xn * yn, l + 2 * xn**2, xn * l**3], axis=1)
-        ay = np.stack([yn * l, yn * l**2, l + 2 * yn**2, 2 * xn * yn, yn * l**3], axis=1)
-        A = np.concatenate([ax, ay])
-        b = np.concatenate([xd - xn, yd - yn])
-        coef, *_ = np.linalg.lstsq(A, b, rcond=None)
+        with np.errstate(all="ignore"):
+            ox, oy = self._native_distort(ideal[:, 0], ideal[:, 1])
+            yn = (ideal[:, 1] - K[1, 2]) / K[1, 1]
+            xn = (ideal[:, 0] - K[0, 2] - K[0, 1] * yn) / K[0, 0]
+            yd = (oy - K[1, 2]) / K[1, 1]
+            xd = (ox - K[0, 2] - K[0, 1] * yd) / K[0, 0]
+            l = xn * xn + yn * yn
+            # xd - xn = xn(k1 l + k2 l² + k3 l³) + 2 p1 xn yn + p2 (l + 2 xn²); likewise for y.
+            ax = np.stack([xn * l, xn * l**2, 2 * xn * yn, l + 2 * xn**2, xn * l**3], axis=1)
+            ay = np.stack([yn * l, yn * l**2, l + 2 * yn**2, 2 * xn * yn, yn * l**3], axis=1)
+            A = np.concatenate([ax, ay])
+            b = np.concatenate([xd - xn, yd - yn])
+            ok = bool(np.all(np.isfinite(A)) and np.all(np.isfinite(b)))
+            coef = None
+            if ok:
+                try:
+                    coef, *_ = np.linalg.lstsq(A, b, rcond=None)
+                except np.linalg.LinAlgError:
+                    coef = None
+        if coef is None or not np.all(np.isfinite(coef)) or np.any(np.abs(coef) > MAX_ABS_PARAM):
+            raise ConfigError(
+                f"{where}: the {self.model.value} distortion factors {list(self.factors)!r} "
+                "give non-finite or implausible projections over the image"
+            )
         return coef
 
     def _v1_factors(self) -> tuple[float, ...]:
