@@ -184,3 +184,22 @@ def test_rotating_a_skewed_camera_by_90_degrees_is_refused() -> None:
 def test_camera_of_another_size_is_refused() -> None:
     with pytest.raises(ConfigError, match=r"camera is 640x480 but the transform is for 320x240"):
         DisplayTransform(320, 240, 90).apply_camera(CAMERAS["artoolkit-v1"])
+
+
+@pytest.mark.parametrize("rotation", [90, 180, 270])
+def test_tracking_the_rotated_image_with_rotated_intrinsics_gives_the_rotated_pose(rotation):
+    from andar_py.tracking import MarkerSpec, Pattern, Tracker
+    from andar_py.tracking.synth import default_camera, default_frame
+
+    cam, frame = default_camera(), default_frame()
+    spec = MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")), 80.0)
+    t = DisplayTransform(cam.width, cam.height, rotation)
+    seen = Tracker(t.apply_camera(cam), [spec]).process(t.apply_image(frame.image)).get("hiro")
+    assert seen is not None
+    # The corners are the camera image's corners moved by the pixel map (within 0.5 px) ...
+    np.testing.assert_allclose(seen.corners, t.apply_points(frame.corners), atol=0.5)
+    # ... and the pose is the true pose turned about the optical axis.
+    R2, t2 = t.apply_pose(frame.rotation, frame.translation)
+    np.testing.assert_allclose(seen.translation, t2, atol=0.02 * np.linalg.norm(t2))
+    angle = np.degrees(np.arccos(np.clip((np.trace(seen.rotation @ R2.T) - 1) / 2, -1, 1)))
+    assert angle < 2.0
