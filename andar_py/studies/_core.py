@@ -1,0 +1,210 @@
+"""The study framework: measured settings, timing, Pareto fronts and progress.
+
+A study sweeps one knob of the library, measures for every setting an error against a reference
+that does not share the code under test, the time the setting takes here (median of repeats
+after warm-up) and, for GPU knobs, the frame cost the device model predicts on each profile.
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, TextIO
+
+__all__ = [
+    "DEVICES",
+    "Progress",
+    "Setting",
+    "StudyConfig",
+    "StudyResult",
+    "StudyUnavailable",
+    "median_ms",
+    "pareto_front",
+]
+
+#: Device profiles every GPU study models, in report order.
+DEVICES: tuple[str, ...] = ("droid", "harmony", "xoom")
+
+WARMUP = 2  # untimed calls before timing (caches, shader compilation, first-touch allocations)
+REPEATS = 7  # timed calls; the median is reported
+QUICK_REPEATS = 3  # timed calls under --quick
+
+
+class StudyUnavailable(RuntimeError):
+    """A study cannot run because a part of the library it measures is not available."""
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One measured setting of a knob.
+
+    ``error`` is in ``error_unit``; ``ms`` is the median wall time here; ``ms_model`` maps each
+    device profile name to its modelled frame milliseconds (None inside the mapping: the setting
+    is not available on that device), or is None for CPU-only knobs. ``details`` holds secondary
+    measures shown in the tables (e.g. an identification rate).
+    """
+
+    value: str
+    error: float
+    error_unit: str
+    ms: float
+    ms_model: Mapping[str, float | None] | None = None
+    default: bool = False
+    details: Mapping[str, float | str] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        """The public JSON form: exactly value, error, error_unit, ms, ms_model."""
+        return {
+            "value": self.value,
+            "error": _finite(self.error),
+            "error_unit": self.error_unit,
+            "ms": _finite(self.ms),
+            "ms_model": None
+            if self.ms_model is None
+            else {d: _finite(self.ms_model.get(d)) for d in DEVICES},
+        }
+
+
+def _finite(x: float | None) -> float | None:
+    if x is None or x != x or x in (float("inf"), float("-inf")):
+        return None
+    return round(float(x), 6)
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """Every setting of one knob, with what the error and the time mean."""
+
+    name: str
+    knob: str
+    title: str
+    error_unit: str
+    reference: str
+    timed: str
+    settings: tuple[Setting, ...]
+    notes: tuple[str, ...] = ()
+    detail_columns: tuple[str, ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        """The public JSON form: name, knob, settings."""
+        return {
+            "name": self.name,
+            "knob": self.knob,
+            "settings": [s.to_json() for s in self.settings],
+        }
+
+    def times(self, device: str | None) -> list[float | None]:
+        """The time of every setting here (``device`` None) or modelled on ``device``."""
+        if device is None:
+            return [s.ms for s in self.settings]
+        return [None if s.ms_model is None else s.ms_model.get(device) for s in self.settings]
+
+    def pareto(self, device: str | None = None) -> list[bool]:
+        """Which settings are Pareto-optimal in (time, error) here or on ``device``."""
+        return pareto_front(self.times(device), [s.error for s in self.settings])
+
+    def default_on_front(self, device: str | None = None) -> bool | None:
+        """Whether the library's default setting is Pareto-optimal (None: no default measured)."""
+        front = self.pareto(device)
+        flags = [s.default for s in self.settings]
+        if not any(flags):
+            return None
+        times = self.times(device)
+        return any(f and p for f, p, t in zip(flags, front, times, strict=True) if t is not None)
+
+
+def pareto_front(times: Sequence[float | None], errors: Sequence[float]) -> list[bool]:
+    """Flags of the non-dominated points: none other is at most as slow and at most as wrong
+    while strictly better in one of the two. Points without a time are never on the front.
+    """
+    out = []
+    for i, (ti, ei) in enumerate(zip(times, errors, strict=True)):
+        if ti is None or ei != ei:
+            out.append(False)
+            continue
+        dominated = False
+        for j, (tj, ej) in enumerate(zip(times, errors, strict=True)):
+            if i == j or tj is None or ej != ej:
+                continue
+            if tj <= ti and ej <= ei and (tj < ti or ej < ei):
+                dominated = True
+                break
+        out.append(not dominated)
+    return out
+
+
+def median_ms(fn: Callable[[], object], *, repeats: int = REPEATS, warmup: int = WARMUP) -> float:
+    """Median wall time of ``fn()`` in milliseconds over ``repeats`` calls after ``warmup``."""
+    for _ in range(warmup):
+        fn()
+    samples = []
+    for _ in range(max(1, repeats)):
+        t0 = time.perf_counter()
+        fn()
+        samples.append((time.perf_counter() - t0) * 1e3)
+    return float(statistics.median(samples))
+
+
+@dataclass
+class StudyConfig:
+    """How hard a study tries: ``quick`` shrinks frames, sizes and repeats for CI."""
+
+    quick: bool = False
+    seed: int = 2011
+    progress: Progress | None = None
+
+    @property
+    def repeats(self) -> int:
+        return QUICK_REPEATS if self.quick else REPEATS
+
+    @property
+    def warmup(self) -> int:
+        return 1 if self.quick else WARMUP
+
+    def time(self, fn: Callable[[], object]) -> float:
+        """:func:`median_ms` with this configuration's repeats and warm-up."""
+        return median_ms(fn, repeats=self.repeats, warmup=self.warmup)
+
+    def tick(self, label: str) -> None:
+        """Advance the progress bar by one step."""
+        if self.progress is not None:
+            self.progress.step(label)
+
+
+class Progress:
+    """A one-line progress bar on a text stream (stderr), redrawn in place."""
+
+    WIDTH = 28  # characters of the bar
+
+    def __init__(self, total: int, stream: TextIO | None = None, *, enabled: bool = True) -> None:
+        self.total = max(1, total)
+        self.done = 0
+        self.stream = sys.stderr if stream is None else stream
+        self.enabled = enabled
+        self.t0 = time.perf_counter()
+
+    def add(self, n: int) -> None:
+        """Announce ``n`` more steps."""
+        self.total += n
+
+    def step(self, label: str) -> None:
+        """Mark one step done and redraw."""
+        self.done = min(self.total, self.done + 1)
+        if not self.enabled:
+            return
+        filled = int(self.WIDTH * self.done / self.total)
+        bar = "#" * filled + "." * (self.WIDTH - filled)
+        elapsed = time.perf_counter() - self.t0
+        self.stream.write(
+            f"\r[{bar}] {self.done:3d}/{self.total:<3d} {elapsed:6.1f} s  {label[:40]:<40}"
+        )
+        self.stream.flush()
+
+    def close(self) -> None:
+        """End the bar's line."""
+        if self.enabled:
+            self.stream.write("\n")
+            self.stream.flush()

@@ -1,0 +1,197 @@
+"""Tracking study: pose estimator × subpixel corners × threshold mode × pattern resolution.
+
+Reference: the synthetic ground truth. Every frame is rendered by
+:func:`andar_py.tracking.synth.render_marker_frame` from a known marker → camera pose (a ray
+cast of the marker plane, supersampled, with blur, noise and an uneven light), so the true
+rotation and translation are the ones the frame was made from, not the output of any estimator.
+Errors: the geodesic rotation error in degrees (median over the frames where the marker was
+identified) and, in the table, the translation error in mm and the identification rate (the
+marker reported as ``hiro`` with its corners, in order, within ``ID_TOLERANCE_PX`` of the truth).
+Time: the median per-frame :meth:`Tracker.process` wall time here (one call per frame after a
+warm-up frame). Tracking runs on the CPU, so no device model is given.
+"""
+
+from __future__ import annotations
+
+import inspect
+import itertools
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+
+__all__ = ["NAME", "run"]
+
+NAME = "tracking"
+ESTIMATORS = ("artoolkit", "ippe", "ippe+lm")
+THRESHOLDS: tuple[int | str, ...] = (100, "otsu", "adaptive")
+RESOLUTIONS = (16, 32, 64)  # pattern cells per side
+ID_TOLERANCE_PX = 5.0  # px, largest corner distance that still counts as identified
+FRAMES = 24  # synthetic frames in the full run
+QUICK_FRAMES = 6  # under --quick
+SIZE_MM = 80.0  # marker side, mm
+
+
+@dataclass(frozen=True)
+class _Truth:
+    image: np.ndarray
+    corners: np.ndarray
+    rotation: np.ndarray
+    translation: np.ndarray
+
+
+def rotation_error_deg(r_est: np.ndarray, r_true: np.ndarray) -> float:
+    """Geodesic angle of ``r_est @ r_true.T``, degrees (0 when equal)."""
+    c = (np.trace(r_est @ r_true.T) - 1.0) * 0.5
+    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
+
+
+def _frames(n: int, seed: int) -> tuple[Any, list[_Truth]]:
+    from ..tracking import synth
+
+    camera = synth.default_camera()
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(n):
+        dist = rng.uniform(300.0, 1000.0)
+        tilt = np.radians(rng.uniform(0.0, 70.0))
+        yaw = rng.uniform(0.0, 2.0 * np.pi)
+        eye = dist * np.array(
+            [np.sin(tilt) * np.sin(yaw), -np.sin(tilt) * np.cos(yaw), np.cos(tilt)]
+        )
+        target = (rng.uniform(-25.0, 25.0), rng.uniform(-20.0, 20.0), 0.0)
+        ang = rng.uniform(0.0, 2.0 * np.pi)
+        up = (np.sin(ang), np.cos(ang), 0.0)
+        rot, tr = synth.look_at(eye, target_mm=target, up=up)
+        fr = synth.render_marker_frame(
+            camera,
+            synth.hiro_image(),
+            rot,
+            tr,
+            SIZE_MM,
+            background="table",
+            noise_sigma=4.0,
+            blur_sigma=1.0,
+            gradient=0.3,
+            seed=seed + k,
+        )
+        out.append(_Truth(fr.image, fr.corners, fr.rotation, fr.translation))
+    return camera, out
+
+
+def _tracker_defaults() -> dict[str, Any]:
+    from ..tracking import Tracker
+
+    sig = inspect.signature(Tracker)
+    return {
+        k: p.default for k, p in sig.parameters.items() if p.default is not inspect.Parameter.empty
+    }
+
+
+def _grid(quick: bool, defaults: dict[str, Any]) -> list[tuple[str, bool, int | str, int]]:
+    d = (
+        str(defaults.get("estimator", "ippe+lm")),
+        bool(defaults.get("subpixel", True)),
+        defaults.get("threshold", 100),
+        16,
+    )
+    if not quick:
+        return list(itertools.product(ESTIMATORS, (True, False), THRESHOLDS, RESOLUTIONS))
+    # One factor at a time around the default.
+    grid = [d]
+    grid += [(e, d[1], d[2], d[3]) for e in ESTIMATORS if e != d[0]]
+    grid += [(d[0], not d[1], d[2], d[3])]
+    grid += [(d[0], d[1], t, d[3]) for t in THRESHOLDS if t != d[2]]
+    grid += [(d[0], d[1], d[2], r) for r in RESOLUTIONS if r != d[3]]
+    return grid
+
+
+def label(estimator: str, subpixel: bool, threshold: int | str, resolution: int) -> str:
+    """The setting's name in the tables: ``ippe+lm/subpix/100/16``."""
+    return f"{estimator}/{'subpix' if subpixel else 'pixel'}/{threshold}/{resolution}"
+
+
+def steps(cfg: StudyConfig) -> int:
+    """Progress steps this study takes."""
+    return 1 + len(_grid(cfg.quick, {}))
+
+
+def run(cfg: StudyConfig) -> StudyResult:
+    """Run the tracking study (see the module docstring)."""
+    import time
+
+    try:
+        from ..tracking import MarkerSpec, Pattern, Tracker, synth
+    except ImportError as exc:  # the tracker is not in this build
+        raise StudyUnavailable(f"tracking: {exc}") from exc
+
+    defaults = _tracker_defaults()
+    camera, frames = _frames(QUICK_FRAMES if cfg.quick else FRAMES, cfg.seed)
+    cfg.tick("tracking: frames")
+    hiro = synth.hiro_image()
+    patterns = {r: Pattern.from_image(hiro, resolution=r) for r in RESOLUTIONS}
+    default_key = (
+        str(defaults.get("estimator", "ippe+lm")),
+        bool(defaults.get("subpixel", True)),
+        defaults.get("threshold", 100),
+        16,
+    )
+    settings = []
+    for est, sub, thr, res in _grid(cfg.quick, defaults):
+        tracker = Tracker(
+            camera,
+            [MarkerSpec("hiro", patterns[res], size_mm=SIZE_MM)],
+            estimator=est,
+            subpixel=sub,
+            threshold=thr,
+        )
+        tracker.process(frames[0].image)  # warm-up
+        rot_err, tr_err, corner_err, times = [], [], [], []
+        found = 0
+        for fr in frames:
+            t0 = time.perf_counter()
+            res_ = tracker.process(fr.image)
+            times.append((time.perf_counter() - t0) * 1e3)
+            m = res_.get("hiro")
+            if m is None:
+                continue
+            dc = float(np.max(np.linalg.norm(np.asarray(m.corners) - fr.corners, axis=1)))
+            if dc > ID_TOLERANCE_PX:
+                continue
+            found += 1
+            corner_err.append(dc)
+            rot_err.append(rotation_error_deg(np.asarray(m.rotation), fr.rotation))
+            tr_err.append(float(np.linalg.norm(np.asarray(m.translation) - fr.translation)))
+        rate = 100.0 * found / len(frames)
+        settings.append(
+            Setting(
+                value=label(est, sub, thr, res),
+                error=float(np.median(rot_err)) if rot_err else float("nan"),
+                error_unit="deg",
+                ms=float(np.median(times)),
+                ms_model=None,
+                default=(est, sub, thr, res) == default_key,
+                details={
+                    "translation mm": float(np.median(tr_err)) if tr_err else float("nan"),
+                    "identified %": rate,
+                    "corner px": float(np.median(corner_err)) if corner_err else float("nan"),
+                },
+            )
+        )
+        cfg.tick(f"tracking: {label(est, sub, thr, res)}")
+    return StudyResult(
+        name=NAME,
+        knob="estimator/subpixel/threshold/pattern resolution",
+        title="Tracking: pose estimator, subpixel corners, threshold, pattern resolution",
+        error_unit="deg",
+        reference="synthetic ground-truth pose of each rendered frame",
+        timed="Tracker.process per 640x480 frame, median over frames",
+        settings=tuple(settings),
+        detail_columns=("translation mm", "identified %", "corner px"),
+        notes=(
+            f"{len(frames)} frames, 300-1000 mm, 0-70 deg tilt, table background, "
+            "noise 4 grey levels, blur 1 px, 30 % light gradient, seeded.",
+        ),
+    )
