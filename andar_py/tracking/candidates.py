@@ -541,7 +541,7 @@ def _quad_area(c: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-def _outer_from_inner(inner: np.ndarray) -> np.ndarray | None:
+def outer_from_inner(inner: np.ndarray) -> np.ndarray | None:
     """Marker corners from the border's inner corners, through the square's homography."""
     b = BORDER_FRACTION
     src = np.array([[b, b], [1 - b, b], [1 - b, 1 - b], [b, 1 - b]], dtype=np.float64)
@@ -610,7 +610,7 @@ def find_candidates(
                 if better is not None and np.max(np.abs(better - corners)) < 3.0:
                     corners = better
         if quad.inner:
-            outer = _outer_from_inner(corners)
+            outer = outer_from_inner(corners)
             if outer is None:
                 continue
             corners = outer

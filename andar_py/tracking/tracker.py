@@ -59,6 +59,12 @@ __all__ = [
 DEFAULT_ESTIMATOR = "ippe+lm"  # see Tracker: meets the accuracy targets in benchmarks/
 MIN_CONFIDENCE = 0.5  # ARToolKit's cut-off (AR_CONFIDENCE_CUTOFF_DEFAULT)
 SAMPLE_SUPERSAMPLE = 2  # samples per template cell per axis when reading a candidate
+ALIGN_BELOW = 0.75  # a best match under this confidence gets its interior aligned (see _align)
+ALIGN_ABOVE = MIN_CONFIDENCE  # ... and only one that already passes the cut-off
+ALIGN_MAX_SHIFT = 0.25  # aligned interior corners may move at most this × the interior side
+_ALIGN_MARGIN = 0.1  # unit-square margin around the interior in the alignment image
+_ALIGN_PX = 80  # px, side of the alignment image
+_ALIGN_UP = 4  # template upsampling for the alignment
 _FALLBACK_ESTIMATORS = ("artoolkit", "ippe", "ippe+lm")
 
 
@@ -379,6 +385,67 @@ class Tracker:
         cells = vals.reshape(len(cands), res, s, res, s, 3).astype(np.float64).mean(axis=(2, 4))
         return cells.transpose(0, 3, 1, 2).reshape(len(cands), -1)  # planes B, G, R
 
+    def _align(
+        self, gray: np.ndarray, cand: _cand.Candidate, pattern: Pattern, orientation: int
+    ) -> _cand.Candidate | None:
+        """Re-fit the sampling homography of the interior to the template (ECC).
+
+        A creased or curled print, or corners cut by glare, bend the interior away from the
+        homography of the outer corners by a few pixels, which costs the correlation much more
+        than it costs the pose. ``cv2.findTransformECC`` (whose objective is the normalised
+        correlation itself) moves the interior's four corners by at most
+        ``ALIGN_MAX_SHIFT`` of its side; the candidate returned samples the aligned interior.
+        Only run for a candidate's best match that already passes the cut-off and is below
+        ``ALIGN_BELOW``: alignment raises the confidence of accepted matches (the NyARToolKit
+        photo of a creased Hiro: 0.61 → 0.91) but never admits a new one.
+        """
+        b = BORDER_FRACTION
+        lo, span = b - _ALIGN_MARGIN, 1.0 - 2.0 * b + 2.0 * _ALIGN_MARGIN
+        n = _ALIGN_PX
+        t = lo + span * (np.arange(n) + 0.5) / n
+        u, v = np.meshgrid(t, t)
+        unit = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
+        h_unit = cv2.getPerspectiveTransform(unit, cand.ideal.astype(np.float32))
+        g = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1) @ h_unit.T
+        obs = self._lens.to_observed(g[:, :2] / g[:, 2:3])
+        mx = obs[:, 0].astype(np.float32).reshape(n, n)
+        my = obs[:, 1].astype(np.float32).reshape(n, n)
+        patch = cv2.remap(gray, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        res = pattern.resolution
+        tmpl = pattern.data[orientation].astype(np.float32).mean(axis=0)
+        m = res * _ALIGN_UP
+        tmpl = cv2.resize(tmpl, (m, m), interpolation=cv2.INTER_LINEAR)
+        a = (1.0 - 2.0 * b) / m * n / span
+        c = ((1.0 - 2.0 * b) * 0.5 / m + _ALIGN_MARGIN) * n / span - 0.5
+        warp = np.array([[a, 0, c], [0, a, c], [0, 0, 1]], dtype=np.float32)
+        crit = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 40, 1e-4)
+        try:
+            _, warp = cv2.findTransformECC(
+                tmpl, patch.astype(np.float32), warp, cv2.MOTION_HOMOGRAPHY, crit, None, 1
+            )
+        except cv2.error:
+            return None
+        if not np.all(np.isfinite(warp)):
+            return None
+        e = m - 0.5
+        tc = np.array([[-0.5, -0.5, 1], [e, -0.5, 1], [e, e, 1], [-0.5, e, 1]])
+        k = tc @ warp.astype(np.float64).T
+        if np.any(k[:, 2] <= 1e-9):
+            return None
+        k = k[:, :2] / k[:, 2:3]
+        new_unit = lo + (k + 0.5) / n * span
+        old_unit = np.array([[b, b], [1 - b, b], [1 - b, 1 - b], [b, 1 - b]])
+        if np.max(np.abs(new_unit - old_unit)) > ALIGN_MAX_SHIFT * (1.0 - 2.0 * b):
+            return None
+        p = np.column_stack([new_unit, np.ones(4)]) @ h_unit.T
+        if np.any(p[:, 2] <= 1e-9):
+            return None
+        inner = p[:, :2] / p[:, 2:3]
+        outer = _cand.outer_from_inner(inner)
+        if outer is None or not np.all(np.isfinite(outer)):
+            return None
+        return _cand.Candidate(cand.corners, outer, cand.area, cand.inner)
+
     # ------------------------------------------------------------------ main entry
     def process(self, frame: np.ndarray) -> TrackingResult:
         """Find the registered markers in one frame.
@@ -450,6 +517,23 @@ class Tracker:
             val[std < MIN_CONTRAST] = -np.inf
             conf[:, idx] = val
             orient[:, idx] = best
+        # Bent or badly lit interiors: align the best match's template and re-score it.
+        if not color:
+            for ci in range(m):
+                si = int(np.argmax(conf[ci]))
+                if not max(ALIGN_ABOVE, self.min_confidence) <= conf[ci, si] < ALIGN_BELOW:
+                    continue
+                pat = self.specs[si].pattern
+                aligned = self._align(gray, cands[ci], pat, int(orient[ci, si]))
+                if aligned is None:
+                    continue
+                vec = self._sample(gray, [aligned], pat.resolution)
+                unit, std = normalize_samples(vec)
+                if std[0] < MIN_CONTRAST:
+                    continue
+                j = int(orient[ci, si])
+                score = float(pat.templates(self.match_mode)[j] @ unit[0])
+                conf[ci, si] = max(conf[ci, si], score)
         # Greedy one-to-one assignment, best confidence first.
         order = np.argsort(-conf, axis=None)
         used_c: set[int] = set()
@@ -505,7 +589,8 @@ class Tracker:
             est = estimate_pose(
                 corners, self.camera, spec.size_mm, method=self.estimator, previous=prev
             )
-        except (np.linalg.LinAlgError, FloatingPointError, ValueError, ArithmeticError):
+        except (TrackingError, np.linalg.LinAlgError, FloatingPointError, ArithmeticError):
+            # Degenerate corners (edge-on, mirrored): no pose, not a crash.
             return None
         rot = np.asarray(est.rotation, dtype=np.float64)
         tr = np.asarray(est.translation, dtype=np.float64).reshape(3)
