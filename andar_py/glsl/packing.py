@@ -112,7 +112,7 @@ class PackResult:
 
 
 def expand(name: str, t: GlslType) -> list[PackItem]:
-    """Expand a variable into :class:`PackItem` leaves (struct fields; struct arrays per element)."""
+    """Expand a variable into :class:`PackItem` leaves (struct fields, struct array elements)."""
     if t.base == "struct":
         out: list[PackItem] = []
         prefixes = [f"{name}[{i}]" for i in range(t.array)] if t.array else [name]

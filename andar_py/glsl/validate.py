@@ -117,6 +117,7 @@ class Severity(str, enum.Enum):
 
     ERROR = "error"
     WARNING = "warning"
+    INFO = "info"
 
 
 class Rule(str, enum.Enum):
@@ -270,7 +271,15 @@ class ValidationReport:
             "defines": dict(self.defines),
             "ok": self.ok,
             "diagnostics": [
-                {"line": d.line, "severity": d.severity, "rule": d.rule, "message": d.message}
+                {
+                    "line": d.line,
+                    "severity": d.severity,
+                    "rule": d.rule,
+                    # the JSON form has no per-diagnostic file: name an included file here
+                    "message": d.message
+                    if d.file == self.file
+                    else f"in {Path(d.file).name}: {d.message}",
+                }
                 for d in self.diagnostics
             ],
             "uniform_vectors": self.uniform_vectors,
