@@ -388,7 +388,8 @@ def load_profile(name_or_path: str | Path | DeviceProfile) -> DeviceProfile:
         path = Path(name_or_path)
         if not path.is_file():
             raise ProfileError(
-                f"unknown device profile {text!r}: not a bundled name ({', '.join(profile_names())})"
+                f"unknown device profile {text!r}: not a bundled name "
+                f"({', '.join(profile_names())})"
                 " and not a file"
             )
     path = path.resolve()

@@ -1,0 +1,85 @@
+"""The few raw OpenGL calls moderngl cannot make (through ctypes and ``libOpenGL.so.0``).
+
+moderngl cannot attach one face of a cube map to a framebuffer
+(``ctx.framebuffer(color_attachments=[cube])`` fails with "invalid color attachment"), but the
+Ropinski cube-map construction renders straight into each face. After ``fbo.use()`` on a
+framebuffer of the face's size, ``glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0,
+GL_TEXTURE_CUBE_MAP_POSITIVE_X + face, cube.glo, 0)`` does it. This is the only module of
+andar_py that calls GL directly.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+from functools import lru_cache
+from typing import Any
+
+from ..errors import RenderError
+
+__all__ = [
+    "GL_COLOR_ATTACHMENT0",
+    "GL_FRAMEBUFFER",
+    "GL_FRAMEBUFFER_COMPLETE",
+    "GL_TEXTURE_2D",
+    "GL_TEXTURE_CUBE_MAP_POSITIVE_X",
+    "attach_cube_face",
+    "attach_texture_2d",
+    "framebuffer_status",
+]
+
+GL_FRAMEBUFFER = 0x8D40
+GL_COLOR_ATTACHMENT0 = 0x8CE0
+GL_TEXTURE_2D = 0x0DE1
+GL_TEXTURE_CUBE_MAP_POSITIVE_X = 0x8515  # +X, -X, +Y, -Y, +Z, -Z follow in that order
+GL_FRAMEBUFFER_COMPLETE = 0x8CD5
+
+_LIBS = ("libOpenGL.so.0", "libOpenGL.so", "libGL.so.1", "libGL.so")
+
+
+@lru_cache(maxsize=1)
+def _gl() -> Any:
+    errors = []
+    for name in _LIBS:
+        try:
+            lib = ctypes.CDLL(name)
+        except OSError as exc:
+            errors.append(f"{name}: {exc}")
+            continue
+        lib.glFramebufferTexture2D.argtypes = [
+            ctypes.c_uint,
+            ctypes.c_uint,
+            ctypes.c_uint,
+            ctypes.c_uint,
+            ctypes.c_int,
+        ]
+        lib.glFramebufferTexture2D.restype = None
+        lib.glCheckFramebufferStatus.argtypes = [ctypes.c_uint]
+        lib.glCheckFramebufferStatus.restype = ctypes.c_uint
+        return lib
+    raise RenderError(
+        "cannot load the OpenGL library for cube-map face attachment "
+        f"({'; '.join(errors)}); install libopengl0 (Debian/Ubuntu: 'apt-get install libopengl0')"
+    )
+
+
+def attach_cube_face(cube_glo: int, face: int, level: int = 0) -> None:
+    """Attach ``face`` (0..5 = +X, -X, +Y, -Y, +Z, -Z) of cube map ``cube_glo`` to colour 0.
+
+    The framebuffer to attach to must be bound (``fbo.use()``) just before the call.
+    """
+    _gl().glFramebufferTexture2D(
+        GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X + face, cube_glo, level
+    )
+
+
+def attach_texture_2d(tex_glo: int, level: int = 0) -> None:
+    """Attach 2D texture ``tex_glo`` to colour 0 of the bound framebuffer (undoes a face)."""
+    _gl().glFramebufferTexture2D(
+        GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex_glo, level
+    )
+
+
+def framebuffer_status() -> int:
+    """``glCheckFramebufferStatus(GL_FRAMEBUFFER)`` of the bound framebuffer."""
+    return int(_gl().glCheckFramebufferStatus(GL_FRAMEBUFFER))
