@@ -92,6 +92,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``andar`` console script; returns the exit status."""
     args_list = list(sys.argv[1:] if argv is None else argv)
     json_mode = "--json" in args_list
+    _Parser.json_mode = json_mode
     parser = build_parser()
     try:
         args = parser.parse_args(args_list)
