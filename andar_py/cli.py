@@ -35,12 +35,16 @@ _BUILTIN = {
 
 
 class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one line (and JSON with --json), exit 2."""
+    """ArgumentParser whose errors are one line (and JSON with --json), exit 2.
+
+    ``json_mode`` is set by :func:`main` from the argv it was given (not ``sys.argv``,
+    which differs when ``main`` is called from Python) and shared with the subparsers.
+    """
+
+    json_mode = False
 
     def error(self, message: str) -> NoReturn:
-        _fail(
-            f"{self.prog}: error: {message}", "UsageError", message, json_mode="--json" in sys.argv
-        )
+        _fail(f"{self.prog}: error: {message}", "UsageError", message, json_mode=self.json_mode)
 
 
 def _fail(line: str, etype: str, message: str, *, json_mode: bool) -> NoReturn:
