@@ -274,7 +274,7 @@ class CameraParams:
     source: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        where = self.source or "CameraParams"
+        where = repr(self.source) if self.source else "CameraParams"
         w, h = _check_size(self.width, self.height, where, ConfigError)
         K = np.array(self.K, dtype=np.float64)
         if K.shape != (3, 3):
@@ -416,7 +416,7 @@ class CameraParams:
 
         ``dist`` is fitted to the native model (see the class docstring).
         """
-        where = source or "CameraParams.from_artoolkit"
+        where = repr(source) if source else "CameraParams.from_artoolkit"
         m = np.asarray(mat, dtype=np.float64)
         if m.shape == (3, 4):
             if np.any(m[:, 3] != 0.0):
@@ -744,7 +744,7 @@ class CameraParams:
 
     def _fit_opencv_dist(self) -> np.ndarray:
         """Least-squares OpenCV [k1, k2, p1, p2, k3] (with this K) for the native model."""
-        where = self.source or "CameraParams"
+        where = repr(self.source) if self.source else "CameraParams"
         ideal = self._fit_grid()
         K = self.K
         with np.errstate(all="ignore"):
