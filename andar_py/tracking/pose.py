@@ -396,11 +396,18 @@ def _solve_artoolkit(
         return [(R, t)]
     # arGetTransMatCont: start from the previous rotation; if the fit is poor, also solve
     # from scratch and keep whichever fits better.
-    R, t, err = _ar_loop(K, previous[0], X, u)
+    # A previous pose that cannot be fitted at all (e.g. it shows the marker's back) counts as
+    # an infinitely bad continuous fit.
+    try:
+        R, t, err = _ar_loop(K, previous[0], X, u)
+    except TrackingError:
+        R, t, err = previous[0], previous[1], math.inf
     if err > AR_GET_TRANS_CONT_MAT_MAX_FIT_ERROR:
         try:
             R2, t2, err2 = _ar_loop(K, _ar_init_rot(K, u), X, u)
         except TrackingError:
+            if not math.isfinite(err):
+                raise
             err2 = math.inf
         if err2 < err:
             R, t = R2, t2
