@@ -1,0 +1,502 @@
+"""The per-device asset bundle an Android app ships: ``andar bundle --device NAME --out DIR``.
+
+Layout of ``DIR`` (every path relative to it, ``/``-separated)::
+
+    manifest.json         every other file with its sha256 and size (see below)
+    device.json           the device profile (DeviceProfile.to_dict, without the local path)
+    shaders/<program>/<variant>.vert|.frag
+                          each program × variant of glsl_es/programs.yaml that applies to the
+                          device, as its GLES 2.0 compiler gets it: #includes inlined, the
+                          variant's #defines injected after #version, #line directives kept
+                          (source string n = ``sources[n]`` in shaders.json, so a driver's
+                          "ERROR: 2:14" names a line of the original file)
+    shaders.json          the programs: variant → defines, files, sources; skipped variants
+                          (a required extension the device lacks) with the reason
+    validation.json       the andar_py.glsl report of every variant on this device
+    camera/camera_para.dat    ARToolKit v4 (what artoolkitX / ARToolKit5 read)
+    camera/camera_para_v1.dat ARToolKit v1, only for a v1 model (what AndAR's ARToolKit 2.72 reads)
+    camera/camera.json    exact (keeps the native ARToolKit factors)
+    markers.json          [{name, pattern, size_mm, resolution}]
+    patterns/<name>.patt  ARToolKit pattern files
+    scene.yaml, meshes/*  the scene, if given, rewritten to reference the bundle's own files
+
+``manifest.json``: ``{"format": "andar-bundle", "format_version": 1, "device": NAME,
+"andar_py": VERSION, "files": [{"path", "sha256", "size"}, ...]}`` sorted by path; nothing in
+the bundle carries a time stamp, so the same inputs give byte-identical bundles.
+
+The bundle is built in a temporary folder beside ``DIR`` and renamed over it
+(:func:`andar_py._io.atomic_dir`): if any shader fails validation on the device, or anything
+else goes wrong, :class:`~andar_py.errors.ShaderError` (or another AndarError) is raised,
+nothing is left half-written and a previous bundle at ``DIR`` is untouched.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from andar_py import __version__
+from andar_py._io import atomic_dir, write_bytes_atomic
+from andar_py.camera import CameraParams
+from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
+from andar_py.glsl.source import MANIFEST_PATH, ShaderSource, load_manifest, load_source
+from andar_py.glsl.validate import ProgramReport, analyze_program
+from andar_py.tracking import Pattern
+
+__all__ = [
+    "BUNDLE_FORMAT",
+    "BUNDLE_FORMAT_VERSION",
+    "BundleFile",
+    "BundleReport",
+    "MarkerEntry",
+    "build_bundle",
+    "parse_marker_arg",
+    "verify_bundle",
+]
+
+BUNDLE_FORMAT = "andar-bundle"
+BUNDLE_FORMAT_VERSION = 1
+DEFAULT_MARKER_SIZE_MM = 80.0  # mm, AndAR's samples
+MANIFEST_NAME = "manifest.json"
+_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*\Z")
+
+
+@dataclass(frozen=True)
+class BundleFile:
+    """One file of a bundle: path relative to the bundle, sha256 (hex), size in bytes."""
+
+    path: str
+    sha256: str
+    size: int
+
+    def to_json(self) -> dict[str, Any]:
+        return {"path": self.path, "sha256": self.sha256, "size": self.size}
+
+
+@dataclass(frozen=True)
+class MarkerEntry:
+    """A marker to ship: name, pattern file, printed size (mm)."""
+
+    name: str
+    pattern: Path
+    size_mm: float = DEFAULT_MARKER_SIZE_MM
+
+
+@dataclass(frozen=True)
+class BundleReport:
+    """What :func:`build_bundle` wrote."""
+
+    path: Path
+    device: str
+    files: tuple[BundleFile, ...]
+    programs: int
+    variants: int
+    skipped: int
+    markers: tuple[str, ...]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "path": str(self.path),
+            "device": self.device,
+            "programs": self.programs,
+            "variants": self.variants,
+            "skipped": self.skipped,
+            "markers": list(self.markers),
+            "files": [f.to_json() for f in self.files],
+        }
+
+
+def parse_marker_arg(text: str) -> MarkerEntry:
+    """``NAME=PATT[:SIZE_MM]`` (the ``--marker`` syntax of ``andar track``) → MarkerEntry."""
+    name, sep, rest = str(text).partition("=")
+    if not sep or not name or not rest:
+        raise ConfigError(f"--marker must be NAME=PATT[:SIZE_MM], got {text!r}")
+    size = DEFAULT_MARKER_SIZE_MM
+    path, colon, tail = rest.rpartition(":")
+    if colon:
+        try:
+            size = float(tail)
+        except ValueError:
+            path = rest  # a ':' that belongs to the path
+        else:
+            if not (size > 0.0 and size < float("inf")):
+                raise ConfigError(f"--marker {text!r}: size must be > 0 mm, got {tail!r}")
+    else:
+        path = rest
+    _check_name(name, f"--marker {text!r}")
+    return MarkerEntry(name, Path(path), size)
+
+
+def _check_name(name: str, where: str) -> None:
+    if not _NAME.match(name):
+        raise ConfigError(
+            f"{where}: marker name {name!r} must be letters, digits, '_', '-', '.' (a file name)"
+        )
+
+
+def _slug(defines: Mapping[str, str]) -> str:
+    if not defines:
+        return "default"
+    parts = [k.lower() if v == "1" else f"{k.lower()}_{v}" for k, v in sorted(defines.items())]
+    return re.sub(r"[^a-z0-9_.-]+", "_", "-".join(parts))
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+class _Writer:
+    """Writes into the temporary bundle folder and remembers every file's hash."""
+
+    def __init__(self, root: Path) -> None:
+        self.root = root
+        self.files: dict[str, BundleFile] = {}
+
+    def bytes(self, rel: str, data: bytes) -> str:
+        if rel in self.files:
+            raise ConfigError(f"bundle path {rel!r} would be written twice")
+        write_bytes_atomic(self.root / rel, data)
+        self.files[rel] = BundleFile(rel, _sha256(data), len(data))
+        return rel
+
+    def json(self, rel: str, obj: Any) -> str:
+        return self.bytes(rel, (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode("utf-8"))
+
+
+def _relative_source(path: Path, shader_root: Path) -> str:
+    try:
+        return path.resolve().relative_to(shader_root.resolve()).as_posix()
+    except ValueError:
+        return path.name
+
+
+def _diag_json(d: Any, shader_root: Path) -> dict[str, Any]:
+    return {
+        "file": _relative_source(Path(d.file), shader_root) if d.file else "",
+        "line": d.line,
+        "severity": d.severity,
+        "rule": d.rule,
+        "message": d.message,
+    }
+
+
+def _report_json(report: ProgramReport, shader_root: Path) -> dict[str, Any]:
+    return {
+        "ok": report.ok,
+        "diagnostics": [_diag_json(d, shader_root) for d in report.diagnostics],
+        "uniform_vectors": dict(report.uniform_vectors),
+        "varying_vectors": report.varying_vectors,
+        "attributes": report.attributes,
+        "samplers": dict(report.samplers),
+        "cycles_per_fragment": report.cycles_per_fragment,
+        "cycles_per_vertex": report.cycles_per_vertex,
+        "texture_lookups_per_fragment": report.texture_lookups_per_fragment,
+    }
+
+
+def _shader_files(w: _Writer, profile: Any, manifest_path: Path | None) -> tuple[int, int, int]:
+    """Resolve, validate and write every applicable program × variant; refuse on any failure."""
+    manifest = load_manifest(manifest_path)
+    shader_root = (manifest_path or MANIFEST_PATH).resolve().parent
+    programs_json: dict[str, Any] = {}
+    validation: list[dict[str, Any]] = []
+    staged: list[tuple[str, str]] = []
+    failures: list[str] = []
+    n_variants = n_skipped = 0
+    for prog_name, prog in sorted(manifest["programs"].items()):
+        entry: dict[str, Any] = {
+            "vertex_file": prog["vertex"],
+            "fragment_file": prog["fragment"],
+            "variants": {},
+            "skipped": [],
+        }
+        seen: set[str] = set()
+        for variant in prog["variants"]:
+            defines: dict[str, str] = dict(variant["defines"])
+            requires = list(variant["requires"])
+            slug = _slug(defines)
+            if slug in seen:
+                raise ConfigError(f"programs.{prog_name}: two variants map to the name {slug!r}")
+            seen.add(slug)
+            missing = [r for r in requires if not profile.has_extension(r)]
+            if missing:
+                n_skipped += 1
+                entry["skipped"].append(
+                    {"variant": slug, "defines": defines, "requires": requires, "missing": missing}
+                )
+                validation.append(
+                    {
+                        "program": prog_name,
+                        "variant": slug,
+                        "defines": defines,
+                        "applicable": False,
+                        "missing_extensions": missing,
+                    }
+                )
+                continue
+            n_variants += 1
+            vs: ShaderSource = load_source(
+                shader_root / prog["vertex"], defines, profile=profile.name
+            )
+            fs: ShaderSource = load_source(
+                shader_root / prog["fragment"], defines, profile=profile.name
+            )
+            report = analyze_program(vs, fs, profile)
+            rep = _report_json(report, shader_root)
+            validation.append(
+                {
+                    "program": prog_name,
+                    "variant": slug,
+                    "defines": defines,
+                    "applicable": True,
+                    **rep,
+                }
+            )
+            if not report.ok:
+                first = report.errors[0] if report.errors else None
+                detail = (
+                    f"{_relative_source(Path(first.file), shader_root)}:{first.line}: "
+                    f"{first.rule}: {first.message}"
+                    if first is not None
+                    else "failed"
+                )
+                more = len(report.errors) - 1
+                failures.append(
+                    f"{prog_name} [{slug}]: {detail}" + (f" (+{more} more)" if more > 0 else "")
+                )
+                continue
+            vrel = f"shaders/{prog_name}/{slug}{Path(prog['vertex']).suffix}"
+            frel = f"shaders/{prog_name}/{slug}{Path(prog['fragment']).suffix}"
+            staged += [(vrel, vs.text), (frel, fs.text)]
+            entry["variants"][slug] = {
+                "defines": defines,
+                "requires": requires,
+                "vertex": vrel,
+                "fragment": frel,
+                "vertex_sources": [_relative_source(p, shader_root) for p in vs.files],
+                "fragment_sources": [_relative_source(p, shader_root) for p in fs.files],
+            }
+        programs_json[prog_name] = entry
+    if failures:
+        raise ShaderError(
+            f"bundle for device {profile.name!r} refused: {len(failures)} shader variant(s) "
+            f"fail validation: " + "; ".join(failures)
+        )
+    for rel, text in staged:
+        w.bytes(rel, text.encode("utf-8"))
+    w.json("shaders.json", {"device": profile.name, "programs": programs_json})
+    w.json("validation.json", {"device": profile.name, "ok": True, "results": validation})
+    return len(programs_json), n_variants, n_skipped
+
+
+def _markers_from(
+    markers: Iterable[MarkerEntry | str] | Mapping[str, Any] | None,
+) -> list[MarkerEntry]:
+    if markers is None:
+        return []
+    if isinstance(markers, Mapping):
+        out = []
+        for name, value in markers.items():
+            size = DEFAULT_MARKER_SIZE_MM
+            if isinstance(value, tuple):
+                value, size = value
+            out.append(MarkerEntry(str(name), Path(value), float(size)))
+        return out
+    return [m if isinstance(m, MarkerEntry) else parse_marker_arg(m) for m in markers]
+
+
+def _write_scene(w: _Writer, scene_path: Path, markers: dict[str, MarkerEntry]) -> None:
+    """Copy the scene, rewriting OBJ and pattern paths to the bundle's own files."""
+    from andar_py.scene import Scene
+
+    scene = Scene.load(scene_path)  # validates (SceneError names the key path)
+    data = yaml.safe_load(scene_path.read_text(encoding="utf-8")) or {}
+    base = scene_path.parent
+    for name in scene.marker_names:
+        ref = scene.markers[name]
+        markers.setdefault(name, MarkerEntry(name, ref.pattern, ref.size_mm))
+    if isinstance(data.get("markers"), dict):
+        for name, spec in data["markers"].items():
+            if isinstance(spec, dict) and str(name) in markers:
+                spec["pattern"] = f"patterns/{name}.patt"
+                spec["size_mm"] = markers[str(name)].size_mm
+    meshes: dict[str, str] = {}
+    for i, obj in enumerate(data.get("objects") or []):
+        mesh = obj.get("mesh") if isinstance(obj, dict) else None
+        rel = mesh if isinstance(mesh, str) else mesh.get("obj") if isinstance(mesh, dict) else None
+        if not isinstance(rel, str):
+            continue
+        src = Path(rel) if os.path.isabs(rel) else base / rel
+        key = str(src.resolve())
+        if key not in meshes:
+            stem, n = Path(rel).stem, 0
+            target = f"meshes/{stem}.obj"
+            while target in w.files:
+                n += 1
+                target = f"meshes/{stem}_{n}.obj"
+            try:
+                w.bytes(target, src.read_bytes())
+            except OSError as exc:
+                raise SceneError(f"{str(scene_path)!r}: objects[{i}].mesh: {exc}") from None
+            meshes[key] = target
+        if isinstance(mesh, dict):
+            mesh["obj"] = meshes[key]
+        else:
+            obj["mesh"] = meshes[key]
+    w.bytes("scene.yaml", yaml.safe_dump(data, sort_keys=False).encode("utf-8"))
+
+
+def build_bundle(
+    out: str | os.PathLike[str],
+    device: Any,
+    *,
+    scene: str | os.PathLike[str] | None = None,
+    camera: CameraParams | str | os.PathLike[str] | None = None,
+    markers: Iterable[MarkerEntry | str] | Mapping[str, Any] | None = None,
+    programs: str | os.PathLike[str] | None = None,
+) -> BundleReport:
+    """Write the asset bundle for ``device`` to ``out`` (atomically; see the module docstring).
+
+    Parameters
+    ----------
+    out : path
+        The bundle folder; replaced whole on success, untouched on failure.
+    device : str or DeviceProfile
+        A profile name (``droid``, ``harmony``, ``xoom``, ...), a profile file or a profile.
+    scene : path, optional
+        A scene YAML; its markers and OBJ meshes are bundled with it.
+    camera : CameraParams or path, optional
+        Default: the bundled ``camera_para.dat`` (AndAR's).
+    markers : iterable of MarkerEntry or ``"NAME=PATT[:SIZE]"``, or ``{name: path | (path, size)}``
+        Markers to ship besides the scene's; default (no markers, no scene): Hiro at 80 mm.
+    programs : path, optional
+        A ``programs.yaml`` other than ``glsl_es/programs.yaml`` (shader paths relative to it).
+
+    Raises
+    ------
+    ShaderError
+        A shader variant fails validation on the device (every failure is named).
+    ProfileError, FormatError, SceneError, ConfigError
+        Unknown device, unreadable camera / pattern, bad scene, bad marker argument.
+    """
+    from andar_py.glsl.validate import resolve_profile
+
+    profile = resolve_profile(device)
+    cam = camera if isinstance(camera, CameraParams) else _load_camera(camera)
+    entries: dict[str, MarkerEntry] = {}
+    for m in _markers_from(markers):
+        _check_name(m.name, "markers")
+        if m.name in entries:
+            raise ConfigError(f"marker {m.name!r} given twice")
+        entries[m.name] = m
+    dest = Path(out)
+    with atomic_dir(dest) as tmp:
+        w = _Writer(tmp)
+        n_prog, n_var, n_skip = _shader_files(
+            w, profile, Path(programs) if programs is not None else None
+        )
+        dev = profile.to_dict()
+        dev.pop("path", None)  # a path on this machine means nothing on the phone
+        w.json("device.json", dev)
+        w.bytes("camera/camera_para.dat", cam.to_dat_bytes(4))
+        if cam.model.artoolkit_version == 1:
+            w.bytes("camera/camera_para_v1.dat", cam.to_dat_bytes(1))
+        w.json("camera/camera.json", cam.to_dict())
+        if scene is not None:
+            _write_scene(w, Path(scene), entries)
+        if not entries:
+            from andar_py.data import data_path
+
+            entries["hiro"] = MarkerEntry("hiro", data_path("patt.hiro"), DEFAULT_MARKER_SIZE_MM)
+        marker_json = []
+        for name, m in sorted(entries.items()):
+            pattern = Pattern.load(m.pattern)
+            rel = w.bytes(f"patterns/{name}.patt", pattern.to_text().encode("ascii"))
+            marker_json.append(
+                {
+                    "name": name,
+                    "pattern": rel,
+                    "size_mm": m.size_mm,
+                    "resolution": pattern.resolution,
+                }
+            )
+        w.json("markers.json", {"markers": marker_json})
+        if scene is not None:
+            from andar_py.scene import Scene
+
+            Scene.load(tmp / "scene.yaml")  # the rewritten scene must load from the bundle
+        files = tuple(sorted(w.files.values(), key=lambda f: f.path))
+        manifest = {
+            "format": BUNDLE_FORMAT,
+            "format_version": BUNDLE_FORMAT_VERSION,
+            "device": profile.name,
+            "andar_py": __version__,
+            "files": [f.to_json() for f in files],
+        }
+        write_bytes_atomic(
+            tmp / MANIFEST_NAME,
+            (json.dumps(manifest, indent=2, sort_keys=True) + "\n").encode("utf-8"),
+        )
+    return BundleReport(dest, profile.name, files, n_prog, n_var, n_skip, tuple(sorted(entries)))
+
+
+def _load_camera(camera: str | os.PathLike[str] | None) -> CameraParams:
+    if camera is None:
+        from andar_py.data import data_path
+
+        return CameraParams.load(data_path("camera_para.dat"))
+    return CameraParams.load(camera)
+
+
+def verify_bundle(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Check a bundle against its ``manifest.json``; return the manifest.
+
+    Raises
+    ------
+    FormatError
+        Missing or unreadable manifest, a listed file missing, a size or sha256 mismatch, or a
+        file present that the manifest does not list (each problem named).
+    """
+    root = Path(path)
+    mpath = root / MANIFEST_NAME
+    try:
+        manifest = json.loads(mpath.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise FormatError(f"bundle {str(root)!r}: cannot read {MANIFEST_NAME}: {exc}") from None
+    except json.JSONDecodeError as exc:
+        raise FormatError(f"bundle {str(mpath)!r}: invalid JSON: {exc.msg}") from None
+    if not isinstance(manifest, dict) or manifest.get("format") != BUNDLE_FORMAT:
+        raise FormatError(f"{str(mpath)!r} is not an {BUNDLE_FORMAT!r} manifest")
+    problems: list[str] = []
+    listed: set[str] = set()
+    for f in manifest.get("files", []):
+        rel = f.get("path", "")
+        listed.add(rel)
+        p = root / rel
+        try:
+            data = p.read_bytes()
+        except OSError:
+            problems.append(f"{rel!r} is missing")
+            continue
+        if len(data) != f.get("size"):
+            problems.append(f"{rel!r} is {len(data)} bytes, manifest says {f.get('size')!r}")
+        elif _sha256(data) != f.get("sha256"):
+            problems.append(f"{rel!r} sha256 {_sha256(data)} != manifest {f.get('sha256')!r}")
+    present = {p.relative_to(root).as_posix() for p in root.rglob("*") if p.is_file()} - {
+        MANIFEST_NAME
+    }
+    for extra in sorted(present - listed):
+        problems.append(f"{extra!r} is not in the manifest")
+    if problems:
+        raise FormatError(
+            f"bundle {str(root)!r} does not match its manifest: " + "; ".join(problems)
+        )
+    return manifest
