@@ -488,7 +488,8 @@ class CameraParams:
         p = _as_points(pts, "ideal_to_observed: pts")
         if not self.has_distortion:
             return p.copy()
-        ox, oy = self._native_distort(p[:, 0], p[:, 1])
+        with np.errstate(under="ignore"):  # denormal offsets from the centre are harmless
+            ox, oy = self._native_distort(p[:, 0], p[:, 1])
         return np.stack([ox, oy], axis=1)
 
     def observed_to_ideal(self, pts: Any) -> np.ndarray:
@@ -606,10 +607,11 @@ class CameraParams:
         z = X[:, 2]
         if not np.all(z > 0.0):
             raise ConfigError("project_ideal: points must lie in front of the camera (z > 0)")
-        xn = X[:, 0] / z
-        yn = X[:, 1] / z
         K = self.K
-        return np.stack([K[0, 0] * xn + K[0, 1] * yn + K[0, 2], K[1, 1] * yn + K[1, 2]], axis=1)
+        with np.errstate(under="ignore"):
+            xn = X[:, 0] / z
+            yn = X[:, 1] / z
+            return np.stack([K[0, 0] * xn + K[0, 1] * yn + K[0, 2], K[1, 1] * yn + K[1, 2]], axis=1)
 
     # ----------------------------------------------------------------------------- OpenGL
     def gl_projection(

@@ -159,10 +159,11 @@ def window_from_clip(clip: Any, size: Any) -> np.ndarray:
             f"clip point {int(bad[0])} has w={float(w[bad[0]])!r} <= 0 (behind the eye); "
             "clip against the near plane first"
         )
-    ndc = c[:, :3] / w[:, None]
-    x = (ndc[:, 0] + 1.0) * 0.5 * w_px - 0.5
-    y = (1.0 - ndc[:, 1]) * 0.5 * h_px - 0.5  # window y up → image y down
-    z = (ndc[:, 2] + 1.0) * 0.5
+    with np.errstate(under="ignore"):  # denormal coordinates are harmless here
+        ndc = c[:, :3] / w[:, None]
+        x = (ndc[:, 0] + 1.0) * 0.5 * w_px - 0.5
+        y = (1.0 - ndc[:, 1]) * 0.5 * h_px - 0.5  # window y up → image y down
+        z = (ndc[:, 2] + 1.0) * 0.5
     return np.stack([x, y, z], axis=1)
 
 
@@ -184,7 +185,8 @@ def project_to_image(mvp: Any, points: Any, size: Any) -> np.ndarray:
     """
     M = _matrix(mvp, "mvp", (4, 4))
     X = _points3(points, "points")
-    clip = X @ M[:, :3].T + M[:, 3]
+    with np.errstate(under="ignore"):
+        clip = X @ M[:, :3].T + M[:, 3]
     return window_from_clip(clip, size)[:, :2]
 
 
@@ -366,10 +368,10 @@ def ssbb_approximate(aabb: Aabb, modelview: Any, projection: Any, size: Any) -> 
     if not isinstance(aabb, Aabb):
         raise ConfigError(f"aabb must be an Aabb, got {type(aabb).__name__}")
     sz = _size(size)
-    mvp = _matrix(projection, "projection", (4, 4)) @ _matrix(modelview, "modelview", (4, 4))
-    corners = aabb.corners()
-    clip = corners @ mvp[:, :3].T + mvp[:, 3]
-    return _ssbb_from_clip(_clip_points(clip, _BOX_EDGES), sz)
+    with np.errstate(under="ignore"):
+        mvp = _matrix(projection, "projection", (4, 4)) @ _matrix(modelview, "modelview", (4, 4))
+        clip = aabb.corners() @ mvp[:, :3].T + mvp[:, 3]
+        return _ssbb_from_clip(_clip_points(clip, _BOX_EDGES), sz)
 
 
 def ssbb_exact(
@@ -403,14 +405,17 @@ def ssbb_exact(
             f"min {int(F.min())}, max {int(F.max())}"
         )
     sz = _size(size)
-    mvp = _matrix(projection, "projection", (4, 4)) @ _matrix(modelview, "modelview", (4, 4))
+    P = _matrix(projection, "projection", (4, 4))
+    MV = _matrix(modelview, "modelview", (4, 4))
     if F.size == 0:
         return None
     used = np.unique(F)
     remap = np.full(len(V), -1, dtype=np.intp)
     remap[used] = np.arange(len(used))
-    clip = V[used] @ mvp[:, :3].T + mvp[:, 3]
     Fr = remap[F]
     edges = np.concatenate([Fr[:, [0, 1]], Fr[:, [1, 2]], Fr[:, [2, 0]]])
     edges = np.unique(np.sort(edges, axis=1), axis=0)
-    return _ssbb_from_clip(_clip_points(clip, edges), sz)
+    with np.errstate(under="ignore"):
+        mvp = P @ MV
+        clip = V[used] @ mvp[:, :3].T + mvp[:, 3]
+        return _ssbb_from_clip(_clip_points(clip, edges), sz)
