@@ -28,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "paths",
         nargs="*",
         metavar="PATHS",
-        help="shader files or folders (default: every program and variant in glsl_es/programs.yaml)",
+        help="shader files or folders (default: every program x variant of glsl_es/programs.yaml)",
     )
     parser.add_argument(
         "--device",

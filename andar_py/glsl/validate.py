@@ -754,6 +754,8 @@ def _check_interface(checker: _Checker, vs: StageAst, fs: StageAst) -> None:
             )
             continue
         vt = declared[v.name].type
+        if any(d.rule == Rule.VARYING_TYPE.value for d in checker.diags):
+            continue  # glslang's link step already reported it
         if (vt.base, vt.rows, vt.cols, vt.array) != (
             v.type.base,
             v.type.rows,
@@ -782,8 +784,11 @@ def _check_extensions(checker: _Checker, stage: str, ast: StageAst) -> None:
         name, behavior = m.groups()
         if name == "all" or behavior == "disable" or name in exts:
             continue
-        if requested and name not in requested:
-            continue  # in an inactive #if branch on this device
+        unknown_to_glslang = any(
+            d.rule == Rule.EXTENSION_UNKNOWN.value and name in d.message for d in checker.diags
+        )
+        if name not in requested and not unknown_to_glslang:
+            continue  # in an #if branch that is inactive on this device
         checker.add_physical(
             stage,
             i,
@@ -953,9 +958,9 @@ def _analyze(
         checker.add(raw.stage, (raw.string or 0, raw.line), rule, _explain(raw, rule), sev)
     compiled = all(out.asts.get(s) is not None for s in sources)
     for raw in out.link_diags:
-        if not compiled and "Missing entry point" not in raw.message:
-            pass
         rule = _classify(raw)
+        if not compiled and rule == Rule.ENTRY_POINT.value:
+            continue  # a stage that failed to compile has no main() to find
         loc = _link_location(raw, out.asts)
         sev = Severity.ERROR if raw.severity == "error" else Severity.WARNING
         checker.add(raw.stage, loc, rule, raw.message, sev)
@@ -1010,14 +1015,25 @@ def _analyze(
                 combined -= _sampler_units(v)
     samplers["combined"] = combined
     climit = _limit(profile, "MAX_COMBINED_TEXTURE_IMAGE_UNITS")
-    if combined > climit:
-        checker.add(
-            "fragment" if fragment is not None else "vertex",
-            None,
-            Rule.COMBINED_SAMPLER_COUNT,
-            f"the program uses {combined} texture units but MAX_COMBINED_TEXTURE_IMAGE_UNITS is "
-            f"{climit} on {profile.name!r}",
+    if combined > climit and not any(d.rule == Rule.SAMPLER_COUNT.value for d in checker.diags):
+        msg = (
+            f"the program uses {combined} texture units but MAX_COMBINED_TEXTURE_IMAGE_UNITS "
+            f"is {climit} on {profile.name!r}"
         )
+        # locate the fragment sampler that crosses the limit (vertex units counted first)
+        running = samplers["vertex"]
+        culprit = None
+        for v in _used(fs, "uniform") if fs is not None else []:
+            if v.type.is_sampler and v.name not in sampler_names["vertex"]:
+                running += _sampler_units(v)
+                if running > climit:
+                    culprit = v
+                    break
+        if culprit is not None:
+            checker.add_var("fragment", culprit, Rule.COMBINED_SAMPLER_COUNT, msg)
+        else:
+            stage = "fragment" if fragment is not None else "vertex"
+            checker.add(stage, None, Rule.COMBINED_SAMPLER_COUNT, msg)
 
     diags = _dedupe(checker.diags)
     ok = not any(d.severity == Severity.ERROR.value for d in diags)

@@ -1,0 +1,7 @@
+#version 120 // expect: version
+precision mediump float;
+
+void main()
+{
+    gl_FragColor = vec4(1.0);
+}

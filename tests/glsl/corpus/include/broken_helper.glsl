@@ -1,0 +1,5 @@
+// A helper with an undeclared identifier.
+float broken(float x)
+{
+    return x * undeclared_scale; // expect: glslang
+}

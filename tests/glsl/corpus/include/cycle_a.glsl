@@ -1,0 +1,2 @@
+// Half of an include cycle.
+#include "cycle_b.glsl"

@@ -1,0 +1,2 @@
+// The other half of an include cycle.
+#include "cycle_a.glsl"

@@ -1,0 +1,2 @@
+// Include nesting level 1.
+#include "deep_2.glsl"

@@ -1,0 +1,2 @@
+// Include nesting level 2.
+#include "deep_3.glsl"

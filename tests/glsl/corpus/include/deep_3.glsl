@@ -1,0 +1,2 @@
+// Include nesting level 3.
+#include "deep_4.glsl"

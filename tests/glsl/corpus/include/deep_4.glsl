@@ -1,0 +1,2 @@
+// Include nesting level 4.
+#include "deep_5.glsl"

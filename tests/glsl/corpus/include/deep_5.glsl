@@ -1,0 +1,2 @@
+// Include nesting level 5.
+#include "deep_6.glsl"

@@ -1,0 +1,2 @@
+// Include nesting level 6.
+#include "deep_7.glsl"

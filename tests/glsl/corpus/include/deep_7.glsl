@@ -1,0 +1,2 @@
+// Include nesting level 7.
+#include "deep_8.glsl"

@@ -1,0 +1,2 @@
+// Include nesting level 8.
+#include "deep_9.glsl"

@@ -1,0 +1,1 @@
+// Include nesting level 9.
