@@ -175,9 +175,16 @@ def frame_size(width: int, height: int, fmt: str | YuvFormat = "nv21") -> int:
 def _plane_view(
     flat: np.ndarray, offset: int, rows: int, cols: int, row_stride: int, pixel_stride: int = 1
 ) -> np.ndarray:
-    """(rows, cols) read-only view of ``flat`` starting at ``offset`` with the given strides."""
-    base = flat[offset:]
-    return as_strided(base, shape=(rows, cols), strides=(row_stride, pixel_stride), writeable=False)
+    """(rows, cols) read-only view of ``flat`` starting at ``offset`` with the given strides.
+
+    ``flat`` is 1-D contiguous and long enough (checked by the callers); ``np.ndarray`` over its
+    buffer is a few times cheaper than ``as_strided`` and refuses an out-of-bounds view.
+    """
+    view = np.ndarray(
+        (rows, cols), np.uint8, buffer=flat, offset=offset, strides=(row_stride, pixel_stride)
+    )
+    view.flags.writeable = False
+    return view
 
 
 @dataclass(frozen=True, eq=False)
@@ -472,12 +479,35 @@ def to_yuv_planes(
 
 def nv21_to_gray(data: Buffer, width: int, height: int) -> np.ndarray:
     """(H, W) uint8 grey view of an NV21 preview buffer (no copy)."""
+    whole = _fast_nv21(data, width, height)
+    if whole is not None:
+        return whole[:height]
     return parse(data, width, height, YuvFormat.NV21).gray()
 
 
 def nv21_to_bgr(data: Buffer, width: int, height: int) -> np.ndarray:
-    """(H, W, 3) uint8 BGR of an NV21 preview buffer (one ``cv2.cvtColor`` on the buffer)."""
+    """(H, W, 3) uint8 BGR of an NV21 preview buffer (one ``cv2.cvtColor`` on the buffer).
+
+    The per-frame path: the same checks as :func:`parse` (FormatError on a wrong length,
+    size or dtype) without building the plane views.
+    """
+    whole = _fast_nv21(data, width, height)
+    if whole is not None:
+        return cv2.cvtColor(whole, cv2.COLOR_YUV2BGR_NV21)
     return parse(data, width, height, YuvFormat.NV21).bgr()
+
+
+def _fast_nv21(data: Any, width: Any, height: Any) -> np.ndarray | None:
+    """(3H/2, W) view of a well-formed ``bytes`` NV21 buffer, else None (take the full path).
+
+    The per-frame case (a Java byte[] arriving as bytes) with the checks reduced to what this
+    case needs; anything unusual goes through :func:`parse` and its error messages.
+    """
+    if isinstance(data, bytes) and type(width) is int and type(height) is int:
+        if width > 0 and height > 0 and not (width | height) & 1:
+            if len(data) == width * height * 3 // 2:
+                return np.frombuffer(data, np.uint8).reshape(height * 3 // 2, width)
+    return None
 
 
 def decode_for_tracking(data: bytes, width: int, height: int, fmt: str) -> np.ndarray:
