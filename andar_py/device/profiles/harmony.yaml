@@ -39,4 +39,4 @@ display:
 
 driver:
   debug_build: {value: true, source: paper}
-  debug_factor: {value: 20.0, source: calibrated, fitted_to: "paper: reflection 12 FPS on the Harmony in debug mode"}
+  debug_factor: {value: 21.7, source: calibrated, fitted_to: "paper: reflection 12 FPS on the Harmony in debug mode"}

@@ -1,0 +1,543 @@
+"""The frame-cost model: a :class:`~andar_py.device.FrameTrace` × a profile → milliseconds.
+
+Pure arithmetic over the trace's events and the profile's rates; no GL. Every term is in
+milliseconds and named in :attr:`FrameCost.breakdown`:
+
+GPU (per draw, the slowest of its four limits, attributed to that limit)
+    ``gpu_alu``    fragments × cycles per fragment / (pipes × clock)
+    ``gpu_texel``  fragments × texture lookups per fragment / texel rate
+    ``gpu_fill``   fragments / fill rate
+    ``gpu_vertex`` primitives / triangle rate
+``clear``
+    A partial (scissored) clear costs its pixels at the fill rate. A whole clear is free on a
+    tiler (it only sets the tile's initial state) and :data:`IMR_CLEAR_FACTOR` of the fill cost
+    on an immediate-mode GPU (fast colour / Z clear).
+``resolve`` (tiler)
+    Leaving a framebuffer object that was drawn stores its colour tiles to memory
+    (bytes / bandwidth) -- the price of rendering to a texture at all.
+``tile_switch`` (tiler)
+    Leaving the *screen* after drawing to it stores its colour and depth tiles, and drawing
+    to it again reloads them: 2 × w × h × (colour + depth bytes) / bandwidth per switch. This
+    is the paper's "binding an FBO after drawing to the screen is very slow" ([S38]); drawing
+    every FBO pass before the screen makes it zero.
+``flush``
+    ``driver.tile_flush_us`` for every switch away from a target that was drawn (a tiler's
+    tile-accelerator kick, an immediate-mode GPU's pipeline flush and cache write-back).
+``upload``
+    Texture bytes / ``driver.upload_mb_s`` (the driver's CPU copy), × ``debug_factor``.
+``readback``
+    Bytes / bandwidth + ``driver.readback_stall_us`` (glReadPixels drains the pipeline).
+``driver_draw``, ``driver_calls``
+    Per-draw and per-call CPU overhead, × ``debug_factor`` (the Harmony's debug build).
+``frame``
+    ``driver.frame_overhead_us`` × ``debug_factor`` (eglSwapBuffers), plus on a tiler the
+    final store of the screen's colour tiles.
+``tracking_shared_core``
+    AndAR tracks in its own thread. With one CPU core (the Droid) that thread and the render
+    thread cannot overlap, so each rendered frame also pays one tracking pass; with two or more
+    cores this term is 0 and tracking only sets the separate tracking rate.
+
+``screen_store`` (tiler)
+    The final store of the screen's colour tiles before the swap.
+``cpu_gpu_overlap``
+    The driver queues GPU work and returns, so one frame's CPU side (uploads, driver calls,
+    tracking on a shared core) overlaps the GPU side: the frame takes ``max(cpu, gpu)``. This
+    term is ``-min(cpu, gpu)`` so that the breakdown sums to ``ms``; a readback drains the
+    pipeline and serialises the two (the term is then 0).
+
+``fps`` is ``min(refresh, 1000 / ms)`` -- the vsync cap.
+Tracking: ``camera pixels × tracking.cycles_per_pixel / (cpu MHz × NEON speed-up)``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from ..errors import ProfileError
+from .profile import DeviceProfile, load_profile
+from .trace import (
+    SCREEN,
+    Clear,
+    Create,
+    Draw,
+    FramebufferBind,
+    FrameTrace,
+    ProgramBind,
+    Readback,
+    TextureBind,
+    Upload,
+)
+
+__all__ = [
+    "BREAKDOWN_KEYS",
+    "CAMERA_FPS",
+    "DEFAULT_CAMERA_SIZE",
+    "IMR_CLEAR_FACTOR",
+    "PAPER_FPS",
+    "PAPER_TOLERANCE",
+    "CalibrationReport",
+    "CalibrationRow",
+    "FrameCost",
+    "calibration_report",
+    "estimate",
+    "fit_parameter",
+    "tracking_cost",
+]
+
+#: Camera preview rate, the ceiling of the tracking rate (Hz).
+CAMERA_FPS = 30.0  # Hz
+#: Camera frame tracked when the trace does not say (``meta["camera_size"]``), pixels.
+DEFAULT_CAMERA_SIZE = (640, 480)  # px, AndAR's camera_para.dat size
+#: A whole-target clear on an immediate-mode GPU costs this fraction of a fill (fast clear).
+IMR_CLEAR_FACTOR = 0.25  # unverified
+#: The paper's reflection frame rates (the calibration targets), FPS.
+PAPER_FPS: Mapping[str, float] = MappingProxyType({"droid": 3.0, "harmony": 12.0, "xoom": 60.0})
+#: Relative tolerance the model must meet on the paper's figures.
+PAPER_TOLERANCE = 0.15
+#: Largest value any term may reach (keeps absurd traces finite), ms.
+_MAX_MS = 1e300
+
+BREAKDOWN_KEYS: tuple[str, ...] = (
+    "gpu_alu",
+    "gpu_texel",
+    "gpu_fill",
+    "gpu_vertex",
+    "clear",
+    "resolve",
+    "tile_switch",
+    "flush",
+    "upload",
+    "readback",
+    "driver_draw",
+    "driver_calls",
+    "frame",
+    "screen_store",
+    "tracking_shared_core",
+    "cpu_gpu_overlap",
+)
+_GPU_KEYS = frozenset(
+    {
+        "gpu_alu",
+        "gpu_texel",
+        "gpu_fill",
+        "gpu_vertex",
+        "clear",
+        "resolve",
+        "tile_switch",
+        "flush",
+        "screen_store",
+    }
+)
+
+
+@dataclass(frozen=True)
+class FrameCost:
+    """The modelled cost of one frame on one device.
+
+    Attributes
+    ----------
+    device : str
+    ms : float
+        Time per frame before the vsync cap (the sum of ``breakdown``), ms.
+    fps : float
+        Render rate, ``min(refresh, 1000 / ms)``.
+    frame_ms : float
+        ``1000 / fps`` (what a frame takes on screen, vsync included), ms.
+    vsync_capped : bool
+    breakdown : Mapping[str, float]
+        ms per term (:data:`BREAKDOWN_KEYS`).
+    gpu_ms, cpu_ms : float
+        The GPU and CPU work (``ms = max(cpu_ms, gpu_ms)`` unless a readback serialises them).
+    tracking_ms : float
+        One tracking pass over the camera frame, ms.
+    tracking_fps : float
+        Tracking rate (camera rate at most; shared with rendering on one core).
+    counts : Mapping[str, int]
+        draws, fragments, framebuffer switches, switches after drawing to the screen, bytes.
+    """
+
+    device: str
+    ms: float
+    fps: float
+    frame_ms: float
+    vsync_capped: bool
+    breakdown: Mapping[str, float]
+    gpu_ms: float
+    cpu_ms: float
+    tracking_ms: float
+    tracking_fps: float
+    counts: Mapping[str, int] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict (ms rounded to µs)."""
+        return {
+            "device": self.device,
+            "ms": round(self.ms, 3),
+            "fps": round(self.fps, 3),
+            "frame_ms": round(self.frame_ms, 3),
+            "vsync_capped": self.vsync_capped,
+            "gpu_ms": round(self.gpu_ms, 3),
+            "cpu_ms": round(self.cpu_ms, 3),
+            "tracking_ms": round(self.tracking_ms, 3),
+            "tracking_fps": round(self.tracking_fps, 3),
+            "breakdown": {k: round(v, 3) for k, v in self.breakdown.items()},
+            "counts": dict(self.counts),
+        }
+
+
+def _f(x: Any) -> float:
+    """A count or rate as a finite float (huge ints saturate instead of overflowing)."""
+    try:
+        v = float(x)
+    except OverflowError:
+        return _MAX_MS
+    if not math.isfinite(v):
+        return _MAX_MS
+    return min(max(v, 0.0), _MAX_MS)
+
+
+def _rate(profile: DeviceProfile, key: str, *, zero_ok: bool = False) -> float:
+    """Read ``key`` (``"gpu.clock_mhz"``) from the profile, re-checking it (profiles built with
+    ``dataclasses.replace`` bypass the loader's checks)."""
+    section, name = key.split(".")
+    v = getattr(getattr(profile, section), name)
+    bad = isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)
+    if bad or v < 0 or (v == 0 and not zero_ok):
+        where = f" ({profile.path})" if profile.path else ""
+        op = ">= 0" if zero_ok else "> 0"
+        raise ProfileError(f"profile {profile.name!r}{where}: key {key!r} must be {op}, got {v!r}")
+    return float(v)
+
+
+def tracking_cost(
+    profile: DeviceProfile | str, camera_size: tuple[int, int] = DEFAULT_CAMERA_SIZE
+) -> float:
+    """CPU time of one tracking pass over a ``camera_size`` frame on ``profile``, ms.
+
+    ``w × h × tracking.cycles_per_pixel / (cpu.mhz × 1e6 × s)`` with ``s`` the NEON speed-up
+    when the CPU has NEON, else 1.
+    """
+    p = load_profile(profile)
+    cpp = _rate(p, "tracking.cycles_per_pixel", zero_ok=True)
+    mhz = _rate(p, "cpu.mhz")
+    speed = _rate(p, "tracking.neon_speedup") if p.cpu.neon else 1.0
+    w, h = camera_size
+    return min(_f(w) * _f(h) * cpp / (mhz * 1e6 * speed) * 1e3, _MAX_MS)
+
+
+def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
+    """Model the cost of ``trace`` on ``profile`` (see the module docstring for every term).
+
+    Parameters
+    ----------
+    trace : FrameTrace
+        Recorded by a DeviceContext or built by hand (:class:`~andar_py.device.TraceBuilder`).
+        Draws carry the cycles per fragment of the profile they were recorded under.
+    profile : DeviceProfile or str
+
+    Returns
+    -------
+    FrameCost
+        Always finite: empty traces cost the per-frame overhead, absurd counts saturate.
+
+    Raises
+    ------
+    ProfileError
+        A rate the model divides by is missing, zero or negative (names the key).
+    """
+    p = load_profile(profile)
+    clock_hz = _rate(p, "gpu.clock_mhz") * 1e6
+    pipes = _rate(p, "gpu.pipes")
+    fill = _rate(p, "gpu.fill_rate_mpix_s") * 1e6
+    texel = _rate(p, "gpu.texel_rate_mtex_s") * 1e6
+    tri = _rate(p, "gpu.triangle_rate_mtri_s") * 1e6
+    bw = _rate(p, "gpu.bandwidth_gb_s") * 1e9
+    upload_bps = _rate(p, "driver.upload_mb_s") * 1e6
+    dbg = _rate(p, "driver.debug_factor")
+    draw_us = _rate(p, "driver.draw_overhead_us", zero_ok=True)
+    call_us = _rate(p, "driver.call_overhead_us", zero_ok=True)
+    frame_us = _rate(p, "driver.frame_overhead_us", zero_ok=True)
+    flush_us = _rate(p, "driver.tile_flush_us", zero_ok=True)
+    stall_us = _rate(p, "driver.readback_stall_us", zero_ok=True)
+    _rate(p, "display.refresh_hz")
+    tiler = p.tiler
+
+    b = dict.fromkeys(BREAKDOWN_KEYS, 0.0)
+    n_draws = n_calls = switches = after_screen = 0
+    fragments = 0.0
+    up_bytes = rb_bytes = 0.0
+    # framebuffer state
+    current: FramebufferBind | None = None
+    drawn: dict[str, bool] = {}  # target → drawn since bound
+    stored: dict[str, FramebufferBind] = {}  # screen stored mid-frame, awaiting reload
+    pending_reload: FramebufferBind | None = None
+    screen_bind: FramebufferBind | None = None
+
+    def first_touch(whole_clear: bool) -> None:
+        nonlocal pending_reload
+        if pending_reload is not None:
+            if not whole_clear:  # a full clear takes the fast path: nothing to reload
+                fb = pending_reload
+                px = _f(fb.size[0]) * _f(fb.size[1])
+                b["tile_switch"] += (
+                    px * (fb.color_bytes_per_pixel + fb.depth_bytes_per_pixel) / bw * 1e3
+                )
+            pending_reload = None
+
+    for ev in trace.events:
+        if isinstance(ev, FramebufferBind):
+            n_calls += 1
+            if current is not None and ev.target == current.target:
+                continue
+            if current is not None and drawn.get(current.target):
+                switches += 1
+                b["flush"] += flush_us / 1e3
+                px = _f(current.size[0]) * _f(current.size[1])
+                if current.target == SCREEN:
+                    after_screen += 1
+                    if tiler:
+                        bpp = current.color_bytes_per_pixel + current.depth_bytes_per_pixel
+                        b["tile_switch"] += px * bpp / bw * 1e3
+                        stored[SCREEN] = current
+                elif tiler:
+                    b["resolve"] += px * current.color_bytes_per_pixel / bw * 1e3
+                drawn[current.target] = False
+            current = ev
+            if ev.target == SCREEN:
+                screen_bind = ev
+            pending_reload = stored.pop(ev.target, None) if tiler else None
+        elif isinstance(ev, Clear):
+            n_calls += 1
+            first_touch(ev.whole and ev.color and ev.depth)
+            px = _f(ev.pixels)
+            if not ev.whole:
+                b["clear"] += px / fill * 1e3
+            elif not tiler:
+                b["clear"] += IMR_CLEAR_FACTOR * px / fill * 1e3
+            drawn[ev.target] = True
+        elif isinstance(ev, Draw):
+            n_draws += 1
+            first_touch(False)
+            frags = _f(ev.fragments)
+            fragments += frags
+            terms = {
+                "gpu_alu": frags * _f(ev.cycles_per_fragment) / (pipes * clock_hz) * 1e3,
+                "gpu_texel": frags * _f(ev.texture_lookups_per_fragment) / texel * 1e3,
+                "gpu_fill": frags / fill * 1e3,
+                "gpu_vertex": _f(ev.primitives) / tri * 1e3,
+            }
+            key = max(terms, key=lambda k: terms[k])
+            b[key] += terms[key]
+            drawn[ev.target] = True
+        elif isinstance(ev, Upload):
+            n_calls += 1
+            up_bytes += _f(ev.bytes)
+            b["upload"] += _f(ev.bytes) / upload_bps * 1e3 * dbg
+        elif isinstance(ev, Readback):
+            n_calls += 1
+            rb_bytes += _f(ev.bytes)
+            b["readback"] += _f(ev.bytes) / bw * 1e3 + stall_us / 1e3
+        elif isinstance(ev, (ProgramBind, TextureBind, Create)):
+            n_calls += 1
+    b["driver_draw"] = n_draws * draw_us / 1e3 * dbg
+    b["driver_calls"] = n_calls * call_us / 1e3 * dbg
+    b["frame"] = frame_us / 1e3 * dbg
+    if tiler:
+        sb = screen_bind or FramebufferBind(SCREEN, tuple(trace.meta.get("size", (0, 0))))  # type: ignore[arg-type]
+        b["screen_store"] = _f(sb.size[0]) * _f(sb.size[1]) * sb.color_bytes_per_pixel / bw * 1e3
+
+    cam = trace.meta.get("camera_size", DEFAULT_CAMERA_SIZE)
+    try:
+        cam_size = (int(cam[0]), int(cam[1]))
+    except (TypeError, ValueError, IndexError):
+        cam_size = DEFAULT_CAMERA_SIZE
+    track_ms = tracking_cost(p, cam_size)
+    cores = _rate(p, "cpu.cores")
+    if cores < 2:
+        b["tracking_shared_core"] = track_ms
+
+    b = {k: min(v, _MAX_MS) for k, v in b.items()}
+    gpu = min(math.fsum(v for k, v in b.items() if k in _GPU_KEYS), _MAX_MS)
+    cpu = min(math.fsum(v for k, v in b.items() if k not in _GPU_KEYS), _MAX_MS)
+    b["cpu_gpu_overlap"] = (
+        0.0
+        if rb_bytes > 0 or any(isinstance(e, Readback) for e in trace.events)
+        else -min(cpu, gpu)
+    )
+    ms = min(max(cpu + gpu + b["cpu_gpu_overlap"], 0.0), _MAX_MS)
+    refresh = p.display.refresh_hz
+    fps = refresh if ms <= 0 else min(refresh, 1e3 / ms)
+    fps = max(fps, 1e3 / _MAX_MS)
+    if cores < 2:
+        tracking_fps = min(CAMERA_FPS, fps)
+    else:
+        tracking_fps = CAMERA_FPS if track_ms <= 0 else min(CAMERA_FPS, 1e3 / track_ms)
+    tracking_fps = max(tracking_fps, 1e3 / _MAX_MS)
+    counts = {
+        "draws": n_draws,
+        "fragments": int(min(fragments, 2**62)),
+        "framebuffer_switches": switches,
+        "switches_after_screen": after_screen,
+        "upload_bytes": int(min(up_bytes, 2**62)),
+        "readback_bytes": int(min(rb_bytes, 2**62)),
+    }
+    return FrameCost(
+        device=p.name,
+        ms=ms,
+        fps=fps,
+        frame_ms=1e3 / fps,
+        vsync_capped=fps >= refresh,
+        breakdown=MappingProxyType(b),
+        gpu_ms=gpu,
+        cpu_ms=cpu,
+        tracking_ms=track_ms,
+        tracking_fps=tracking_fps,
+        counts=MappingProxyType(counts),
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# calibration against the paper
+
+
+@dataclass(frozen=True)
+class CalibrationRow:
+    """One device's modelled reflection rate beside the paper's.
+
+    ``residual`` is ``fps_model / fps_paper - 1`` (0.05 = 5 % faster than the paper).
+    """
+
+    device: str
+    fps_model: float
+    fps_paper: float
+    ms: float
+    residual: float
+    within: bool
+    calibrated: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class CalibrationReport:
+    """The model against the paper's 3 / 12 / 60 FPS, with the tolerance it must meet."""
+
+    rows: tuple[CalibrationRow, ...]
+    tolerance: float = PAPER_TOLERANCE
+
+    @property
+    def ok(self) -> bool:
+        """Every device within the tolerance."""
+        return all(r.within for r in self.rows)
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {
+            "tolerance": self.tolerance,
+            "ok": self.ok,
+            "rows": [dataclasses.asdict(r) for r in self.rows],
+        }
+
+    def to_text(self) -> str:
+        """A small table: device, model FPS, paper FPS, residual, fitted parameters."""
+        lines = [f"{'device':<8} {'model':>8} {'paper':>6} {'residual':>9}  fitted parameters"]
+        for r in self.rows:
+            lines.append(
+                f"{r.device:<8} {r.fps_model:8.2f} {r.fps_paper:6.1f} {r.residual:+9.1%}  "
+                f"{', '.join(r.calibrated) or '-'}"
+                + ("" if r.within else f"  OUTSIDE ±{self.tolerance:.0%}")
+            )
+        return "\n".join(lines)
+
+
+def calibration_report(
+    trace_by_device: Mapping[str, FrameTrace], *, tolerance: float = PAPER_TOLERANCE
+) -> CalibrationReport:
+    """Compare the model on each device's reflection trace with the paper's figure.
+
+    Parameters
+    ----------
+    trace_by_device : mapping device name → FrameTrace
+        The paper's reflection workload rendered (or hand-built) at each device's screen size,
+        for any of ``droid``, ``harmony``, ``xoom``.
+
+    Returns
+    -------
+    CalibrationReport
+        ``report.ok`` when every device is within ``tolerance`` of :data:`PAPER_FPS`.
+    """
+    rows = []
+    for device, trace in trace_by_device.items():
+        if device not in PAPER_FPS:
+            raise ProfileError(f"no paper figure for device {device!r}; known: {sorted(PAPER_FPS)}")
+        p = load_profile(device)
+        cost = estimate(trace, p)
+        paper = PAPER_FPS[device]
+        residual = cost.fps / paper - 1.0
+        rows.append(
+            CalibrationRow(
+                device,
+                cost.fps,
+                paper,
+                cost.ms,
+                residual,
+                abs(residual) <= tolerance,
+                tuple(
+                    f"{k}={c.value:g}"
+                    for k, c in p.calibrated.items()
+                    if "paper" in c.fitted_to and device in c.fitted_to.lower()
+                ),
+            )
+        )
+    return CalibrationReport(tuple(rows), tolerance)
+
+
+def fit_parameter(
+    trace: FrameTrace,
+    profile: DeviceProfile | str,
+    key: str,
+    target_fps: float,
+    *,
+    lo: float,
+    hi: float,
+    iterations: int = 200,
+) -> float:
+    """The value of profile number ``key`` that makes ``estimate(trace)`` hit ``target_fps``.
+
+    Bisection on ``[lo, hi]`` (the modelled FPS must be monotone in the parameter), used to
+    (re)derive the calibrated numbers in the profile files.
+
+    Parameters
+    ----------
+    key : str
+        ``"section.field"``, e.g. ``"driver.debug_factor"`` or ``"tracking.cycles_per_pixel"``.
+    """
+    p = load_profile(profile)
+    section, name = key.split(".")
+
+    def fps_at(x: float) -> float:
+        sec = dataclasses.replace(getattr(p, section), **{name: x})
+        return estimate(trace, dataclasses.replace(p, **{section: sec})).fps
+
+    f_lo, f_hi = fps_at(lo) - target_fps, fps_at(hi) - target_fps
+    if f_lo * f_hi > 0:
+        raise ProfileError(
+            f"cannot fit {key!r} of {p.name!r} to {target_fps} FPS in [{lo}, {hi}] "
+            f"(model gives {f_lo + target_fps:.3g} .. {f_hi + target_fps:.3g} FPS)"
+        )
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        f_mid = fps_at(mid) - target_fps
+        if f_mid == 0 or hi - lo < 1e-9 * max(1.0, abs(mid)):
+            return mid
+        if (f_mid > 0) == (f_lo > 0):
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+TraceFactory = Callable[[DeviceProfile], FrameTrace]
