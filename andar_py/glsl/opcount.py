@@ -443,33 +443,55 @@ class _Counter:
         return cost
 
     def select(self, node: AstNode) -> OpCounts:
-        cond = OpCounts()
-        branches: list[OpCounts] = []
-        for child in node.children:
-            if child.text == "Condition":
-                cond = self.children(child)
-            elif child.text in ("true case", "false case"):
-                branches.append(self.children(child))
-            else:
-                cond = cond + self.node(child)
+        # glslang prints "Condition" / "true case" / "false case" as labels *beside* the
+        # nodes they introduce, at the same depth.
+        parts = _sections(node)
+        cond = self.nodes(parts.get("Condition", []))
+        branches = [self.nodes(parts[k]) for k in ("true case", "false case") if k in parts]
         longest = max(branches, key=OpCounts.weight) if branches else OpCounts()
         # a real branch or a select costs one instruction
         return cond + longest + OpCounts(alu_instructions=1.0)
 
+    def nodes(self, nodes: list[AstNode]) -> OpCounts:
+        total = OpCounts()
+        for n in nodes:
+            total = total + self.node(n)
+        return total
+
     def loop(self, node: AstNode) -> OpCounts:
-        parts = {c.text: c for c in node.children}
-        body = self.children(parts["Loop Body"]) if "Loop Body" in parts else OpCounts()
-        cond = self.children(parts["Loop Condition"]) if "Loop Condition" in parts else OpCounts()
-        term = (
-            self.children(parts["Loop Terminal Expression"])
-            if "Loop Terminal Expression" in parts
-            else OpCounts()
+        parts = _sections(node)
+        per_trip = (
+            self.nodes(parts.get("Loop Body", []))
+            + self.nodes(parts.get("Loop Condition", []))
+            + self.nodes(parts.get("Loop Terminal Expression", []))
         )
         trips = getattr(node, "_trips", None)
-        per_trip = body + cond + term
         if trips is None:
             return replace(per_trip.scaled(DEFAULT_LOOP_TRIPS), bounded=False)
         return per_trip.scaled(trips)
+
+
+_LABELS = {
+    "Condition",
+    "true case",
+    "false case",
+    "Loop Condition",
+    "Loop Body",
+    "Loop Terminal Expression",
+}
+
+
+def _sections(node: AstNode) -> dict[str, list[AstNode]]:
+    """Children grouped under the label line that precedes them."""
+    out: dict[str, list[AstNode]] = {}
+    current = ""
+    for child in node.children:
+        if child.text in _LABELS:
+            current = child.text
+            out.setdefault(current, [])
+        else:
+            out.setdefault(current, []).append(child)
+    return out
 
 
 def _constant(node: AstNode) -> float | None:
@@ -492,12 +514,12 @@ def _annotate_loops(node: AstNode) -> None:
 
 
 def _trip_count(init: AstNode | None, loop: AstNode) -> float | None:
-    parts = {c.text: c for c in loop.children}
-    cond_node = parts.get("Loop Condition")
-    term_node = parts.get("Loop Terminal Expression")
-    if cond_node is None or not cond_node.children or term_node is None:
+    parts = _sections(loop)
+    cond_nodes = parts.get("Loop Condition", [])
+    term_nodes = parts.get("Loop Terminal Expression", [])
+    if not cond_nodes or not term_nodes:
         return None
-    cond = cond_node.children[0]
+    cond = cond_nodes[0]
     if len(cond.children) != 2:
         return None
     index = cond.children[0].symbol
@@ -516,7 +538,7 @@ def _trip_count(init: AstNode | None, loop: AstNode) -> float | None:
     if start is None:
         return None
     step = None
-    term = term_node.children[0] if term_node.children else None
+    term = term_nodes[0]
     if term is not None:
         if term.op in ("Post-Increment", "Pre-Increment"):
             step = 1.0

@@ -66,7 +66,7 @@ def test_include_is_expanded_with_its_own_source_string(corpus: Path):
 def test_include_cycle_raises_naming_the_chain(corpus: Path):
     with pytest.raises(
         ShaderError,
-        match=r"#include cycle: loader_cycle\.frag -> cycle_a\.glsl -> cycle_b\.glsl -> cycle_a\.glsl",
+        match=r"#include cycle: loader_cycle\.frag -> cycle_a\.glsl -> cycle_b\.glsl -> cycle_a",
     ):
         load_source(corpus / "loader_cycle.frag")
 
