@@ -157,7 +157,7 @@ def effect_trace(
     p = load_profile(profile)
     w, h = size or p.display.size
     screen_px = w * h
-    obj_px = int(round(coverage * screen_px))
+    obj_px = round(coverage * screen_px)
     depth_bpp = p.depth_bits // 8
     b = TraceBuilder(
         meta={
