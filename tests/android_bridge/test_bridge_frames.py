@@ -327,3 +327,47 @@ def test_y_plane_pixel_stride_must_be_one() -> None:
 def test_plane_count_must_be_three() -> None:
     with pytest.raises(FormatError, match=r"needs 3 planes \(Y, U, V\), got 2"):
         frames.from_planes([(bytes(W * H), W, 1), (bytes(W * H), W, 2)], W, H)
+
+
+# ------------------------------------------------------------------------------- GPU path
+
+
+@pytest.fixture(scope="module")
+def xoom_renderer(gl_context):
+    """One renderer for the module (the renderer caches GL objects per context)."""
+    from andar_py.render import Renderer
+
+    with Renderer(device="xoom", size=(640, 480), ctx=gl_context) as r:
+        yield r
+
+
+@pytest.mark.gl
+@pytest.mark.xfail(
+    strict=True,
+    reason="moderngl's 2-component texture is RG8, so the shader's chroma .a samples 1.0 "
+    "(LUMINANCE_ALPHA needs a RRRG swizzle in the device layer)",
+)
+@pytest.mark.parametrize("fmt", ["nv21", "nv12", "i420"])
+def test_yuv_planes_render_the_same_background_as_the_bgr_frame(
+    gl, xoom_renderer, fmt: str
+) -> None:
+    from andar_py.render import YuvPlanes
+    from andar_py.scene import Scene
+    from andar_py.tracking import TrackingResult
+    from andar_py.tracking.synth import default_camera, default_frame
+
+    cam = default_camera()
+    bgr = np.ascontiguousarray(default_frame().image)
+    buf = frames.encode_bgr(bgr, fmt)
+    planes = frames.to_yuv_planes(buf, 640, 480, fmt)
+    assert isinstance(planes, YuvPlanes)
+    assert planes.order == ("vu" if fmt == "nv21" else "uv")
+    if fmt != "i420":
+        assert np.shares_memory(planes.uv, buf) and np.shares_memory(planes.y, buf)
+    empty = TrackingResult((), 640, 480, 0.0, cam)
+    scene = Scene.from_dict({"objects": []})
+    from_yuv = xoom_renderer.render(scene, planes, empty, camera=cam).image
+    from_bgr = xoom_renderer.render(scene, frames.to_bgr(buf, 640, 480, fmt), empty, camera=cam)
+    # The shader's BT.601 conversion at mediump vs OpenCV's fixed-point one: a level or two.
+    diff = np.abs(from_yuv.astype(int) - from_bgr.image.astype(int))
+    assert float(diff.mean()) < 1.0 and int(diff.max()) <= 4
