@@ -355,10 +355,15 @@ def find_quads(
     # Inner edges of borders whose outer outline was not usable (touching markers, frame edge).
     inner_scale = 1.0 / (1.0 - 2.0 * BORDER_FRACTION) ** 2
     for i in holes:
-        if int(hier[i, 3]) in outer_ok:
-            continue
         c = contours[i]
         area = float(cv2.contourArea(c))
+        parent = int(hier[i, 3])
+        if parent in outer_ok:
+            # A marker's own interior (a quarter of its area) adds nothing; a parent holding a
+            # differently sized quad hole is several touching markers merged into one outline.
+            ratio = area / max(float(cv2.contourArea(contours[parent])), 1.0)
+            if 0.16 <= ratio <= 0.40:
+                continue
         if not min_area <= area * inner_scale <= max_area:
             continue
         x, y, bw, bh = cv2.boundingRect(c)
@@ -443,9 +448,28 @@ def fit_side_lines(quad: Quad, camera: CameraParams | Lens | None = None) -> np.
     lines = np.empty((4, 3))
     start = 0
     for k, cnt in enumerate(counts):
-        lines[k] = _pca_line(ideal[start : start + cnt])
+        lines[k] = _robust_line(ideal[start : start + cnt])
         start += cnt
     return lines
+
+
+def _robust_line(pts: np.ndarray) -> np.ndarray:
+    """PCA line refitted without points over ``max(1 px, 3 robust sigmas)`` away, 3 rounds.
+
+    ``arGetLine`` fits every point; a corner eaten by glare bends the chain's end into an arc
+    that would tilt the line, so such points are dropped here.
+    """
+    line = _pca_line(pts)
+    keep = np.ones(len(pts), dtype=bool)
+    for _ in range(3):
+        res = np.abs(pts @ line[:2] + line[2])
+        mad = float(np.median(res[keep]))
+        new_keep = res <= max(1.0, 3.0 * 1.4826 * mad)
+        if new_keep.sum() < max(4, len(pts) // 3) or np.array_equal(new_keep, keep):
+            break
+        keep = new_keep
+        line = _pca_line(pts[keep])
+    return line
 
 
 def refine_edges(
@@ -461,9 +485,9 @@ def refine_edges(
     For each side, up to ``EDGE_SAMPLES_MAX`` profiles perpendicular to it (away from its ends)
     are sampled bilinearly at ``EDGE_STEP_PX`` steps over ``±search_px`` in ideal coordinates and
     mapped to observed pixels through the distortion. The edge on each profile is the centroid
-    of the dark→light derivative above 30 % of its peak (exact for a blurred or anti-aliased
-    step); weak profiles (glare, a touching marker) are skipped, the line is fitted by principal
-    axis and refitted without residuals above 3 robust sigmas.
+    of the dark→light derivative within 1.5 px of its peak (exact for a blurred or
+    anti-aliased step); weak profiles (glare, a touching marker) are skipped, the line is
+    fitted by principal axis and refitted without residuals above 3 robust sigmas.
 
     Parameters
     ----------
@@ -512,9 +536,13 @@ def refine_edges(
     prof = vals.reshape(4, kmax, len(offsets)).astype(np.float64)
     deriv = np.diff(prof, axis=2)
     peak = deriv.max(axis=2)
-    wgt = np.clip(deriv - 0.3 * peak[..., None], 0.0, None)
-    wsum = wgt.sum(axis=2)
     mids = 0.5 * (offsets[1:] + offsets[:-1])
+    # Centroid of the positive derivative within 1.5 px of its peak: exact for a blurred or
+    # anti-aliased step (a threshold on the derivative would bias it toward the larger half).
+    at = mids[np.argmax(deriv, axis=2)]
+    near = np.abs(mids[None, None, :] - at[..., None]) <= 1.5
+    wgt = np.where(near, np.clip(deriv, 0.0, None), 0.0)
+    wsum = wgt.sum(axis=2)
     safe = np.where(wsum > 0, wsum, 1.0)
     shift = (wgt * mids).sum(axis=2) / safe
     lines = np.empty((4, 3))

@@ -140,29 +140,40 @@ def table_texture(x_mm: np.ndarray, y_mm: np.ndarray, seed: int = 0) -> np.ndarr
     return (shade[..., None] * base).astype(np.float32)
 
 
-def _observed_grid(camera: CameraParams, w: int, h: int, ss: int) -> tuple[np.ndarray, np.ndarray]:
-    """Ideal coordinates of the supersampled pixel grid of a ``w`` × ``h`` frame."""
+def _observed_grid(
+    camera: CameraParams, w: int, h: int, ss: int, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
+    """Ideal coordinates of the jittered supersample grid of a ``w`` × ``h`` frame.
+
+    Each sample sits at a random point of its sub-pixel cell (stratified jitter), so an edge's
+    rendered position is unbiased whatever its phase against the pixel grid; a regular grid
+    would quantise axis-aligned edges to ``1/ss`` px.
+    """
     xs = (np.arange(w * ss) + 0.5) / ss - 0.5
     ys = (np.arange(h * ss) + 0.5) / ss - 0.5
+    gx, gy = np.meshgrid(xs, ys)
+    gx = gx + rng.uniform(-0.5, 0.5, gx.shape) / ss
+    gy = gy + rng.uniform(-0.5, 0.5, gy.shape) / ss
     if not getattr(camera, "has_distortion", True):
-        gx, gy = np.meshgrid(xs, ys)
         return gx, gy
     if (w, h) == (int(camera.width), int(camera.height)):
         lut = _lens(camera).table()
-        gx, gy = np.meshgrid(xs.astype(np.float32), ys.astype(np.float32))
-        m = cv2.remap(lut, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-        # The table covers pixel centres; extrapolation past the outermost half pixel is flat,
-        # which is below the distortion's curvature at that scale.
+        m = cv2.remap(
+            lut,
+            gx.astype(np.float32),
+            gy.astype(np.float32),
+            cv2.INTER_LINEAR,
+            borderMode=cv2.BORDER_REPLICATE,
+        )
         return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
     cx = np.arange(-_LUT_STEP, w + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
     cy = np.arange(-_LUT_STEP, h + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
     px, py = np.meshgrid(cx, cy)
     ideal = camera.observed_to_ideal(np.stack([px.ravel(), py.ravel()], axis=1))
     coarse = ideal.reshape(len(cy), len(cx), 2).astype(np.float32)
-    mx = ((xs + _LUT_STEP) / _LUT_STEP).astype(np.float32)
-    my = ((ys + _LUT_STEP) / _LUT_STEP).astype(np.float32)
-    gx, gy = np.meshgrid(mx, my)
-    m = cv2.remap(coarse, gx, gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    mx = ((gx + _LUT_STEP) / _LUT_STEP).astype(np.float32)
+    my = ((gy + _LUT_STEP) / _LUT_STEP).astype(np.float32)
+    m = cv2.remap(coarse, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
     return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
 
 
@@ -277,7 +288,8 @@ def render_marker_frame(
             alpha = cv2.resize(alpha, (nw, nh), interpolation=cv2.INTER_AREA)
         mh, mw = nh, nw
 
-    ix, iy = _observed_grid(camera, w, h, ss)
+    rng = np.random.default_rng(int(seed))
+    ix, iy = _observed_grid(camera, w, h, ss, np.random.default_rng([int(seed), 1]))
     hom = camera.K @ np.column_stack([rot[:, 0], rot[:, 1], tr])
     try:
         inv = np.linalg.inv(hom)
@@ -336,7 +348,6 @@ def render_marker_frame(
 
     if ss > 1:
         frame = cv2.resize(frame, (w, h), interpolation=cv2.INTER_AREA)
-    rng = np.random.default_rng(int(seed))
     if gradient:
         ang = rng.uniform(0.0, 2.0 * np.pi)
         yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)

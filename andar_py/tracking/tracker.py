@@ -346,6 +346,8 @@ class Tracker:
             raise ConfigError(f"min_area must be >= 16 px², got {min_area!r}")
         self.min_area = ma
         self._lens = _lens_for(camera)
+        if self._lens.distorted:
+            self._lens.table()  # built here, once per camera, not inside the first frame's time
         # Templates grouped by resolution: (rows = spec × orientation) matrices.
         self._groups: dict[int, tuple[np.ndarray, list[int]]] = {}
         for res in sorted({s.pattern.resolution for s in self.specs}):
@@ -417,19 +419,26 @@ class Tracker:
         tmpl = cv2.resize(tmpl, (m, m), interpolation=cv2.INTER_LINEAR)
         a = (1.0 - 2.0 * b) / m * n / span
         c = ((1.0 - 2.0 * b) * 0.5 / m + _ALIGN_MARGIN) * n / span - 0.5
-        warp = np.array([[a, 0, c], [0, a, c], [0, 0, 1]], dtype=np.float32)
+        warp0 = np.array([[a, 0, c], [0, a, c], [0, 0, 1]], dtype=np.float32)
         crit = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 40, 1e-4)
         try:
-            _, warp = cv2.findTransformECC(
-                tmpl, patch.astype(np.float32), warp, cv2.MOTION_HOMOGRAPHY, crit, None, 1
+            _, found = cv2.findTransformECC(
+                tmpl,
+                patch.astype(np.float32),
+                warp0,
+                cv2.MOTION_HOMOGRAPHY,
+                crit,
+                np.full((n, n), 255, np.uint8),
+                1,
             )
         except cv2.error:
             return None
+        warp = np.asarray(found, dtype=np.float64)
         if not np.all(np.isfinite(warp)):
             return None
         e = m - 0.5
         tc = np.array([[-0.5, -0.5, 1], [e, -0.5, 1], [e, e, 1], [-0.5, e, 1]])
-        k = tc @ warp.astype(np.float64).T
+        k = tc @ warp.T
         if np.any(k[:, 2] <= 1e-9):
             return None
         k = k[:, :2] / k[:, 2:3]
