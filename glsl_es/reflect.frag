@@ -1,9 +1,8 @@
 #version 100
 // Reflection pass (the paper's reflection shader): the eye ray is reflected about
 // the interpolated normal and looks up the cube map folded from the camera frame.
-// u_env_from_eye maps eye-space directions into the cube map's frame, in which the
-// back face (-Z) is exactly the scaled SSBB as seen from the eye (see
-// andar_py/render/passes/cube_map.py). FRESNEL mixes u_base and the reflection by
+// u_env_from_eye rotates eye-space directions into the cube map's frame, whose back
+// face (-Z) lies behind the object (andar_py/render/fold.py, reflect_env_from_eye). FRESNEL mixes u_base and the reflection by
 // Schlick's term with reflectance u_f0 at normal incidence.
 
 precision mediump float;

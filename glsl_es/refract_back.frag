@@ -10,7 +10,7 @@ precision mediump float;
 #include "safe.glsl"
 #ifdef DEPTH_PACKED
 #include "depth_pack.glsl"
-uniform vec2 u_depth_range;    // (nearest eye distance, 1 / (farthest - nearest)), mm
+uniform vec2 u_depth_range;    // (nearest eye distance, 1 / (farthest - nearest)), dm
 #endif
 
 varying vec3 v_eye_position;

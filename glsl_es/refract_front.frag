@@ -11,6 +11,7 @@
 //   no back face at the pixel / zero thickness -> thin shell: exit along the eye ray
 //   exit point off screen / behind eye -> exit along T1 (no second refraction)
 //   exit TIR                           -> reflect T1 about the back normal (one bounce)
+// Lengths are in dm (see object.vert: mediump may be fp16).
 
 precision mediump float;
 
@@ -23,14 +24,16 @@ uniform samplerCube u_env;
 uniform sampler2D u_back_normal;
 uniform sampler2D u_back_depth;
 uniform mat3 u_env_from_eye;
-uniform vec4 u_proj;           // (P00, P11, P02, P12) of the GL projection; w = -z
+uniform vec3 u_proj_x;         // row 0 of the GL projection's 3x3 (P00, P01, P02)
+uniform vec2 u_proj_y;         // (P11, P12); P10 = 0 and w = -z for a camera frustum
 uniform vec2 u_viewport;       // framebuffer size, px
-uniform vec2 u_clip;           // (near, far) of the projection, mm
-uniform vec2 u_depth_range;    // packed depth: (nearest eye distance, 1 / range), mm
+uniform vec2 u_clip;           // (near, far) of the projection, dm
+uniform vec2 u_depth_range;    // packed depth: (nearest eye distance, 1 / range), dm
 uniform float u_eta;           // index of refraction of the object (outside: 1.0)
 uniform vec3 u_tint;
 #ifdef FRESNEL
 uniform float u_f0;
+uniform mat3 u_reflect_from_eye;   // the reflection's map into the cube (a rotation)
 #endif
 
 varying vec3 v_eye_position;
@@ -39,7 +42,7 @@ varying vec3 v_eye_normal;
 varying float v_thickness_n;
 #endif
 
-// Linear eye distance (-z, mm) of the back face at texture coordinate uv.
+// Linear eye distance (-z, dm) of the back face at texture coordinate uv.
 float back_distance(vec2 uv)
 {
 #ifdef DEPTH_PACKED
@@ -82,8 +85,8 @@ void main()
 #endif
             vec3 p2 = v_eye_position + d * t1;
             float w = -p2.z;
-            vec2 ndc = vec2(u_proj.x * p2.x + u_proj.z * p2.z,
-                            u_proj.y * p2.y + u_proj.w * p2.z) / max(w, 1.0e-3);
+            vec2 ndc = vec2(dot(u_proj_x, p2), u_proj_y.x * p2.y + u_proj_y.y * p2.z)
+                       / max(w, 1.0e-3);
             vec2 uv2 = 0.5 * ndc + 0.5;
             vec4 back2 = texture2D(u_back_normal, clamp(uv2, 0.0, 1.0));
             bool on_screen = w > 1.0e-3 && all(greaterThanEqual(uv2, vec2(0.0)))
@@ -100,7 +103,7 @@ void main()
     vec3 color = textureCube(u_env, u_env_from_eye * exit_dir).rgb * u_tint;
 #ifdef FRESNEL
     float f = fresnel_schlick(clamp(dot(-view, n1), 0.0, 1.0), u_f0);
-    color = mix(color, textureCube(u_env, u_env_from_eye * reflected).rgb, f);
+    color = mix(color, textureCube(u_env, u_reflect_from_eye * reflected).rgb, f);
 #endif
     gl_FragColor = vec4(color, 1.0);
 }

@@ -1,0 +1,74 @@
+"""What the object passes share: per-object draw data and the transform uniforms."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ...scene import SceneObject
+from ..constants import FRAGMENT_UNITS_PER_MM, NEAR_PAD_MM
+
+__all__ = ["ObjectDraw", "depth_range", "transform_uniforms"]
+
+
+@dataclass(frozen=True, eq=False)
+class ObjectDraw:
+    """One visible object as planned.
+
+    Attributes
+    ----------
+    modelview : (4, 4) float64
+        Object → eye: the marker's modelview @ the object's transform (row-major).
+    """
+
+    obj: SceneObject
+    modelview: np.ndarray
+
+    @property
+    def name(self) -> str:
+        return self.obj.name
+
+    @property
+    def marker(self) -> str:
+        return self.obj.marker
+
+
+def _normal_matrix(modelview: np.ndarray) -> np.ndarray:
+    m = modelview[:3, :3]
+    det = float(np.linalg.det(m))
+    if not np.isfinite(det) or abs(det) < 1e-12:
+        return np.eye(3)
+    return np.linalg.inv(m).T
+
+
+def transform_uniforms(draw: ObjectDraw, projection: np.ndarray) -> dict[str, Any]:
+    """``u_modelview``, ``u_projection``, ``u_normal_matrix`` as row-major float64 arrays.
+
+    The context uploads matrices column-major (GLSL's layout), i.e. transposed.
+    """
+    return {
+        "u_modelview": draw.modelview,
+        "u_projection": projection,
+        "u_normal_matrix": _normal_matrix(draw.modelview),
+    }
+
+
+def depth_range(draw: ObjectDraw, near: float, pad: float = NEAR_PAD_MM) -> tuple[float, float]:
+    """(nearest, 1 / (farthest - nearest)) eye distance of the object's box, in fragment units.
+
+    Packed depth stores ``(-z - nearest) / (farthest - nearest)``: the RGBA8 bits cover the
+    object's own depth, not the frustum's. ``near`` and ``pad`` are mm; the result is in
+    the fragment stage's decimetres (:data:`~andar_py.render.constants.FRAGMENT_UNITS_PER_MM`).
+    """
+    lo, hi = draw.obj.mesh.bounds
+    corners = np.array(
+        [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    )
+    eye = corners @ draw.modelview[:3, :3].T + draw.modelview[:3, 3]
+    dist = -eye[:, 2]
+    nearest = max(float(dist.min()) - pad, near)
+    farthest = max(float(dist.max()) + pad, nearest + 2.0 * pad)
+    k = FRAGMENT_UNITS_PER_MM
+    return nearest * k, 1.0 / ((farthest - nearest) * k)

@@ -1,0 +1,50 @@
+"""Diffuse pass: Lambert shading for objects that neither reflect nor refract."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..constants import LIGHT_DIR_EYE
+from ._object import ObjectDraw, transform_uniforms
+from .base import Pass, PassTarget
+
+if TYPE_CHECKING:
+    from ..state import FrameState
+
+__all__ = ["DiffusePass"]
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class DiffusePass(Pass):
+    """Draws one diffuse object on the screen (depth-tested against the others)."""
+
+    subject: str
+    draw: ObjectDraw
+
+    kind = "diffuse"
+    target = PassTarget.SCREEN
+    shaders = ("diffuse",)
+
+    @property
+    def inputs(self) -> tuple[str, ...]:
+        return ("screen",)
+
+    @property
+    def outputs(self) -> tuple[str, ...]:
+        return ("screen",)
+
+    def run(self, state: FrameState) -> None:
+        gpu = state.gpu
+        mat = self.draw.obj.material
+        light = np.asarray(LIGHT_DIR_EYE, dtype=np.float64)
+        uniforms = transform_uniforms(self.draw, state.projection)
+        uniforms.update(
+            u_color=mat.color,  # type: ignore[union-attr]
+            u_light_dir=light / np.linalg.norm(light),
+            u_ambient=mat.ambient,  # type: ignore[union-attr]
+        )
+        gpu.bind_screen()
+        gpu.draw_mesh(gpu.program("diffuse", {}), self.draw.obj.mesh, uniforms, {}, label=self.name)

@@ -1,0 +1,170 @@
+"""The pass planner: exactly the passes a frame's visible materials need.
+
+"Simulate only the effects a scene calls for":
+
+* an object whose marker is not tracked, or whose SSBB is None (behind the camera or off
+  screen), gets no pass at all;
+* a cube map (with its SSBB) is built only for a marker that has a visible reflective or
+  refractive object, and once per marker however many of its objects use it;
+* back-face passes exist only for visible refractive objects; the packed-depth pass only
+  where depth is packed (``depth: packed``, or ``auto`` on a profile without
+  ``GL_OES_depth_texture``);
+* on a tile-based profile every FBO pass comes before the first draw to the screen
+  (binding an FBO after drawing to the screen costs a tile store and reload: the paper's
+  "very slow"); on an immediate-mode profile each marker's FBO passes run just before its
+  objects are drawn, as the paper's AndAR port did.
+
+Materials map to passes through :data:`PASSES_FOR_MATERIAL` and :data:`DEPTH_PASSES`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..scene import DepthMode, MaterialKind, Scene
+from .passes import (
+    BackgroundPass,
+    CubeMapPass,
+    DiffusePass,
+    Pass,
+    PassTarget,
+    ReflectPass,
+    RefractBackPass,
+    RefractDepthPass,
+    RefractPass,
+    SsbbPass,
+)
+from .passes._object import ObjectDraw
+from .passes.ssbb import object_ssbb, union
+
+__all__ = [
+    "DEPTH_PASSES",
+    "PASSES_FOR_MATERIAL",
+    "MaterialPasses",
+    "pass_names",
+    "plan",
+    "resolve_depth_mode",
+]
+
+
+@dataclass(frozen=True)
+class MaterialPasses:
+    """What a material needs: a cube map of its marker? back-face passes? which draw?"""
+
+    cube_map: bool
+    back_faces: bool
+    draw: type[Pass]
+
+
+PASSES_FOR_MATERIAL: dict[MaterialKind, MaterialPasses] = {
+    MaterialKind.DIFFUSE: MaterialPasses(cube_map=False, back_faces=False, draw=DiffusePass),
+    MaterialKind.REFLECTIVE: MaterialPasses(cube_map=True, back_faces=False, draw=ReflectPass),
+    MaterialKind.REFRACTIVE: MaterialPasses(cube_map=True, back_faces=True, draw=RefractPass),
+}
+
+#: Back-face passes per resolved depth mode.
+DEPTH_PASSES: dict[DepthMode, tuple[type[Pass], ...]] = {
+    DepthMode.TEXTURE: (RefractBackPass,),
+    DepthMode.PACKED: (RefractBackPass, RefractDepthPass),
+}
+
+_AUTO_DEPTH = {True: DepthMode.TEXTURE, False: DepthMode.PACKED}
+
+
+def resolve_depth_mode(requested: DepthMode, profile: Any) -> DepthMode:
+    """``auto`` → TEXTURE where the profile has GL_OES_depth_texture, else PACKED."""
+    if requested is not DepthMode.AUTO:
+        return requested
+    return _AUTO_DEPTH[bool(profile.has_extension("GL_OES_depth_texture"))]
+
+
+def _modelview(tracking: Any, marker: str) -> np.ndarray | None:
+    pose = tracking.get(marker) if tracking is not None else None
+    if pose is None:
+        return None
+    return np.asarray(pose.modelview, dtype=np.float64)
+
+
+def _pass_kwargs(cls: type[Pass], draw: ObjectDraw, depth: DepthMode) -> dict[str, Any]:
+    kw: dict[str, Any] = {"subject": draw.name, "draw": draw}
+    if cls in (RefractBackPass, RefractPass):
+        kw["depth"] = depth
+    return kw
+
+
+def plan(
+    scene: Scene,
+    tracking: Any,
+    camera: Any,
+    profile: Any,
+    size: tuple[int, int],
+    *,
+    projection: np.ndarray | None = None,
+) -> list[Pass]:
+    """The ordered passes of one frame.
+
+    Parameters
+    ----------
+    scene : Scene
+    tracking : TrackingResult
+        Anything with ``get(marker_name) -> MarkerPose | None`` (``.modelview`` (4, 4)).
+    camera : CameraParams
+        Intrinsics at the render size (for the projection), unless ``projection`` is given.
+    profile : DeviceProfile
+        Decides ``depth: auto`` and whether FBO passes must all come first (tiler).
+    size : (width, height)
+        Render size, px.
+    projection : (4, 4) float64, optional
+        GL projection; default ``camera.gl_projection(viewport_exact=True)``.
+
+    Returns
+    -------
+    list of Pass
+        Starts with the background on an immediate-mode profile, after all FBO passes on
+        a tiler.
+    """
+    proj = projection if projection is not None else camera.gl_projection(viewport_exact=True)
+    depth = resolve_depth_mode(scene.options.depth, profile)
+    # Visible objects per marker, in scene order.
+    groups: dict[str, list[tuple[ObjectDraw, Any]]] = {}
+    for obj in scene.objects:
+        mv = _modelview(tracking, obj.marker)
+        if mv is None:
+            continue
+        draw = ObjectDraw(obj, mv @ obj.transform)
+        box = object_ssbb(obj, draw.modelview, proj, size, scene.options.ssbb)
+        if box is None:
+            continue
+        groups.setdefault(obj.marker, []).append((draw, box))
+
+    per_marker: list[list[Pass]] = []
+    for marker, items in groups.items():
+        passes: list[Pass] = []
+        env = [(d, b) for d, b in items if PASSES_FOR_MATERIAL[d.obj.kind].cube_map]
+        if env:
+            passes.append(
+                SsbbPass(marker, union([b for _, b in env]), tuple((d.name, b) for d, b in env))
+            )
+            passes.append(CubeMapPass(marker, tuple(d.name for d, _ in env)))
+        for draw, _box in items:
+            need = PASSES_FOR_MATERIAL[draw.obj.kind]
+            if need.back_faces:
+                passes += [cls(**_pass_kwargs(cls, draw, depth)) for cls in DEPTH_PASSES[depth]]
+            passes.append(need.draw(**_pass_kwargs(need.draw, draw, depth)))
+        per_marker.append(passes)
+
+    flat = [p for group in per_marker for p in group]
+    if profile.tiler:
+        offscreen = [p for p in flat if p.target is not PassTarget.SCREEN]
+        onscreen = [p for p in flat if p.target is PassTarget.SCREEN]
+        return [*offscreen, BackgroundPass(), *onscreen]
+    return [BackgroundPass(), *flat]
+
+
+def pass_names(passes: Sequence[Pass]) -> list[str]:
+    """The labels of ``passes`` in order, e.g. ``["background", "ssbb[hiro]", ...]``."""
+    return [p.name for p in passes]

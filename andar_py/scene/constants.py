@@ -1,0 +1,25 @@
+"""Defaults of the scene package, each with its unit."""
+
+from __future__ import annotations
+
+__all__ = [
+    "CUBE_FACE_PX",
+    "DEFAULT_ETA",
+    "DEFAULT_MARKER",
+    "DEFAULT_MARKER_SIZE_MM",
+    "FRONT_TRIANGLES",
+    "MAX_OBJ_BYTES",
+    "MAX_OBJ_FACES",
+    "MAX_OBJ_VERTICES",
+    "SSBB_SCALE",
+]
+
+CUBE_FACE_PX = 256  # texels per cube-map face edge (the paper's Droid-friendly size)
+SSBB_SCALE = 1.15  # SSBB growth about its centre before the cube fold (unitless, > 1)
+FRONT_TRIANGLES = 16  # triangles the image border is cut into for the front face
+DEFAULT_ETA = 1.2  # index of refraction of refractive materials (the paper's value)
+DEFAULT_MARKER = "hiro"  # marker known to every scene: bundled patt.hiro
+DEFAULT_MARKER_SIZE_MM = 80.0  # mm, edge of the bundled Hiro marker's black square
+MAX_OBJ_BYTES = 64 * 1024 * 1024  # bytes; larger OBJ files are refused
+MAX_OBJ_VERTICES = 2_000_000  # unique (v, vt, vn) corners per OBJ mesh
+MAX_OBJ_FACES = 4_000_000  # triangles per OBJ mesh, after triangulation
