@@ -207,7 +207,8 @@ def stage_of(path: str | os.PathLike[str]) -> Stage:
 
 def _resolve_shader(name_or_path: str | os.PathLike[str]) -> Path:
     raw = Path(name_or_path)
-    candidates = [raw] if raw.is_absolute() else [SHADER_DIR / raw, raw]
+    # "reflect.frag" (a shipped name), a path, or "glsl_es/reflect.frag" from anywhere
+    candidates = [raw] if raw.is_absolute() else [SHADER_DIR / raw, raw, SHADER_DIR.parent / raw]
     for cand in candidates:
         if cand.is_file():
             return cand.resolve()

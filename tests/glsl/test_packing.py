@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from andar_py.glsl.ast import GlslType
-from andar_py.glsl.packing import PackItem, expand, pack
+from andar_py.glsl.packing import PackItem, expand, pack, type_columns, type_rows
 
 FLOAT = GlslType("float")
 VEC2 = GlslType("float", rows=2)
@@ -100,3 +101,74 @@ def test_rows_used_lies_between_the_component_bound_and_the_vector_sum(spec, max
     else:
         assert result.rows_used > max_rows
         assert pack(items, result.rows_used).fits
+
+
+# The cases of ANGLE's VariablePacker_test.cpp that exist in GLSL ES 1.00.
+_ES100_TYPES = [
+    MAT4,
+    MAT2,
+    VEC4,
+    GlslType("int", rows=4),
+    GlslType("bool", rows=4),
+    MAT3,
+    VEC3,
+    GlslType("int", rows=3),
+    GlslType("bool", rows=3),
+    VEC2,
+    GlslType("int", rows=2),
+    GlslType("bool", rows=2),
+    FLOAT,
+    GlslType("int"),
+    GlslType("bool"),
+    GlslType("sampler2D"),
+    GlslType("samplerCube"),
+]
+
+
+@pytest.mark.parametrize("t", _ES100_TYPES, ids=lambda t: t.glsl_name)
+def test_angle_single_type_limits_in_sixteen_rows(t: GlslType):
+    rows = type_rows(t)
+    cols = type_columns(t)
+    assert pack([("one", t)], 16).fits
+    n = 16 // rows
+    assert pack([("arr", _arr(t, n) if n > 1 else t)], 16).fits
+    assert not pack([("arr", _arr(t, n + 1))], 16).fits
+    singles = n * (1 if cols > 2 else 4 // cols)
+    assert pack(_many(t, singles), 16).fits
+    assert not pack(_many(t, singles + 1), 16).fits
+
+
+def test_angle_spec_example_fits_sixteen_rows():
+    spec = [
+        ("a", VEC4),
+        ("b", MAT3),
+        ("c", MAT3),
+        ("d", _arr(VEC2, 6)),
+        ("e", _arr(VEC2, 4)),
+        ("f", VEC2),
+        ("g", _arr(FLOAT, 3)),
+        ("h", _arr(FLOAT, 2)),
+        ("i", FLOAT),
+    ]
+    assert pack(spec, 16).fits
+    inner = GlslType("struct", fields=(("m", MAT3), ("d", _arr(VEC2, 6)), ("e", _arr(VEC2, 4))))
+    outer = GlslType(
+        "struct",
+        fields=(
+            ("a", VEC4),
+            ("b", MAT3),
+            ("inner", inner),
+            ("f", VEC2),
+            ("g", _arr(FLOAT, 3)),
+            ("h", _arr(FLOAT, 2)),
+            ("i", FLOAT),
+        ),
+    )
+    assert pack([("s", outer)], 16).fits
+
+
+def test_angle_scalars_reuse_rows():
+    bools = [(f"u{i}", _arr(GlslType("bool"), 129)) for i in range(4)]
+    assert pack(bools, 512).fits
+    mixed = [("a", _arr(VEC2, 257)), ("b", _arr(FLOAT, 257)), ("c", _arr(GlslType("int"), 257))]
+    assert pack(mixed, 512).fits
