@@ -16,7 +16,8 @@ For each program (vertex + fragment) and profile:
    Appendix A §7 packing of uniforms (per stage) and varyings, attribute and sampler
    counts, vertex texture fetch with 0 vertex texture units, fragment ``highp`` on a
    device without it, ``#extension`` of an extension the device lacks, varyings the
-   fragment stage reads but the vertex stage does not declare.
+   fragment stage reads but the vertex stage does not declare. Only statically used
+   variables count; samplers count as scalars in the uniform packing, as in ANGLE.
 4. Every message becomes a :class:`Diagnostic` whose (file, line) is mapped back through
    ``#include`` and the injected ``#define`` s (see :mod:`andar_py.glsl.source`).
 
@@ -800,7 +801,7 @@ def _check_extensions(checker: _Checker, stage: str, ast: StageAst) -> None:
 
 def _check_version(checker: _Checker, stage: str, ast: StageAst | None) -> None:
     text = checker.texts[stage]
-    first = text.split("\n", 1)[0].strip()
+    first = text.split("\n", 1)[0].split("//")[0].strip()
     version = getattr(ast, "version", "100") if ast is not None else "100"
     if not re.fullmatch(r"#\s*version\s+100", first) or version != "100":
         checker.add_physical(

@@ -90,3 +90,17 @@ def test_builtin_fragcoord_counts_as_a_varying(corpus: Path):
     report = validate_shader(corpus / "bad_varying_packing_builtin.frag", "droid")
     (diag,) = [d for d in report.diagnostics if d.rule == "varying_packing"]
     assert "v_pair_a" in diag.message
+
+
+@pytest.mark.parametrize("defines", [None, {"A": 1}, {"A": 1, "B": 2, "C": "x"}])
+def test_lines_stay_put_with_injected_defines_and_includes(corpus: Path, defines):
+    report = validate_shader(corpus / "bad_include_error.frag", "droid", defines)
+    assert (str(corpus / "include" / "broken_helper.glsl"), 4, "glslang") in {
+        (d.file, d.line, d.rule) for d in report.diagnostics
+    }
+    highp = validate_shader(corpus / "bad_fragment_highp_include.frag", "xoom", defines)
+    assert (str(corpus / "include" / "highp_helper.glsl"), 4, "fragment_highp") in {
+        (d.file, d.line, d.rule) for d in highp.diagnostics
+    }
+    direct = validate_shader(corpus / "bad_fragment_highp.frag", "harmony", defines)
+    assert [(d.line, d.rule) for d in direct.diagnostics] == [(4, "fragment_highp")]
