@@ -137,7 +137,9 @@ def _as_bytes_array(data: Any, what: str) -> np.ndarray:
     if isinstance(data, np.ndarray):
         if data.dtype != np.uint8:
             raise FormatError(f"{what} must be uint8, got dtype {data.dtype.name!r}")
-        return data.reshape(-1)  # a view when contiguous, else (documented) a copy
+        flat = data.reshape(-1)
+        # A view when contiguous; otherwise the one (documented) copy of the whole buffer.
+        return flat if flat.flags.c_contiguous else np.ascontiguousarray(flat)
     if isinstance(data, bytes | bytearray | memoryview):
         mv = memoryview(data)
         if not mv.c_contiguous:

@@ -272,7 +272,7 @@ def _specs(markers: Any) -> tuple[MarkerSpec, ...]:
                         f"marker {name!r}: expected pattern or (pattern, size_mm), got {value!r}"
                     )
                 value, size = value
-            pattern = value if isinstance(value, Pattern) else Pattern.load(value)
+            pattern = value if isinstance(value, Pattern) else Pattern.load(_pattern_path(value))
             out.append(MarkerSpec(str(name), pattern, float(size)))
         return tuple(out)
     specs = tuple(markers)
@@ -280,6 +280,18 @@ def _specs(markers: Any) -> tuple[MarkerSpec, ...]:
         if not isinstance(s, MarkerSpec):
             raise ConfigError(f"markers must be MarkerSpec objects, got {type(s).__name__!r}")
     return specs
+
+
+def _pattern_path(value: str | os.PathLike[str]) -> Path:
+    """A pattern path; a bare name that is not a file here may name a bundled pattern."""
+    path = Path(value)
+    if not path.exists() and not path.is_absolute() and len(path.parts) == 1:
+        from andar_py.data import data_path
+
+        bundled = data_path(path.name)
+        if bundled.is_file():
+            return bundled
+    return path
 
 
 def _camera(camera: Any) -> CameraParams:
@@ -318,7 +330,7 @@ class Bridge:
         size use it rescaled (see ``resize``), as AndAR called ``arParamChangeSize``.
     markers : mapping or sequence of MarkerSpec, optional
         ``{name: pattern | path | (pattern | path, size_mm)}`` or MarkerSpecs (default: Hiro,
-        80 mm).
+        80 mm). A bare file name that does not exist names a bundled pattern (``"patt.kanji"``).
     display : DisplayTransform, optional
         The screen's rotation / mirror for :attr:`projection` (built for each buffer size from
         its rotation and mirror). Modelviews stay in the camera's frame.

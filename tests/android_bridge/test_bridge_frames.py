@@ -371,3 +371,22 @@ def test_yuv_planes_render_the_same_background_as_the_bgr_frame(
     # The shader's BT.601 conversion at mediump vs OpenCV's fixed-point one: a level or two.
     diff = np.abs(from_yuv.astype(int) - from_bgr.image.astype(int))
     assert float(diff.mean()) < 1.0 and int(diff.max()) <= 4
+
+
+def test_memoryviews_and_2d_arrays_are_accepted_without_copies() -> None:
+    buf = frames.encode_bgr(_blocky_bgr(), "nv21")
+    mv = memoryview(buf.tobytes())
+    np.testing.assert_array_equal(frames.nv21_to_gray(mv, W, H), buf[: W * H].reshape(H, W))
+    two_d = buf.reshape(H * 3 // 2, W)
+    gray = frames.to_gray(two_d, W, H)
+    assert np.shares_memory(gray, two_d)
+    np.testing.assert_array_equal(frames.to_bgr(two_d, W, H), frames.to_bgr(buf, W, H))
+
+
+def test_a_non_contiguous_array_is_copied_once_and_still_decodes() -> None:
+    buf = frames.encode_bgr(_blocky_bgr(), "nv21")
+    strided = np.zeros(2 * buf.size, np.uint8)
+    strided[::2] = buf
+    img = frames.parse(strided[::2], W, H)
+    assert not np.shares_memory(img.gray(), strided)  # the documented unavoidable copy
+    np.testing.assert_array_equal(img.bgr(), frames.to_bgr(buf, W, H))

@@ -258,3 +258,10 @@ def test_bad_bridge_options_raise_config_error() -> None:
         Bridge(resize="nearest")
     with pytest.raises(ConfigError, match=r"camera must be a CameraParams or a camera file path"):
         Bridge(camera=42)  # type: ignore[arg-type]
+
+
+def test_a_bare_pattern_name_means_the_bundled_pattern() -> None:
+    bridge = Bridge(markers={"kanji": ("patt.kanji", 60.0)})
+    (spec,) = bridge.specs
+    assert (spec.name, spec.size_mm) == ("kanji", 60.0)
+    np.testing.assert_array_equal(spec.pattern.data, Pattern.load(data_path("patt.kanji")).data)
