@@ -95,8 +95,8 @@ class PackResult:
     ----------
     fits : bool
     rows_used : int
-        Rows with at least one component taken (when it does not fit: the rows the
-        algorithm would need with unlimited rows).
+        The fewest rows the algorithm packs the set into (more than ``max_rows`` when it
+        does not fit).
     max_rows : int
     naive_vectors : int
         The sum of rows every variable would take alone (what a naive count reports).
@@ -215,6 +215,14 @@ def _pack_into(items: list[PackItem], max_rows: int) -> tuple[bool, _Grid, str |
     return True, grid, None
 
 
+def _fewest_rows(items: list[PackItem], start: int, stop: int) -> int | None:
+    """Smallest row count in [start, stop] the algorithm packs ``items`` into, or None."""
+    for rows in range(max(start, 0), stop + 1):
+        if _pack_into(items, rows)[0]:
+            return rows
+    return None
+
+
 def pack(variables: Iterable[PackItem | tuple[str, GlslType]], max_rows: int) -> PackResult:
     """Pack ``variables`` into ``max_rows`` 4-column rows with the Appendix A §7 algorithm.
 
@@ -229,23 +237,19 @@ def pack(variables: Iterable[PackItem | tuple[str, GlslType]], max_rows: int) ->
     Returns
     -------
     PackResult
-        ``rows_used`` is the number of rows touched when it fits. When it does not, the
-        rows needed are found by packing into a grid just large enough.
+        ``fits`` is the algorithm's verdict for ``max_rows``. ``rows_used`` is the smallest
+        number of rows the algorithm packs the set into (so it does not depend on the
+        limit: with a tall grid the best-fit scalar rule would otherwise open new rows).
     """
     items: list[PackItem] = []
     for v in variables:
         items.extend([v] if isinstance(v, PackItem) else expand(v[0], v[1]))
     naive = sum(it.rows for it in items)
-    ok, grid, failed = _pack_into(items, max_rows)
+    lower = -(-sum(it.type.components * it.count for it in items) // COLUMNS) if items else 0
+    lower = max(lower, max((it.rows for it in items), default=0))
+    ok, _, failed = _pack_into(items, max_rows)
     if ok:
-        return PackResult(True, grid.used(), max_rows, naive)
-    # How many rows would it need? The smallest grid it packs into (bounded by `naive`).
-    needed = naive
-    lo, hi = max(max_rows, 0) + 1, max(naive, max_rows + 1)
-    while lo <= hi:
-        mid = (lo + hi) // 2
-        if _pack_into(items, mid)[0]:
-            needed, hi = mid, mid - 1
-        else:
-            lo = mid + 1
-    return PackResult(False, needed, max_rows, naive, failed)
+        fewest = _fewest_rows(items, lower, max_rows)
+        return PackResult(True, fewest if fewest is not None else max_rows, max_rows, naive)
+    needed = _fewest_rows(items, max(lower, max_rows + 1), max(naive, max_rows + 1))
+    return PackResult(False, needed if needed is not None else naive, max_rows, naive, failed)

@@ -172,3 +172,14 @@ def test_angle_scalars_reuse_rows():
     assert pack(bools, 512).fits
     mixed = [("a", _arr(VEC2, 257)), ("b", _arr(FLOAT, 257)), ("c", _arr(GlslType("int"), 257))]
     assert pack(mixed, 512).fits
+
+
+def test_rows_used_does_not_depend_on_the_limit():
+    # a tall grid lets the best-fit scalar rule open fresh rows; rows_used is the fewest
+    spec = [("mvp", MAT4), ("nm", _arr(MAT3, 2)), ("dir", VEC3), ("pair", VEC2)] + _many(
+        FLOAT, 3, "s"
+    )
+    small, tall = pack(spec, 12), pack(spec, 1024)
+    assert small.fits and tall.fits
+    assert small.rows_used == tall.rows_used == 12
+    assert not pack(spec, 11).fits
