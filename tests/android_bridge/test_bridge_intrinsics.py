@@ -27,6 +27,13 @@ POSE_R = cv2.Rodrigues(np.array([0.35, -0.4, 0.2]))[0]
 POSE_T = np.array([25.0, -30.0, 420.0])
 
 
+V5_FACTORS = (
+    *(0.1, -0.05, 0.002, -0.003, 0.01, 0.02, -0.01, 0.005),  # k1 k2 p1 p2 k3 k4 k5 k6
+    *(0.001, -0.0005, -0.002, 0.0007),  # s1 s2 s3 s4 (thin prism)
+    *(600.0, 612.0, 331.0, 236.5, 1.0),  # fx fy cx cy s
+)
+
+
 def _cameras() -> dict[str, CameraParams]:
     v1 = CameraParams.load(data_path("camera_para.dat"))
     K = [[600.0, 0.0, 331.0], [0.0, 612.0, 236.5], [0.0, 0.0, 1.0]]
@@ -36,6 +43,16 @@ def _cameras() -> dict[str, CameraParams]:
         "opencv-tangential": CameraParams(640, 480, K, [0.12, -0.05, 0.002, -0.003, 0.01]),
         "artoolkit-v4": CameraParams.from_artoolkit(
             640, 480, K, 4, [0.1, -0.05, 0.002, -0.003, 600.0, 612.0, 331.0, 236.5, 1.0]
+        ),
+        "artoolkit-v5": CameraParams.from_artoolkit(
+            640,
+            480,
+            K,
+            5,
+            V5_FACTORS,
+        ),
+        "artoolkit-v3": CameraParams.from_artoolkit(
+            640, 480, K, 3, [330.0, 240.0, 1.0, 1.0, 80.0, 4.0]
         ),
     }
 
@@ -203,3 +220,14 @@ def test_tracking_the_rotated_image_with_rotated_intrinsics_gives_the_rotated_po
     np.testing.assert_allclose(seen.translation, t2, atol=0.02 * np.linalg.norm(t2))
     angle = np.degrees(np.arccos(np.clip((np.trace(seen.rotation @ R2.T) - 1) / 2, -1, 1)))
     assert angle < 2.0
+
+
+def test_a_v3_camera_with_an_aspect_factor_rotates_by_180_but_not_by_90() -> None:
+    K = [[600.0, 0.0, 331.0], [0.0, 612.0, 236.5], [0.0, 0.0, 1.0]]
+    cam = CameraParams.from_artoolkit(640, 480, K, 3, [330.0, 240.0, 1.0, 1.02, 80.0, 4.0])
+    t = DisplayTransform(640, 480, 180, True)
+    R2, t2 = t.apply_pose(POSE_R, POSE_T)
+    got = t.apply_camera(cam).project(CORNERS_MM @ R2.T + t2)
+    np.testing.assert_allclose(got, t.apply_points(_observed(cam)), atol=1e-9)
+    with pytest.raises(ConfigError, match=r"v3 camera with aspect factor ar=1\.02 by 90 degrees"):
+        DisplayTransform(640, 480, 90).apply_camera(cam)

@@ -265,3 +265,13 @@ def test_a_bare_pattern_name_means_the_bundled_pattern() -> None:
     (spec,) = bridge.specs
     assert (spec.name, spec.size_mm) == ("kanji", 60.0)
     np.testing.assert_array_equal(spec.pattern.data, Pattern.load(data_path("patt.kanji")).data)
+
+
+def test_package_exports_resolve_lazily() -> None:
+    import android_bridge
+
+    assert android_bridge.Bridge is Bridge
+    assert android_bridge.decode_for_tracking is frames.decode_for_tracking
+    assert "DisplayTransform" in dir(android_bridge)
+    with pytest.raises(AttributeError, match="no attribute 'Nope'"):
+        _ = android_bridge.Nope
