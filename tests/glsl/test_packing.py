@@ -176,9 +176,8 @@ def test_angle_scalars_reuse_rows():
 
 def test_rows_used_does_not_depend_on_the_limit():
     # a tall grid lets the best-fit scalar rule open fresh rows; rows_used is the fewest
-    spec = [("mvp", MAT4), ("nm", _arr(MAT3, 2)), ("dir", VEC3), ("pair", VEC2)] + _many(
-        FLOAT, 3, "s"
-    )
+    spec = [("mvp", MAT4), ("nm", _arr(MAT3, 2)), ("dir", VEC3), ("pair", VEC2)]
+    spec += _many(FLOAT, 3, "s")
     small, tall = pack(spec, 12), pack(spec, 1024)
     assert small.fits and tall.fits
     assert small.rows_used == tall.rows_used == 12
