@@ -249,7 +249,8 @@ def pack(variables: Iterable[PackItem | tuple[str, GlslType]], max_rows: int) ->
     lower = max(lower, max((it.rows for it in items), default=0))
     ok, _, failed = _pack_into(items, max_rows)
     if ok:
-        fewest = _fewest_rows(items, lower, max_rows)
+        # the vector sum always packs, so the scan is short even for a tall grid
+        fewest = _fewest_rows(items, lower, min(max_rows, max(naive, lower)))
         return PackResult(True, fewest if fewest is not None else max_rows, max_rows, naive)
     needed = _fewest_rows(items, max(lower, max_rows + 1), max(naive, max_rows + 1))
     return PackResult(False, needed if needed is not None else naive, max_rows, naive, failed)
