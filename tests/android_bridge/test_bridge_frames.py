@@ -390,3 +390,16 @@ def test_a_non_contiguous_array_is_copied_once_and_still_decodes() -> None:
     img = frames.parse(strided[::2], W, H)
     assert not np.shares_memory(img.gray(), strided)  # the documented unavoidable copy
     np.testing.assert_array_equal(img.bgr(), frames.to_bgr(buf, W, H))
+
+
+def test_strided_yuv_420_888_gives_gpu_planes_without_copies() -> None:
+    bgr = _blocky_bgr(seed=5)
+    ybuf, uplane, vplane, rs = _strided_nv21_planes(bgr, row_pad=16, order="vu")
+    img = frames.from_planes([(ybuf, rs, 1), (uplane, rs, 2), (vplane, rs, 2)], W, H)
+    planes = img.yuv_planes()
+    assert planes.order == "vu" and planes.uv.shape == (H // 2, W // 2, 2)
+    assert np.shares_memory(planes.y, ybuf) and np.shares_memory(planes.uv, vplane)
+    y, u, v = _opencv_planes(bgr)
+    np.testing.assert_array_equal(planes.y, y)
+    np.testing.assert_array_equal(planes.uv[..., 0], v)
+    np.testing.assert_array_equal(planes.uv[..., 1], u)
