@@ -517,6 +517,8 @@ class CameraParams:
         o = _as_points(pts, "observed_to_ideal: pts")
         if not self.has_distortion or len(o) == 0:
             return o.copy()
+        if self.model.artoolkit_version in (1, 2, 3):
+            return self._undistort_radial(o)
         return self._undistort(o)
 
     undistort_points = observed_to_ideal
@@ -526,8 +528,50 @@ class CameraParams:
         ox, oy = self._native_distort(i[:, 0], i[:, 1])
         return np.stack([ox, oy], axis=1) - o
 
+    def _undistort_radial(self, o: np.ndarray) -> np.ndarray:
+        """v1–v3 fast path: the models are radial, so solve for the radius alone.
+
+        In the scaled ideal radius r the model is ``ro = r·(1 - p1·r² - p2·r⁴)``; Newton from
+        ``r = ro`` (as ARToolKit's arParamObserv2Ideal does) converges monotonically for these
+        models while the derivative stays positive. Points that do not converge to the
+        tolerance (beyond the model's fold) go to the general solver.
+        """
+        version = self.model.artoolkit_version
+        f = self.factors
+        if version == 1:
+            x0, y0, p1, s = f[0], f[1], f[2] / 1e8, f[3]
+            p2, ar = 0.0, 1.0
+        elif version == 2:
+            x0, y0, s, p1, p2 = f[0], f[1], f[2], f[3] / 1e8, f[4] / 1e13
+            ar = 1.0
+        else:
+            x0, y0, s, ar, p1, p2 = f[0], f[1], f[2], f[3], f[4] / 1e8, f[5] / 1e13
+        ax, bx, ay, by = self.frame
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+            px = (ax * o[:, 0] + bx - x0) / ar
+            py = ay * o[:, 1] + by - y0
+            ro = np.hypot(px, py)
+            r = ro.copy()
+            for _ in range(UNDISTORT_MAX_ITERATIONS):
+                r2 = r * r
+                g = r * (1.0 - p1 * r2 - p2 * r2 * r2) - ro
+                if np.all(np.abs(g) <= UNDISTORT_TOL_PX * 0.1):
+                    break
+                dg = 1.0 - 3.0 * p1 * r2 - 5.0 * p2 * r2 * r2
+                r = np.where(dg > 0.0, r - g / dg, r)
+            scale = np.where(ro > 0.0, r / ro, 1.0)
+            ix = (px * scale / s + x0 - bx) / ax
+            iy = (py * scale / s + y0 - by) / ay
+            ideal = np.stack([ix, iy], axis=1)
+            res = self._residual(ideal, o)
+            bad = ~(np.hypot(res[:, 0], res[:, 1]) <= UNDISTORT_TOL_PX)
+        if np.any(bad):
+            ideal[bad] = self._undistort(o[bad])
+        return ideal
+
     def _undistort(self, o: np.ndarray) -> np.ndarray:
         h = _JACOBIAN_STEP_PX
+        offsets = np.array([[h, 0.0], [-h, 0.0], [0.0, h], [0.0, -h]])
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             best = o.copy()
             r = self._residual(best, o)
@@ -539,10 +583,12 @@ class CameraParams:
                 x = best[active]
                 ra = r[active]
                 tgt = o[active]
-                ex = np.array([h, 0.0])
-                ey = np.array([0.0, h])
-                jx = (self._residual(x + ex, tgt) - self._residual(x - ex, tgt)) / (2 * h)
-                jy = (self._residual(x + ey, tgt) - self._residual(x - ey, tgt)) / (2 * h)
+                n = len(active)
+                # Central differences, all four probes in one evaluation.
+                probes = (x[None, :, :] + offsets[:, None, :]).reshape(-1, 2)
+                rp = self._residual(probes, np.tile(tgt, (4, 1))).reshape(4, n, 2)
+                jx = (rp[0] - rp[1]) / (2 * h)
+                jy = (rp[2] - rp[3]) / (2 * h)
                 # Solve J·delta = -r per point (2x2, Cramer); Levenberg term keeps it regular.
                 a, b, c, d = jx[:, 0], jy[:, 0], jx[:, 1], jy[:, 1]
                 det = a * d - b * c
@@ -554,8 +600,9 @@ class CameraParams:
                 step[~np.all(np.isfinite(step), axis=1)] = 0.0
                 cur_err = err[active]
                 new = x.copy()
+                new_r = ra.copy()
                 new_err = cur_err.copy()
-                pending = np.ones(len(active), dtype=bool)
+                pending = np.ones(n, dtype=bool)
                 t = 1.0
                 for _halving in range(30):
                     cand = x[pending] + t * step[pending]
@@ -564,6 +611,7 @@ class CameraParams:
                     ok = np.isfinite(ec) & (ec < cur_err[pending])
                     idx = np.flatnonzero(pending)[ok]
                     new[idx] = cand[ok]
+                    new_r[idx] = rc[ok]
                     new_err[idx] = ec[ok]
                     pending[idx] = False
                     if not pending.any():
@@ -572,7 +620,7 @@ class CameraParams:
                 improved = new_err < cur_err
                 best[active] = new
                 err[active] = new_err
-                r[active] = self._residual(new, tgt)
+                r[active] = new_r
                 # Converged, or stuck (no step decreases the residual: a fold or the float floor).
                 keep = improved & (new_err > UNDISTORT_TOL_PX)
                 active = active[keep]
