@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import os
 import threading
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
@@ -36,7 +36,7 @@ from andar_py.errors import ConfigError
 from andar_py.geometry import gl_column_major
 from andar_py.tracking import MarkerSpec, Pattern, Tracker, TrackingResult
 
-from .frames import Buffer, YuvFormat, parse
+from .frames import Buffer, Plane, YuvFormat, from_planes, parse
 from .intrinsics import DisplayTransform
 
 __all__ = [
@@ -443,6 +443,15 @@ class Bridge:
     def process_nv21(self, buffer: Buffer, width: int, height: int) -> dict[str, np.ndarray]:
         """:meth:`process` for an NV21 ``Camera.onPreviewFrame`` buffer."""
         return self.process(buffer, width, height, YuvFormat.NV21)
+
+    def process_planes(
+        self, planes: Sequence[Plane | tuple[Any, ...]], width: int, height: int
+    ) -> dict[str, np.ndarray]:
+        """:meth:`process` for a camera2 ``YUV_420_888`` image given as its three planes."""
+        gray = from_planes(planes, width, height).gray()
+        with self._lock:
+            result = self.tracker_for(width, height).process(gray)
+        return {m.name: gl_column_major(m.modelview) for m in result.markers}
 
     def reset(self) -> None:
         """Forget previous poses (continuous mode starts afresh on the next frame)."""

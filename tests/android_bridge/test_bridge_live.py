@@ -275,3 +275,19 @@ def test_package_exports_resolve_lazily() -> None:
     assert "DisplayTransform" in dir(android_bridge)
     with pytest.raises(AttributeError, match="no attribute 'Nope'"):
         _ = android_bridge.Nope
+
+
+def test_process_planes_tracks_a_strided_yuv_420_888_image(hiro_nv21) -> None:
+    data, _ = hiro_nv21
+    rs = 672  # row stride > width, as camera2 pads rows
+    flat = np.frombuffer(data, np.uint8)
+    ybuf = np.zeros(rs * 480, np.uint8)
+    ybuf.reshape(480, rs)[:, :640] = flat[: 640 * 480].reshape(480, 640)
+    cbuf = np.zeros(rs * 240, np.uint8)
+    cbuf.reshape(240, rs)[:, :640] = flat[640 * 480 :].reshape(240, 640)
+    planes = [frames.Plane(ybuf, rs, 1), frames.Plane(cbuf[1:], rs, 2), frames.Plane(cbuf, rs, 2)]
+    bridge = Bridge()
+    got = bridge.process_planes(planes, 640, 480)
+    bridge.reset()
+    ref = bridge.process_nv21(data, 640, 480)
+    np.testing.assert_array_equal(got["hiro"], ref["hiro"])
