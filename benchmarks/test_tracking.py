@@ -13,6 +13,8 @@ median translation error <= 0.5 % of distance, ratio <= 1.0.
 
 from __future__ import annotations
 
+import time
+
 import cv2
 import numpy as np
 import pytest
@@ -122,13 +124,11 @@ def _aruco(detector, cam, frames):
 
 
 def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
-    cam, poses, dictionary, ours, theirs = setup
+    cam, _poses_used, dictionary, ours, theirs = setup
     tracker = Tracker(cam, [MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")), SIZE_MM)])
     params = cv2.aruco.DetectorParameters()
     params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
     detector = cv2.aruco.ArucoDetector(dictionary, params)
-    import time
-
     # Warm both, then time each over the whole set, alternating, best of 3 (same run).
     _ours(tracker, ours[:2])
     _aruco(detector, cam, theirs[:2])
