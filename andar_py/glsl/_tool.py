@@ -47,7 +47,8 @@ def _candidates() -> list[Path]:
 def _native(script: Path) -> Glslang | None:
     """The native binary behind a cmeel wrapper script, or None if ``script`` is not one."""
     try:
-        head = script.read_bytes()[:512]
+        with script.open("rb") as fh:
+            head = fh.read(512)
     except OSError:
         return None
     if not head.startswith(b"#!") or b"cmeel" not in head:
