@@ -845,12 +845,19 @@ def _highp_lines(stage_text: str) -> list[tuple[int, int]]:
 def _check_highp(checker: _Checker, ast: StageAst) -> None:
     if checker.profile.fragment_highp:
         return
-    uses = [v for v in ast.variables if v.type.precision == "highp"]
+    # Only what the shader declares counts: built-ins such as gl_DepthRange are highp in
+    # glslang's fragment stage whatever the device, and operations inherit their operands'.
+    uses = [
+        v for v in ast.variables if v.type.precision == "highp" and not v.name.startswith("gl_")
+    ]
     nodes = [
         n
         for top in ast.root.children
         for n in top.walk()
-        if n.type is not None and n.type.precision == "highp"
+        if n.symbol is not None
+        and not n.symbol.startswith("gl_")
+        and n.type is not None
+        and n.type.precision == "highp"
     ]
     if not uses and not nodes:
         return
