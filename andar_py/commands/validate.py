@@ -3,7 +3,8 @@
 With no PATHS, every program × variant of ``glsl_es/programs.yaml`` is linked and checked
 on each chosen profile; a variant whose ``requires`` lists an extension the profile lacks
 is reported as not applicable (it does not fail). With PATHS, each ``.vert`` / ``.frag``
-file (or every shader in a given folder) is checked alone.
+file (or every shader in a given folder) is checked alone, except that ``x.vert`` and
+``x.frag`` given together are linked and checked as one program.
 
 Exit status: 0 all pass, 1 any fails, 2 usage or I/O error.
 """
@@ -86,12 +87,35 @@ def _shader_files(paths: list[str]) -> list[Path]:
 def _jobs_for_paths(
     files: list[Path], profiles: list[Any], defines: dict[str, str]
 ) -> list[Callable[[], list[Any]]]:
-    from ..glsl.validate import validate_shader
+    """One job per file and profile; a ``x.vert`` given with ``x.frag`` is linked as a program."""
+    from ..glsl.source import load_source
+    from ..glsl.validate import program_results, validate_shader
 
-    def job(path: Path, profile: Any) -> Callable[[], list[Any]]:
-        return lambda: [validate_shader(path, profile, defines)]
+    by_stem: dict[Path, dict[str, Path]] = {}
+    for f in files:
+        by_stem.setdefault(f.with_suffix(""), {})[f.suffix] = f
+    units: list[tuple[Path, ...]] = []
+    for f in files:
+        pair = by_stem[f.with_suffix("")]
+        if ".vert" in pair and ".frag" in pair:
+            unit = (pair[".vert"], pair[".frag"])
+            if unit not in units:
+                units.append(unit)
+        else:
+            units.append((f,))
 
-    return [job(f, p) for p in profiles for f in files]
+    def job(unit: tuple[Path, ...], profile: Any) -> Callable[[], list[Any]]:
+        if len(unit) == 1:
+            return lambda: [validate_shader(unit[0], profile, defines)]
+
+        def linked() -> list[Any]:
+            vs = load_source(unit[0], defines, profile=profile.name)
+            fs = load_source(unit[1], defines, profile=profile.name)
+            return list(program_results(vs, fs, profile))
+
+        return linked
+
+    return [job(u, p) for p in profiles for u in units]
 
 
 def _jobs_for_manifest(profiles: list[Any], extra: dict[str, str]) -> list[Callable[[], list[Any]]]:

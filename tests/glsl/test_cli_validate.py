@@ -93,3 +93,18 @@ def test_json_error_object_on_failure(capsys):
     assert main(["validate", "no_such_file.frag", "--json"]) == 2
     err = _json(capsys)["error"]
     assert err["type"] == "ShaderError" and "no_such_file.frag" in err["message"]
+
+
+def test_vert_and_frag_of_the_same_name_are_linked(corpus: Path, tmp_path: Path, capsys):
+    import shutil
+
+    shutil.copy(corpus / "good_minimal.vert", tmp_path / "shader.vert")
+    shutil.copy(corpus / "bad_varying_undeclared.frag", tmp_path / "shader.frag")
+    argv = ["validate", str(tmp_path / "shader.vert"), str(tmp_path / "shader.frag")]
+    assert main([*argv, "--device", "droid", "--json"]) == 1
+    results = _json(capsys)["results"]
+    assert [r["stage"] for r in results] == ["vertex", "fragment"]
+    (diag,) = results[1]["diagnostics"]
+    assert (diag["rule"], diag["line"]) == ("varying_undeclared", 12)
+    # alone, the fragment shader cannot know what the vertex shader declares
+    assert main(["validate", str(tmp_path / "shader.frag"), "--device", "droid"]) == 0
