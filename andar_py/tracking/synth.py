@@ -384,11 +384,12 @@ def hiro_image() -> np.ndarray:
 @functools.lru_cache(maxsize=1)
 def _default_frame_cached() -> SynthFrame:
     cam = default_camera()
-    # A camera 330 mm from the marker, 52° from the table's normal, turned 28° about it, aiming
-    # a little past the marker so it sits left of centre with the table receding behind it.
-    tilt, yaw, dist = np.radians(52.0), np.radians(28.0), 330.0
+    # A camera 320 mm from a point on the table 70 mm beyond the marker, 62° from the table's
+    # normal and turned 30° about it, held level (image up = the table's normal): the marker
+    # sits left of centre on its paper with the planks receding to the top of the frame.
+    tilt, yaw, dist = np.radians(62.0), np.radians(30.0), 320.0
     eye = dist * np.array([np.sin(tilt) * np.sin(yaw), -np.sin(tilt) * np.cos(yaw), np.cos(tilt)])
-    rot, tr = look_at(eye, target_mm=(22.0, 18.0, 0.0), up=(0.0, 1.0, 0.0))
+    rot, tr = look_at(eye, target_mm=(25.0, 70.0, 0.0), up=(0.0, 0.0, 1.0))
     frame = render_marker_frame(
         cam,
         hiro_image(),
@@ -408,6 +409,9 @@ def _default_frame_cached() -> SynthFrame:
 
 def default_frame() -> SynthFrame:
     """The bundled demo frame: Hiro (80 mm) on a wooden table, 640×480, oblique, lit unevenly.
+
+    About 62° from frontal, the marker ~190 px across left of centre, planks receding to the
+    top of the frame (something for reflections and refractions to show).
 
     Deterministic (fixed seed) and cached; the image is read-only — copy it to draw on it.
     Rendered with :func:`default_camera`.
