@@ -54,6 +54,17 @@ class Setting:
     ms_model: Mapping[str, float | None] | None = None
     default: bool = False
     details: Mapping[str, float | str] = field(default_factory=dict)
+    default_for: tuple[str, ...] | None = None
+
+    def is_default(self, source: str | None) -> bool:
+        """Whether this is the library's default here (``source`` None) or on a device.
+
+        ``default_for`` names the sources ("here" or a device) where the setting is what the
+        library picks; None means ``default`` holds everywhere.
+        """
+        if self.default_for is None:
+            return self.default
+        return (source or "here") in self.default_for
 
     def to_json(self) -> dict[str, Any]:
         """The public JSON form: exactly value, error, error_unit, ms, ms_model."""
@@ -109,7 +120,7 @@ class StudyResult:
     def default_on_front(self, device: str | None = None) -> bool | None:
         """Whether the library's default setting is Pareto-optimal (None: no default measured)."""
         front = self.pareto(device)
-        flags = [s.default for s in self.settings]
+        flags = [s.is_default(device) for s in self.settings]
         if not any(flags):
             return None
         times = self.times(device)

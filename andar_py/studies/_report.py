@@ -69,7 +69,7 @@ def to_json(results: Sequence[StudyResult], *, full: bool) -> dict[str, Any]:
             js["notes"] = list(r.notes)
             fronts = {SOURCE_NAMES[src]: r.pareto(src) for src in SOURCES}
             for i, (s, sj) in enumerate(zip(r.settings, js["settings"], strict=True)):
-                sj["default"] = s.default
+                sj["default"] = {SOURCE_NAMES[src]: s.is_default(src) for src in SOURCES}
                 sj["pareto"] = {k: v[i] for k, v in fronts.items()}
                 sj["details"] = {
                     k: (
@@ -112,7 +112,10 @@ def render_markdown(
     ]
     summ = defaults_summary(results)
     for r in results:
-        dflt = next((s.value for s in r.settings if s.default), "–")
+        dflts = {
+            src: next((s.value for s in r.settings if s.is_default(src)), "–") for src in SOURCES
+        }
+        dflt = " / ".join(dict.fromkeys(dflts.values()))
         row = summ[r.name]
         lines.append(
             f"| {r.name} | `{dflt}` | {_yes(row['here'])} | {_yes(row['droid'])} | "
@@ -134,7 +137,15 @@ def render_markdown(
         lines.append("|" + "---|" * len(head))
         fronts = {src: r.pareto(src) for src in SOURCES}
         for i, s in enumerate(r.settings):
-            cells = [f"{'★ ' if s.default else ''}`{s.value}`", _fmt(s.error), _fmt(s.ms)]
+            star = "★ " if any(s.is_default(src) for src in SOURCES) else ""
+            where = (
+                ""
+                if s.default_for is None
+                else f" ({', '.join(s.default_for)})"
+                if s.default_for
+                else ""
+            )
+            cells = [f"{star}`{s.value}`{where if star else ''}", _fmt(s.error), _fmt(s.ms)]
             if modelled:
                 cells += [_fmt(None if s.ms_model is None else s.ms_model.get(d)) for d in DEVICES]
             for c in r.detail_columns:
@@ -222,7 +233,7 @@ def _panel(r: StudyResult) -> np.ndarray:
             cv2.circle(img, c, 3, colour, -1, cv2.LINE_AA)
             if f:
                 cv2.circle(img, c, 7, colour, 1, cv2.LINE_AA)
-            if s.default:
+            if s.is_default(src):
                 cv2.rectangle(img, (c[0] - 6, c[1] - 6), (c[0] + 6, c[1] + 6), (0, 0, 0), 1)
     return img
 

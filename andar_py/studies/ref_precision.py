@@ -168,10 +168,14 @@ def pack_rgba8(d: np.ndarray, fmt: FloatFormat | None = None) -> np.ndarray:
         return v if fmt is None else round_to(v, fmt)
 
     dd = r(np.clip(np.asarray(d, dtype=np.float64), 0.0, 0.999999))[..., None]
-    prod = r(dd * _SHIFT)
-    enc = r(prod - np.floor(prod))
+    with np.errstate(invalid="ignore"):
+        prod = r(dd * r(_SHIFT))
+        enc = r(prod - np.floor(prod))
     carry = r(enc[..., [1, 2, 3, 3]] * _MASK)
     enc = r(enc - carry)
+    # A channel that overflowed (fp16 cannot hold 255^3: the constant itself becomes inf and
+    # fract(inf) is NaN) has no defined unorm conversion in ES 2.0; it is stored as 0 here.
+    enc = np.where(np.isfinite(enc), enc, 0.0)
     return np.asarray(np.round(np.clip(enc, 0.0, 1.0) * 255.0) / 255.0, dtype=np.float64)
 
 
@@ -180,7 +184,7 @@ def unpack_rgba8(enc: np.ndarray, fmt: FloatFormat | None = None) -> np.ndarray:
     e = np.asarray(enc, dtype=np.float64)
     if fmt is None:
         return np.asarray(e @ _UNSHIFT, dtype=np.float64)
-    terms = round_to(e * _UNSHIFT, fmt)
+    terms = round_to(e * round_to(_UNSHIFT, fmt), fmt)
     acc = terms[..., 0]
     for k in range(1, 4):
         acc = round_to(acc + terms[..., k], fmt)

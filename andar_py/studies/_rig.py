@@ -1,0 +1,365 @@
+"""The shared test rig of the GPU studies: one frame, one pose, one analytic sphere.
+
+The frame is the bundled demo frame (:func:`andar_py.tracking.synth.default_frame`: Hiro on a
+textured table, 640x480) and the pose its ground truth, so no tracking error enters the render
+studies. The object is a sphere of ``SPHERE_RADIUS_MM`` standing ``SPHERE_HEIGHT_MM`` above the
+marker. The renderer draws it as a tessellated mesh; the CPU references use the analytic
+sphere ``|p - c| = r`` at the same place. Eye rays and the fold frame come from the GL
+projection the renderer is given (so GL's and the references' pixels agree to the half pixel).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ._core import DEVICES, StudyConfig, StudyUnavailable
+from .ref_optics import normalize
+
+__all__ = [
+    "Rig",
+    "env_dirs",
+    "eye_dirs",
+    "image_error",
+    "modelled_ms",
+    "render_frame",
+    "rig",
+    "sphere_scene",
+]
+
+SPHERE_RADIUS_MM = 30.0  # mm
+SPHERE_HEIGHT_MM = 30.0  # mm, centre above the marker plane
+SPHERE_SEGMENTS = 96  # longitude steps of the rendered mesh (fine, so normals ~ analytic)
+SPHERE_RINGS = 48  # latitude steps
+MASK_ERODE_PX = 2  # px trimmed off the silhouette before comparing (edge aliasing)
+REFERENCE_DEVICE = "desktop"  # profile of the renders whose images are compared
+
+
+@dataclass(frozen=True)
+class Rig:
+    """Frame, camera and pose shared by the render studies.
+
+    Attributes
+    ----------
+    image : (H, W, 3) uint8
+        BGR camera frame.
+    camera : CameraParams
+    rotation : (3, 3) float64
+        Marker → camera.
+    translation : (3,) float64
+        mm.
+    modelview, projection : (4, 4) float64
+        GL matrices (row-major).
+    centre : (3,) float64
+        Sphere centre, GL eye space, mm.
+    """
+
+    image: np.ndarray
+    camera: Any
+    rotation: np.ndarray
+    translation: np.ndarray
+    modelview: np.ndarray
+    projection: np.ndarray
+    centre: np.ndarray
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return (int(self.image.shape[1]), int(self.image.shape[0]))
+
+    @property
+    def radius(self) -> float:
+        return SPHERE_RADIUS_MM
+
+
+@functools.lru_cache(maxsize=1)
+def rig() -> Rig:
+    """The default rig (cached)."""
+    try:
+        from ..geometry import modelview_from_pose
+        from ..tracking import synth
+    except ImportError as exc:
+        raise StudyUnavailable(f"rig: {exc}") from exc
+    fr = synth.default_frame()
+    cam = synth.default_camera()
+    mv = modelview_from_pose(fr.rotation, fr.translation)
+    proj = cam.gl_projection()
+    centre = (mv @ np.array([0.0, 0.0, SPHERE_HEIGHT_MM, 1.0]))[:3]
+    return Rig(np.array(fr.image), cam, fr.rotation, fr.translation, mv, proj, centre)
+
+
+def eye_dirs(r: Rig) -> np.ndarray:
+    """Unit GL eye-space rays through every pixel centre, (H, W, 3) float64.
+
+    Inverts the projection's x, y and w rows: the direction d with ``P (d, 0)`` landing on
+    pixel ``(u, v)`` under GL's viewport (``u = (ndc_x + 1) W / 2 - 0.5``, v down).
+    """
+    w, h = r.size
+    xs, ys = np.meshgrid(np.arange(w, dtype=np.float64), np.arange(h, dtype=np.float64))
+    ndc = np.stack([(xs + 0.5) / w * 2 - 1, 1 - (ys + 0.5) / h * 2, np.ones_like(xs)], -1)
+    a = r.projection[[0, 1, 3], :3]
+    return normalize(ndc @ np.linalg.inv(a).T)
+
+
+def env_dirs(r: Rig, inner: tuple[float, float, float, float], d: np.ndarray) -> np.ndarray:
+    """Fold-frame directions of eye directions ``d`` (..., 3), from the fold's definition.
+
+    The fold frame puts pixel ``(u, v)`` of the back-face rectangle S (centre ``cx, cy``,
+    half-size ``hw, hh``) at ``((u - cx) / hw, -(v - cy) / hh, -1)``. With the clip
+    coordinates ``(c_x, c_y, w) = P (d, 0)`` that is, multiplied through by ``w``,
+    ``(((c_x / w + 1) W / 2 - 0.5 - cx) w / hw, ...)`` -- linear in d, so directions toward the
+    viewer (w < 0) continue onto the front face.
+    """
+    w_img, h_img = r.size
+    cx, cy, hw, hh = inner
+    clip = d @ r.projection[[0, 1, 3], :3].T
+    cxc, cyc, ww = clip[..., 0], clip[..., 1], clip[..., 2]
+    u_w = (cxc + ww) * (w_img / 2.0) - 0.5 * ww
+    v_w = (ww - cyc) * (h_img / 2.0) - 0.5 * ww
+    return np.stack([(u_w - cx * ww) / hw, -(v_w - cy * ww) / hh, -ww], axis=-1)
+
+
+def reflect_frame(r: Rig, inner: tuple[float, float, float, float]) -> np.ndarray:
+    """The reflection pass's eye → cube rotation, from its definition: (3, 3) float64.
+
+    The rotation takes the eye ray through the centre of S to -Z and keeps eye +Y up, so every
+    face spans 90 degrees as in an ordinary environment map (a proper rotation, not the fold
+    map :func:`env_dirs` used for refraction, which is what makes eta = 1 see through).
+    """
+    w, h = r.size
+    cx, cy = inner[0], inner[1]
+    ndc = np.array([(cx + 0.5) / w * 2 - 1, 1 - (cy + 0.5) / h * 2, 1.0])
+    fwd = np.linalg.solve(r.projection[[0, 1, 3], :3], ndc)
+    back = -fwd / np.linalg.norm(fwd)
+    right = np.cross([0.0, 1.0, 0.0], back)
+    right /= np.linalg.norm(right)
+    up = np.cross(back, right)
+    return np.stack([right, up, back])
+
+
+def sphere_mask(r: Rig, dirs: np.ndarray, erode: int = MASK_ERODE_PX) -> np.ndarray:
+    """Pixels whose eye ray hits the analytic sphere, eroded by ``erode`` px: (H, W) bool."""
+    import cv2
+
+    from .ref_optics import sphere_entry
+
+    _, hit = sphere_entry(np.zeros(3), dirs, r.centre, r.radius)
+    if erode > 0:
+        k = np.ones((2 * erode + 1, 2 * erode + 1), np.uint8)
+        hit = cv2.erode(hit.astype(np.uint8), k).astype(bool)
+    return hit
+
+
+def sphere_scene(material: Mapping[str, Any], render: Mapping[str, Any]) -> Any:
+    """The one-sphere scene on marker ``hiro`` with ``material`` and ``render`` options."""
+    try:
+        from ..scene import Scene
+    except ImportError as exc:
+        raise StudyUnavailable(f"scene: {exc}") from exc
+    return Scene.from_dict(
+        {
+            "render": dict(render),
+            "objects": [
+                {
+                    "name": "ball",
+                    "marker": "hiro",
+                    "mesh": {
+                        "primitive": "sphere",
+                        "radius": SPHERE_RADIUS_MM,
+                        "segments": SPHERE_SEGMENTS,
+                        "rings": SPHERE_RINGS,
+                    },
+                    "transform": {"translate": [0.0, 0.0, SPHERE_HEIGHT_MM]},
+                    "material": dict(material),
+                }
+            ],
+        },
+        source="<study scene>",
+    )
+
+
+def tracking_result(r: Rig) -> Any:
+    """A TrackingResult holding the ground-truth pose of the rig's marker."""
+    from ..tracking import MarkerPose, TrackingResult
+
+    corners = np.zeros((4, 2))
+    mp = MarkerPose(
+        name="hiro",
+        confidence=1.0,
+        corners=corners,
+        rotation=r.rotation,
+        translation=r.translation,
+        modelview=r.modelview,
+        error_px=0.0,
+    )
+    w, h = r.size
+    return TrackingResult(markers=(mp,), width=w, height=h, ms=0.0, camera=r.camera)
+
+
+_current: dict[tuple[str, int], Any] = {}
+
+
+def renderer(device: str, cube_face: int = 0) -> Any:
+    """The Renderer for ``device`` in emulate mode at the rig's size.
+
+    Only one renderer is alive at a time, made afresh whenever the device or the cube-face
+    size changes: renderers sharing the process's GL context have been seen to leave state
+    that spoils the next one's frames, and a renderer that drew a larger cube map first to
+    fill a later, smaller one wrongly. Timings are unaffected (warm-up calls come first).
+    """
+    key = (device, int(cube_face))
+    if key not in _current:
+        try:
+            from ..render import Renderer
+        except ImportError as exc:
+            raise StudyUnavailable(f"renderer: {exc}") from exc
+        for old in _current.values():
+            release = getattr(old, "close", None)
+            if callable(release):
+                release()
+        _current.clear()
+        _current[key] = Renderer(device=device, size=rig().size, mode="emulate")
+    return _current[key]
+
+
+def render_frame(scene: Any, *, device: str = REFERENCE_DEVICE, keep: bool = False) -> Any:
+    """Render the rig's frame with ``scene`` on ``device``; ``keep`` reads intermediates back."""
+    r = rig()
+    rend = renderer(device, int(getattr(scene.options, "cube_face", 0)))
+    kwargs: dict[str, Any] = {"camera": r.camera}
+    if keep:
+        kwargs["keep_intermediates"] = True
+    return rend.render(scene, r.image, tracking_result(r), **kwargs)
+
+
+def intermediates(frame: Any) -> Mapping[str, np.ndarray]:
+    """The read-back intermediates of a frame rendered with ``keep=True``."""
+    for attr in ("intermediates",):
+        if hasattr(frame, attr):
+            return getattr(frame, attr)  # type: ignore[no-any-return]
+    stats = getattr(frame, "stats", {}) or {}
+    return stats.get("intermediates", {})  # type: ignore[no-any-return]
+
+
+def render_ms(cfg: StudyConfig, scene: Any, *, device: str = REFERENCE_DEVICE) -> float:
+    """Median wall time here of rendering the rig's frame with ``scene`` (finish included)."""
+    return cfg.time(lambda: render_frame(scene, device=device))
+
+
+def modelled_ms(
+    scene: Any, available: Callable[[Any], bool] | None = None
+) -> dict[str, float | None]:
+    """Frame ms the cost model gives on each device for a render of ``scene`` under that
+    device's profile (emulate mode); None where ``available(profile)`` is False."""
+    try:
+        from ..device import estimate, load_profile
+    except ImportError as exc:
+        raise StudyUnavailable(f"device cost model: {exc}") from exc
+    out: dict[str, float | None] = {}
+    for dev in DEVICES:
+        prof = load_profile(dev)
+        if available is not None and not available(prof):
+            out[dev] = None
+            continue
+        fr = render_frame(scene, device=dev)
+        ms = float(estimate(fr.trace, prof).ms)
+        out[dev] = ms if math.isfinite(ms) else None
+    return out
+
+
+def image_error(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> float:
+    """Mean absolute difference over ``mask`` and the colour channels, 8-bit levels."""
+    da = np.asarray(a, dtype=np.float64)[mask]
+    db = np.asarray(b, dtype=np.float64)[mask]
+    return float(np.mean(np.abs(da - db))) if da.size else float("nan")
+
+
+@functools.lru_cache(maxsize=1)
+def analytic() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eye rays, the eroded sphere mask and the exact entry normals: (H, W, 3), (H, W),
+    (H, W, 3) float64 / bool."""
+    from .ref_optics import sphere_entry
+
+    r = rig()
+    d = eye_dirs(r)
+    t, hit = sphere_entry(np.zeros(3), d, r.centre, r.radius)
+    p1 = d * np.where(hit, t, 0.0)[..., None]
+    n = normalize(p1 - r.centre)
+    return d, sphere_mask(r, d), n
+
+
+def fold_regions_of(frame: Any, scene: Any) -> Any:
+    """The exact fold's regions (S, M) for the SSBB the renderer used in ``frame``."""
+    from ..render.fold import fold_layout
+    from .ref_fold import FoldRegions
+
+    box = frame.stats["ssbb"]["hiro"]
+    opts = scene.options
+    layout = fold_layout(tuple(box), rig().size, scale=opts.ssbb_scale)
+    return FoldRegions.from_layout(layout)
+
+
+def reference_reflection(regions: Any) -> np.ndarray:
+    """CPU reflection image: the analytic sphere's exact reflection ray, turned into the cube
+    frame by :func:`reflect_frame` and looked up in the exact fold at infinite resolution.
+    (H, W, 3) float64 BGR, zeros off the mask."""
+    from .ref_fold import fold_lookup
+    from .ref_optics import reflect
+
+    r = rig()
+    d, mask, n = analytic()
+    out = np.zeros((*mask.shape, 3))
+    refl = reflect(d[mask], n[mask])
+    out[mask] = fold_lookup(r.image, regions, refl @ reflect_frame(r, regions.inner).T)
+    return out
+
+
+def reference_refraction(regions: Any, eta: float) -> tuple[np.ndarray, Any]:
+    """CPU refraction image through the analytic sphere (exact two-interface trace) and the
+    trace itself."""
+    from .ref_fold import fold_lookup
+    from .ref_optics import trace_sphere
+
+    r = rig()
+    d, mask, _ = analytic()
+    tr = trace_sphere(d, r.centre, r.radius, eta)
+    out = np.zeros((*mask.shape, 3))
+    out[mask] = fold_lookup(r.image, regions, env_dirs(r, regions.inner, tr.direction[mask]))
+    return out, tr
+
+
+def angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angle between direction arrays (..., 3), degrees; NaN where either is zero."""
+    na = normalize(a)
+    nb = normalize(b)
+    c = np.clip(np.sum(na * nb, axis=-1), -1.0, 1.0)
+    zero = (np.linalg.norm(a, axis=-1) == 0) | (np.linalg.norm(b, axis=-1) == 0)
+    return np.where(zero, np.nan, np.degrees(np.arccos(c)))
+
+
+@dataclass(frozen=True)
+class Fragments:
+    """The sphere's fragments (pixels of the eroded mask), exact: pixels (N, 2) int64 (x, y),
+    eye-space positions and unit normals (N, 3), the eye rays (N, 3)."""
+
+    pixels: np.ndarray
+    position: np.ndarray
+    normal: np.ndarray
+    ray: np.ndarray
+
+
+@functools.lru_cache(maxsize=1)
+def fragments() -> Fragments:
+    """The analytic sphere's fragments on the rig (cached)."""
+    from .ref_optics import sphere_entry
+
+    r = rig()
+    d, mask, n = analytic()
+    ys, xs = np.nonzero(mask)
+    ray = d[ys, xs]
+    t, _ = sphere_entry(np.zeros(3), ray, r.centre, r.radius)
+    return Fragments(np.stack([xs, ys], -1), ray * t[:, None], n[ys, xs], ray)

@@ -1,0 +1,156 @@
+"""Depth storage study: depth texture (24 / 16 bit) vs RGBA8-packed depth (fp32, fp16, FP20).
+
+Reference: the analytic sphere's back surface -- the exact eye distance of the far intersection
+of every pixel's eye ray (:func:`._shader_model.back_maps`), and the exact two-interface trace
+for the refraction. Storage is emulated from the formats' definitions
+(:mod:`.ref_precision`): a fixed-point window depth of 24 or 16 bits, linearised with the
+projection's near/far; or the object-range linear depth packed into four bytes by the shader's
+encoding evaluated at the given precision. Error: RMS of the decoded back-surface distance over
+the sphere, mm. The table adds the refraction's exit-direction error with that stored depth
+(the shader's math on exact inputs, thickness d_V) and, where llvmpipe runs the mode (24-bit
+depth texture, packed at fp32), the render's image error against the exact trace (8-bit).
+Time: the refractive frame with that depth mode here; modelled only on the devices that have
+the mode (no device in the set has GL_OES_depth_texture; FP20 is the Tegra 2's only fragment
+precision, fp16 the Droid's mediump).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from . import _rig
+from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._shader_model import Arith, back_maps, refract_model
+from .ref_optics import trace_sphere
+from .ref_precision import (
+    FORMATS,
+    FloatFormat,
+    Precision,
+    linear_from_window_depth,
+    pack_rgba8,
+    unpack_rgba8,
+    window_depth_quantised,
+)
+
+__all__ = ["NAME", "run"]
+
+NAME = "depth"
+ETA = 1.2
+PAD_MM = 1.0  # the renderer's padding of the object depth range (render.constants.NEAR_PAD_MM)
+
+
+def _range(r: _rig.Rig, near: float) -> tuple[float, float]:
+    """(nearest, farthest) eye distance of the sphere's AABB corners, padded (packed range)."""
+    s = r.radius
+    corners = np.array([[x, y, z] for x in (-s, s) for y in (-s, s) for z in (-s, s)])
+    mv = r.modelview[:3, :3]
+    eye = (corners + np.array([0.0, 0.0, _rig.SPHERE_HEIGHT_MM])) @ mv.T + r.modelview[:3, 3]
+    dist = -eye[:, 2]
+    lo = max(float(dist.min()) - PAD_MM, near)
+    hi = max(float(dist.max()) + PAD_MM, lo + 2.0 * PAD_MM)
+    return lo, hi
+
+
+def _texture(bits: int, near: float, far: float) -> Callable[[np.ndarray], np.ndarray]:
+    def decode(dist: np.ndarray) -> np.ndarray:
+        d = window_depth_quantised(-dist, near, far, bits)
+        return linear_from_window_depth(d, near, far)
+
+    return decode
+
+
+def _packed(fmt: FloatFormat, lo: float, hi: float) -> Callable[[np.ndarray], np.ndarray]:
+    def decode(dist: np.ndarray) -> np.ndarray:
+        d = (dist - lo) / (hi - lo)
+        return lo + unpack_rgba8(pack_rgba8(d, fmt), fmt) * (hi - lo)
+
+    return decode
+
+
+def steps(cfg: StudyConfig) -> int:
+    """Progress steps this study takes."""
+    return 5
+
+
+def run(cfg: StudyConfig) -> StudyResult:
+    """Run the depth study (see the module docstring)."""
+    try:
+        from ..camera import FAR_MM, NEAR_MM
+        from ..scene import RenderOptions
+    except ImportError as exc:
+        raise StudyUnavailable(f"depth: {exc}") from exc
+    del RenderOptions  # imported to fail early when the scene package is missing
+    r = _rig.rig()
+    fr = _rig.fragments()
+    dirs, mask, _ = _rig.analytic()
+    back = back_maps(dirs, r.centre, r.radius)
+    lo, hi = _range(r, NEAR_MM)
+    exact = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, ETA).direction[:, 0]
+    true_dist = back.distance[fr.pixels[:, 1], fr.pixels[:, 0]]
+    f32, f16, f20 = FORMATS[Precision.HIGHP], FORMATS[Precision.MEDIUMP], FORMATS[Precision.TEGRA2]
+    highp = lambda p: bool(p.fragment_highp)  # noqa: E731
+    mediump16 = lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 16  # noqa: E731
+    fp20 = lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 20  # noqa: E731
+    nowhere = lambda p: bool(p.has_extension("GL_OES_depth_texture"))  # noqa: E731
+    # value, decode, GPU depth mode timed, availability, emulated on llvmpipe, default on
+    table: list[tuple[str, Callable[[np.ndarray], np.ndarray], str, Any, bool, tuple[str, ...]]] = [
+        ("texture-24", _texture(24, NEAR_MM, FAR_MM), "texture", nowhere, True, ("here",)),
+        ("texture-16", _texture(16, NEAR_MM, FAR_MM), "texture", nowhere, False, ()),
+        ("packed-fp32", _packed(f32, lo, hi), "packed", highp, True, ()),
+        ("packed-fp16", _packed(f16, lo, hi), "packed", mediump16, False, ("droid",)),
+        ("packed-fp20", _packed(f20, lo, hi), "packed", fp20, False, ("harmony", "xoom")),
+    ]
+    face = 128 if cfg.quick else 256
+    material = {"type": "refractive", "eta": ETA, "fresnel": False}
+    timing: dict[str, tuple[float, dict[str, float | None], Any]] = {}
+    reference: Any = None
+    settings = []
+    for value, decode, mode, avail, on_gpu, default_for in table:
+        scene = _rig.sphere_scene(material, {"depth": mode, "cube_face": face})
+        if mode not in timing:
+            frame = _rig.render_frame(scene)
+            timing[mode] = (_rig.render_ms(cfg, scene), {}, frame)
+        ms, _, frame = timing[mode]
+        if reference is None:
+            reference, _ = _rig.reference_refraction(_rig.fold_regions_of(frame, scene), ETA)
+        stored = decode(true_dist)
+        err_mm = float(np.sqrt(np.mean((stored - true_dist) ** 2)))
+        out, _ = refract_model(
+            Arith(None), fr.position, fr.normal, fr.pixels, back, decode, r.projection, r.size, ETA
+        )
+        details: dict[str, float | str] = {
+            "direction deg": float(np.nanmean(_rig.angle_deg(out, exact))),
+            "image (GPU) levels": _rig.image_error(frame.image, reference, mask) if on_gpu else "–",
+        }
+        settings.append(
+            Setting(
+                value=value,
+                error=err_mm,
+                error_unit="mm",
+                ms=ms,
+                ms_model=_rig.modelled_ms(scene, avail),
+                default=bool(default_for),
+                default_for=default_for,
+                details=details,
+            )
+        )
+        cfg.tick(f"depth: {value}")
+    return StudyResult(
+        name=NAME,
+        knob="depth",
+        title="Back-face depth storage: depth texture vs RGBA8-packed, at each precision",
+        error_unit="mm",
+        reference="RMS |stored - exact back-surface distance| over the sphere, mm",
+        timed="whole refractive frame with that depth mode, 640x480, llvmpipe",
+        settings=tuple(settings),
+        detail_columns=("direction deg", "image (GPU) levels"),
+        notes=(
+            f"near/far {NEAR_MM:g}/{FAR_MM:g} mm for window depth; packed depth spans the "
+            f"object's own range {lo:.1f}-{hi:.1f} mm.",
+            "texture-16 and the fp16/FP20 packings are emulated in numpy (llvmpipe stores 24-bit "
+            "depth and computes in fp32); their time is that of the same passes.",
+        ),
+    )

@@ -1,0 +1,97 @@
+"""Cube-map fold study: affine vs projective side faces × front-face triangles n ∈ {4, 8, 16, 32}.
+
+Reference: :func:`andar_py.studies.ref_fold.fold_cube`, the exact per-texel CPU evaluation of
+the same fold (projective map of each trapezoid, the continuous limit of the front-face fan),
+at the same face size, sampling the same camera frame bilinearly. It shares only the region
+definition (S and M) with the renderer, not its triangles, q-coordinates or rasteriser.
+Error: mean absolute difference of the GPU cube map read back from the renderer and the
+reference, 8-bit levels, over all texels of the six faces (the table splits side and front
+faces). Time: the whole reflective frame's render here (median) and the cost model per device.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from . import _rig
+from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+
+__all__ = ["NAME", "run"]
+
+NAME = "fold"
+TRIANGLES = (4, 8, 16, 32)  # front-face fan triangles
+SIDE_FACES = (0, 1, 2, 3)
+FRONT_FACE = 4
+BACK_FACE = 5
+
+
+def _grid(quick: bool) -> list[tuple[bool, int]]:
+    if quick:
+        return [(False, 16), (True, 4), (True, 16)]
+    return list(itertools.product((False, True), TRIANGLES))
+
+
+def steps(cfg: StudyConfig) -> int:
+    """Progress steps this study takes."""
+    return len(_grid(cfg.quick))
+
+
+def run(cfg: StudyConfig) -> StudyResult:
+    """Run the fold study (see the module docstring)."""
+    from .ref_fold import fold_cube
+
+    try:
+        from ..scene.constants import CUBE_FACE_PX, FRONT_TRIANGLES
+    except ImportError as exc:
+        raise StudyUnavailable(f"fold: {exc}") from exc
+    face_px = 128 if cfg.quick else CUBE_FACE_PX
+    material = {"type": "reflective"}
+    reference: np.ndarray | None = None
+    settings = []
+    r = _rig.rig()
+    for projective, n in _grid(cfg.quick):
+        scene = _rig.sphere_scene(
+            material, {"cube_face": face_px, "projective": projective, "front_triangles": n}
+        )
+        frame = _rig.render_frame(scene, keep=True)
+        cube_rgb = _rig.intermediates(frame)["cube[hiro]"]
+        cube = np.asarray(cube_rgb, dtype=np.float64)[..., ::-1]  # RGB → BGR like the frame
+        if reference is None:
+            regions = _rig.fold_regions_of(frame, scene)
+            reference = fold_cube(r.image, regions, face_px)
+        diff = np.abs(cube - reference)
+        err = float(diff.mean())
+        settings.append(
+            Setting(
+                value=f"{'projective' if projective else 'affine'}/n={n}",
+                error=err,
+                error_unit="levels",
+                ms=_rig.render_ms(cfg, scene),
+                ms_model=_rig.modelled_ms(scene),
+                default=projective and n == FRONT_TRIANGLES,
+                details={
+                    "side faces": float(diff[list(SIDE_FACES)].mean()),
+                    "front face": float(diff[FRONT_FACE].mean()),
+                    "back face": float(diff[BACK_FACE].mean()),
+                },
+            )
+        )
+        cfg.tick(f"fold: {settings[-1].value}")
+    return StudyResult(
+        name=NAME,
+        knob="projective × front_triangles",
+        title="Cube-map fold: affine vs projective trapezoids, front-face triangles n",
+        error_unit="levels",
+        reference=(
+            f"mean |GPU cube map - exact CPU fold| over all texels, 8-bit levels ({face_px}² faces)"
+        ),
+        timed="whole reflective frame, 640x480, llvmpipe",
+        settings=tuple(settings),
+        detail_columns=("side faces", "front face", "back face"),
+        notes=(
+            "The exact fold maps side faces by the square → trapezoid homography and the "
+            "front face by the continuous limit of the fan; both sample the frame bilinearly.",
+        ),
+    )
