@@ -26,6 +26,15 @@ Example::
 from __future__ import annotations
 
 from .patterns import MatchMode, Pattern
+from .smoothing import OneEuroPoseFilter
 from .tracker import MarkerPose, MarkerSpec, Tracker, TrackingResult
 
-__all__ = ["MarkerPose", "MarkerSpec", "MatchMode", "Pattern", "Tracker", "TrackingResult"]
+__all__ = [
+    "MarkerPose",
+    "MarkerSpec",
+    "MatchMode",
+    "OneEuroPoseFilter",
+    "Pattern",
+    "Tracker",
+    "TrackingResult",
+]

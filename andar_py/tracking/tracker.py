@@ -43,6 +43,7 @@ from .patterns import (
     interior_grid,
     normalize_samples,
 )
+from .smoothing import OneEuroPoseFilter
 
 if TYPE_CHECKING:
     from ..camera import CameraParams
@@ -288,6 +289,9 @@ class Tracker:
         Squares examined per frame, largest first (ARToolKit: 30).
     min_area : float
         px², smallest square examined.
+    smoothing : OneEuroPoseFilter, optional
+        Filters each marker's reported pose (and modelview) over time against jitter; corners
+        and ``error_px`` stay those of the frame. A marker that is lost starts afresh.
     """
 
     def __init__(
@@ -303,6 +307,7 @@ class Tracker:
         min_confidence: float = MIN_CONFIDENCE,
         max_candidates: int = _cand.MAX_CANDIDATES,
         min_area: float = _cand.MIN_AREA_PX,
+        smoothing: OneEuroPoseFilter | None = None,
     ) -> None:
         for attr in ("K", "width", "height", "ideal_to_observed", "observed_to_ideal"):
             if not hasattr(camera, attr):
@@ -358,11 +363,20 @@ class Tracker:
             res: interior_grid(res, BORDER_FRACTION, SAMPLE_SUPERSAMPLE).reshape(-1, 2)
             for res in self._groups
         }
+        if smoothing is not None and not isinstance(smoothing, OneEuroPoseFilter):
+            raise ConfigError(
+                f"smoothing must be a OneEuroPoseFilter or None, got {type(smoothing).__name__}"
+            )
+        self.smoothing = smoothing
         self._previous: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._frames = 0
 
     def reset(self) -> None:
-        """Forget the previous poses (continuous mode starts afresh)."""
+        """Forget the previous poses (continuous mode and smoothing start afresh)."""
         self._previous.clear()
+        self._frames = 0
+        if self.smoothing is not None:
+            self.smoothing.reset()
 
     # ------------------------------------------------------------------ sampling
     def _sample(self, image: np.ndarray, cands: Sequence[_cand.Candidate], res: int) -> np.ndarray:
@@ -456,13 +470,15 @@ class Tracker:
         return _cand.Candidate(cand.corners, outer, cand.area, cand.inner)
 
     # ------------------------------------------------------------------ main entry
-    def process(self, frame: np.ndarray) -> TrackingResult:
+    def process(self, frame: np.ndarray, *, timestamp_s: float | None = None) -> TrackingResult:
         """Find the registered markers in one frame.
 
         Parameters
         ----------
         frame : (H, W) uint8 grey, (H, W, 3) uint8 BGR or (H, W, 4) uint8 BGRA
             Must be the camera's size. Any strides.
+        timestamp_s : float, optional
+            Capture time, seconds, for ``smoothing``; default: frame count / 30 fps.
 
         Returns
         -------
@@ -498,8 +514,22 @@ class Tracker:
                 markers = self._identify_and_pose(gray, bgr, cands, found)
         if self.continuous:
             self._previous = found
+        if self.smoothing is not None:
+            ts = self._frames / 30.0 if timestamp_s is None else float(timestamp_s)
+            markers = [self._smooth(mk, ts) for mk in markers]
+            for spec in self.specs:
+                if spec.name not in found:
+                    self.smoothing.reset(spec.name)
+        self._frames += 1
         ms = (time.perf_counter() - t0) * 1e3
         return TrackingResult(tuple(markers), w, h, ms, self.camera)
+
+    def _smooth(self, mk: MarkerPose, t_s: float) -> MarkerPose:
+        assert self.smoothing is not None
+        rot, tr = self.smoothing(mk.name, mk.rotation, mk.translation, t_s)
+        return MarkerPose(
+            mk.name, mk.confidence, mk.corners, rot, tr, _modelview(rot, tr), mk.error_px
+        )
 
     def _identify_and_pose(
         self,
