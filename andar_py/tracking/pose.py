@@ -27,7 +27,9 @@ Methods (:data:`ESTIMATORS`)
     ``previous`` the one that agrees with the previous rotation (the frontal "pose flip").
 ``ippe+lm``
     IPPE, then Levenberg–Marquardt on the ideal-pixel reprojection error (both branches,
-    and from ``previous`` as well in continuous mode). The default.
+    and from ``previous`` as well in continuous mode). The default. The refinement runs in
+    OpenCV's ``solvePnPRefineLM`` for speed, with this module's numpy LM as the fallback and
+    the tested reference.
 
 No result is ever NaN or infinite: degenerate input (collinear or mirrored corners, a marker
 seen exactly edge-on, points behind the camera) raises :class:`~andar_py.errors.TrackingError`.
@@ -52,6 +54,7 @@ __all__ = [
     "PoseMethod",
     "estimate_pose",
     "marker_points",
+    "rotation_angle_deg",
 ]
 
 
@@ -74,7 +77,7 @@ MODIFY_MATRIX_STEP_DEG = 10.0  # arModifyMatrix's initial step, degrees
 MODIFY_MATRIX_ITERATIONS = 10
 # Levenberg–Marquardt
 LM_MAX_ITERATIONS = 30
-LM_TOL_PX = 1e-10  # stop when the RMS error improves by less than this (px)
+LM_TOL_PX = 1e-8  # stop when the RMS error improves by less than this (px)
 # Ambiguity: a candidate that agrees with the previous pose may cost at most this much more
 # reprojection error than the best one, max(AMBIGUITY_SLACK_PX, AMBIGUITY_RATIO × best).
 AMBIGUITY_SLACK_PX = 1.0  # px RMS
@@ -156,8 +159,13 @@ def _orthonormalize(R: np.ndarray) -> np.ndarray:
 
 def rotation_angle_deg(Ra: np.ndarray, Rb: np.ndarray) -> float:
     """Angle of ``Ra^T Rb`` in degrees (the geodesic distance between two rotations)."""
-    c = (float(np.trace(Ra.T @ Rb)) - 1.0) / 2.0
-    return math.degrees(math.acos(min(1.0, max(-1.0, c))))
+    Rr = Ra.T @ Rb
+    # atan2(sin, cos) keeps small angles accurate, where acos of the trace loses half the digits.
+    sin = 0.5 * math.sqrt(
+        (Rr[2, 1] - Rr[1, 2]) ** 2 + (Rr[0, 2] - Rr[2, 0]) ** 2 + (Rr[1, 0] - Rr[0, 1]) ** 2
+    )
+    cos = (float(np.trace(Rr)) - 1.0) / 2.0
+    return math.degrees(math.atan2(sin, cos))
 
 
 def _project_ideal(K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray) -> np.ndarray:
@@ -200,10 +208,11 @@ def _translation_lsq(K: np.ndarray, R: np.ndarray, X: np.ndarray, u: np.ndarray)
     A[1::2, 1] = fy
     A[1::2, 2] = cy - u[:, 1]
     b[1::2] = u[:, 1] * W[:, 2] - fy * W[:, 1] - cy * W[:, 2]
-    if np.linalg.cond(A) > MAX_CONDITION:
+    AtA = A.T @ A
+    ev = np.linalg.eigvalsh(AtA)  # ascending; AtA's condition is A's squared
+    if not ev[0] > ev[-1] / MAX_CONDITION**2:
         raise TrackingError("translation is undetermined (degenerate corner geometry)")
-    t, *_ = np.linalg.lstsq(A, b, rcond=None)
-    return t
+    return np.linalg.solve(AtA, A.T @ b)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -483,9 +492,11 @@ def _ippe_rotations(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     for sign in (1.0, -1.0):
         c0 = np.array([Rt[0, 0], Rt[1, 0], sign * b0])
         c1 = np.array([Rt[0, 1], Rt[1, 1], sign * b1])
-        c2 = np.cross(c0, c1)
-        R = _orthonormalize(np.stack([c0, c1, c2], axis=1))
-        out.append(Rv @ R)
+        # Orthonormal by construction; Gram-Schmidt only mops up rounding.
+        c0 = c0 / np.linalg.norm(c0)
+        c1 = c1 - (c0 @ c1) * c0
+        c1 = c1 / np.linalg.norm(c1)
+        out.append(Rv @ np.stack([c0, c1, np.cross(c0, c1)], axis=1))
     return out[0], out[1]
 
 
@@ -519,42 +530,48 @@ def _lm_refine(
     fy, cy = K[1, 1], K[1, 2]
     n = len(X)
 
-    def residual(Rm: np.ndarray, tv: np.ndarray) -> np.ndarray | None:
-        P = X @ Rm.T + tv
+    def residual(Rm: np.ndarray, tv: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        RX = X @ Rm.T
+        P = RX + tv
         z = P[:, 2]
         if not np.all(z > 1e-9):
             return None
         x, y = P[:, 0] / z, P[:, 1] / z
-        r = np.stack([fx * x + sk * y + cx, fy * y + cy], axis=1) - u
-        return r.reshape(-1) if np.all(np.isfinite(r)) else None
+        r = np.empty(2 * n)
+        r[0::2] = fx * x + sk * y + cx - u[:, 0]
+        r[1::2] = fy * y + cy - u[:, 1]
+        return (r, RX) if np.all(np.isfinite(r)) else None
 
-    r = residual(R, t)
-    if r is None:
+    first = residual(R, t)
+    if first is None:
         return R, t
+    r, RX = first
     cost = float(r @ r)
-    lam = 1e-3
+    lam = 1e-6  # starts near Gauss-Newton: IPPE's start is close to the minimum
+    Jp = np.zeros((2 * n, 3))  # d(pixel)/d(P), rows x0, y0, x1, y1, ...
     for _ in range(LM_MAX_ITERATIONS):
-        P = X @ R.T + t
-        RX = X @ R.T
+        P = RX + t
         z = P[:, 2]
-        Jp = np.zeros((2 * n, 3))  # d(pixel)/d(P)
         Jp[0::2, 0] = fx / z
         Jp[0::2, 1] = sk / z
         Jp[0::2, 2] = -(fx * P[:, 0] + sk * P[:, 1]) / z**2
         Jp[1::2, 1] = fy / z
         Jp[1::2, 2] = -fy * P[:, 1] / z**2
-        J = np.zeros((2 * n, 6))
-        for i in range(n):
-            dPdw = -_skew(RX[i])  # d(exp([δ]×) R X)/dδ at δ = 0
-            J[2 * i : 2 * i + 2, :3] = Jp[2 * i : 2 * i + 2] @ dPdw
-            J[2 * i : 2 * i + 2, 3:] = Jp[2 * i : 2 * i + 2]
+        # d(exp([δ]×) R X)/dδ = -[RX]×, and a row a: a·(-[w]×) = w × a.
+        w = np.repeat(RX, 2, axis=0)
+        J = np.empty((2 * n, 6))
+        J[:, 0] = w[:, 1] * Jp[:, 2] - w[:, 2] * Jp[:, 1]
+        J[:, 1] = w[:, 2] * Jp[:, 0] - w[:, 0] * Jp[:, 2]
+        J[:, 2] = w[:, 0] * Jp[:, 1] - w[:, 1] * Jp[:, 0]
+        J[:, 3:] = Jp
         JtJ = J.T @ J
         g = J.T @ r
+        diag = np.diag(np.diag(JtJ) + 1e-12)
         improved = False
+        gain = 0.0
         for _attempt in range(10):
-            Aug = JtJ + lam * np.diag(np.diag(JtJ) + 1e-12)
             try:
-                delta = -np.linalg.solve(Aug, g)
+                delta = -np.linalg.solve(JtJ + lam * diag, g)
             except np.linalg.LinAlgError:
                 lam *= 10.0
                 continue
@@ -563,19 +580,41 @@ def _lm_refine(
                 continue
             R_new = _rodrigues(delta[:3]) @ R
             t_new = t + delta[3:]
-            r_new = residual(R_new, t_new)
-            if r_new is not None:
-                c_new = float(r_new @ r_new)
+            nxt = residual(R_new, t_new)
+            if nxt is not None:
+                c_new = float(nxt[0] @ nxt[0])
                 if c_new < cost:
                     gain = math.sqrt(cost / n) - math.sqrt(c_new / n)
-                    R, t, r, cost = _orthonormalize(R_new), t_new, r_new, c_new
+                    R, t, (r, RX), cost = R_new, t_new, nxt, c_new
                     lam = max(lam / 10.0, 1e-12)
                     improved = True
                     break
             lam *= 10.0
         if not improved or gain < LM_TOL_PX:
             break
-    return R, t
+    return _orthonormalize(R), t
+
+
+def _refine(
+    K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Levenberg–Marquardt refinement: OpenCV's ``solvePnPRefineLM`` (the same minimisation as
+    :func:`_lm_refine`, checked against it in the tests, at a third of the cost), kept only
+    if it is finite and does not raise the error; otherwise :func:`_lm_refine`."""
+    import cv2
+
+    start = _ideal_error(K, R, t, X, u)
+    try:
+        rvec, _ = cv2.Rodrigues(R)
+        rv, tv = cv2.solvePnPRefineLM(X, u, K, None, rvec, t.reshape(3, 1).copy())
+        Rc, _ = cv2.Rodrigues(rv)
+        tc = tv.reshape(3)
+    except cv2.error:
+        return _lm_refine(K, R, t, X, u)
+    if np.all(np.isfinite(Rc)) and np.all(np.isfinite(tc)):
+        if _ideal_error(K, Rc, tc, X, u) <= start:
+            return _orthonormalize(Rc), tc
+    return _lm_refine(K, R, t, X, u)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -719,10 +758,13 @@ def _estimate(
     else:
         raw = _solve_ippe(K, X, u, size)
         if method is PoseMethod.IPPE_LM:
-            raw = [_lm_refine(K, R, t, X, u) for R, t in raw]
+            raw = [_refine(K, R, t, X, u) for R, t in raw]
             if prev is not None:
-                t0 = _translation_lsq(K, prev[0], X, u)
-                raw.append(_lm_refine(K, prev[0], t0, X, u))
+                try:
+                    t0 = _translation_lsq(K, prev[0], X, u)
+                    raw.append(_refine(K, prev[0], t0, X, u))
+                except TrackingError:
+                    pass  # the previous rotation cannot explain these corners at all
     cands = []
     for R, t in raw:
         e = _ideal_error(K, R, t, X, u)

@@ -77,14 +77,14 @@ def test_estimator_names() -> None:
 
 @pytest.mark.parametrize("method", ESTIMATORS)
 def test_noise_free_round_trip_is_exact(cam: CameraParams, method: str) -> None:
-    # Exact corners: every estimator must recover the pose to numerical precision. (The acos
-    # in rotation_angle_deg resolves ~1e-6°; ARToolKit's halving search gets there too.)
+    # Exact corners: every estimator must recover the pose to numerical precision (~1e-10°
+    # measured; ARToolKit's halving angle search gets there too, through its 5 rounds).
     rng = np.random.default_rng(10)
     for _ in range(25):
         R, t = _random_pose(rng)
         est = estimate_pose(_corners(cam, R, t), cam, SIZE_MM, method=method)
         rot, trans = _errors(R, t, est)
-        assert rot < 1e-4 and trans < 1e-6
+        assert rot < 1e-7 and trans < 1e-7
         assert est.error_px < 1e-6
         np.testing.assert_allclose(est.rotation @ est.rotation.T, np.eye(3), atol=1e-12)
         assert np.linalg.det(est.rotation) == pytest.approx(1.0)
