@@ -12,6 +12,8 @@ precision mediump float;
 uniform samplerCube u_env;
 uniform mat3 u_env_from_eye;
 uniform vec3 u_tint;
+uniform vec3 u_light_dir;      // unit vector toward the light, eye space
+uniform float u_highlight;     // strength of the light's specular highlight (0: none)
 #ifdef FRESNEL
 uniform vec3 u_base;
 uniform float u_f0;
@@ -30,5 +32,7 @@ void main()
     float f = fresnel_schlick(clamp(dot(-view, n), 0.0, 1.0), u_f0);
     env = mix(u_base, env, f);
 #endif
-    gl_FragColor = vec4(env, 1.0);
+    // The light the cube map cannot hold (it is only the camera image): a highlight.
+    env += vec3(u_highlight * pow(max(dot(r, u_light_dir), 0.0), 64.0));
+    gl_FragColor = vec4(clamp(env, 0.0, 1.0), 1.0);
 }

@@ -31,6 +31,8 @@ uniform vec2 u_clip;           // (near, far) of the projection, dm
 uniform vec2 u_depth_range;    // packed depth: (nearest eye distance, 1 / range), dm
 uniform float u_eta;           // index of refraction of the object (outside: 1.0)
 uniform vec3 u_tint;
+uniform vec3 u_light_dir;      // unit vector toward the light, eye space
+uniform float u_highlight;     // strength of the light's specular highlight (0: none)
 #ifdef FRESNEL
 uniform float u_f0;
 uniform mat3 u_reflect_from_eye;   // the reflection's map into the cube (a rotation)
@@ -105,5 +107,6 @@ void main()
     float f = fresnel_schlick(clamp(dot(-view, n1), 0.0, 1.0), u_f0);
     color = mix(color, textureCube(u_env, u_reflect_from_eye * reflected).rgb, f);
 #endif
-    gl_FragColor = vec4(color, 1.0);
+    color += vec3(u_highlight * pow(max(dot(reflected, u_light_dir), 0.0), 64.0));
+    gl_FragColor = vec4(clamp(color, 0.0, 1.0), 1.0);
 }

@@ -9,6 +9,7 @@ __all__ = [
     "FOLD_MIN_HALF_PX",
     "FOLD_SIDE_FRACTION",
     "FRAGMENT_UNITS_PER_MM",
+    "FRONT_RINGS",
     "LIGHT_DIR_EYE",
     "NEAR_PAD_MM",
     "RENDER_SIZE",
@@ -23,6 +24,7 @@ FOLD_MIN_HALF_PX = 2.0  # px, smallest half-size of the back-face rectangle (SSB
 # "we then find the midpoints of the lines from the corrected SSBB and the corners of the
 # image"); the ring outside that rectangle becomes the front face.
 FOLD_SIDE_FRACTION = 0.5
+FRONT_RINGS = 6  # rings each front-face sector is cut into (continuity between sectors)
 LIGHT_DIR_EYE = (-0.35, 0.55, 0.76)  # unit-ish, toward the light, eye space (upper left, front)
 AMBIENT_DEFAULT = 0.25  # fraction of albedo
 NEAR_PAD_MM = 1.0  # mm, extra room around an object's depth range for packed depth

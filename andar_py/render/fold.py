@@ -36,10 +36,12 @@ Faces and their image regions (cube corners ``(X, Y, Z)`` with entries +-1):
 * +X / -X / +Y / -Y (sides): the trapezoid between S and M on that side; the face's
   corners with Z = -1 are S's corners, those with Z = +1 are M's.
 * +Z (front, behind the viewer): the ring between M and the image border, cut into
-  ``front_triangles`` triangles (a multiple of 4) fanned around the face centre. A fan
-  triangle's rim edge on the face boundary is the matching piece of M's boundary (so
-  the front face continues the side faces without a seam); its apex at the face centre
-  is the point of the image border in the middle of that piece.
+  ``front_triangles`` sectors (a multiple of 4) fanned around the face centre. A
+  sector's rim edge on the face boundary is the matching piece of M's boundary (so the
+  front face continues the side faces without a seam) and its apex at the face centre
+  the image border; in between it is cut into FRONT_RINGS rings, the point at fraction
+  r of the way out showing ``lerp(border, M, r)``, so neighbouring sectors share their
+  edges and the only seam left is within the innermost ring.
 
 Each face is drawn into the cube map with its cube points mapped to the face's NDC by
 GL's cube-map table (ES 2.0 §3.7.5, Table 3.21), ``(x_ndc, y_ndc) = (s_c, t_c) / |m_a|``
@@ -77,6 +79,7 @@ from .constants import (
     FOLD_MARGIN_MIN_PX,
     FOLD_MIN_HALF_PX,
     FOLD_SIDE_FRACTION,
+    FRONT_RINGS,
 )
 
 __all__ = [
@@ -337,20 +340,39 @@ def _perimeter(n: int) -> np.ndarray:
 
 
 def _front_fan(inner: Rect, side: Rect, size: tuple[int, int], n: int) -> np.ndarray:
+    """The front face: n sectors around its centre, each cut into FRONT_RINGS rings.
+
+    A front-face point at fraction r of the way from the centre to the rim point F(tau)
+    shows the image point ``lerp(B(tau), M(tau), r)``: the rim is M's boundary (seamless
+    with the side faces), the centre the image border B. Sectors share their edges, so
+    the only discontinuity left is inside the innermost ring, where every B(tau) meets.
+    """
     outer = _image_rect(size)
     rim = _perimeter(n)
+    radii = np.linspace(0.0, 1.0, FRONT_RINGS + 1)
     rows = []
+
+    def vertex(p: np.ndarray, r: float) -> np.ndarray:
+        face_pt = np.array([[p[0] * r, p[1] * r, 1.0]])
+        if r == 0.0:
+            face_pt = np.array([[0.0, 0.0, 1.0]])
+        img = (1.0 - r) * outer.point(p[0], p[1]) + r * side.point(p[0], p[1])
+        tex = _tex(img[None, :], size)
+        return np.hstack([face_ndc(4, face_pt), tex, np.ones((1, 1))])[0]
+
     for k in range(n):
         a, b = rim[k], rim[k + 1]
-        mid = 0.5 * (a + b)
-        # Push the mid-point out to the square's boundary (it already is, corners included).
-        apex_img = outer.point(mid[0], mid[1])
-        cube = np.array([[0.0, 0.0, 1.0], [a[0], a[1], 1.0], [b[0], b[1], 1.0]])
-        img = np.vstack([apex_img, side.point(a[0], a[1]), side.point(b[0], b[1])])
-        ndc = face_ndc(4, cube)
-        tex = _tex(img, size)
-        rows.append(np.hstack([ndc, tex, np.ones((3, 1))]))
-    return np.vstack(rows).astype(np.float32)
+        for j in range(FRONT_RINGS):
+            r0, r1 = radii[j], radii[j + 1]
+            a0, b0, a1, b1 = vertex(a, r0), vertex(b, r0), vertex(a, r1), vertex(b, r1)
+            if j == 0:
+                # The centre: one triangle (a quad would be degenerate there).
+                mid = 0.5 * (a + b)
+                c = vertex(mid, 0.0)
+                rows += [c, a1, b1]
+            else:
+                rows += [a0, a1, b1, a0, b1, b0]
+    return np.asarray(rows, dtype=np.float32)
 
 
 def env_from_eye(projection: np.ndarray, inner: Rect, size: tuple[int, int]) -> np.ndarray:

@@ -59,6 +59,7 @@ class ReflectiveMaterial:
     fresnel: bool = False
     f0: float = 0.04
     base: Rgb = (0.05, 0.05, 0.05)
+    highlight: float = 0.6  # specular highlight of the camera-fixed light (0: none)
 
     kind = MaterialKind.REFLECTIVE
 
@@ -75,6 +76,7 @@ class RefractiveMaterial:
     tint: Rgb = (1.0, 1.0, 1.0)
     fresnel: bool = False
     f0: float | None = None
+    highlight: float = 0.6  # specular highlight of the camera-fixed light (0: none)
 
     kind = MaterialKind.REFRACTIVE
 

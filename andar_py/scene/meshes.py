@@ -124,10 +124,16 @@ def _normalized(v: np.ndarray) -> np.ndarray:
     return out.astype(np.float32)
 
 
+def _snap(a) -> np.ndarray:
+    """float32 copy with |x| < 1e-12 set to 0 (sin(pi) residues would underflow when squared)."""
+    a = np.asarray(a, dtype=np.float64)
+    return np.ascontiguousarray(np.where(np.abs(a) < 1e-12, 0.0, a), dtype=np.float32)
+
+
 def _make(positions, normals, faces, texcoords=None, name="mesh") -> Mesh:
     return Mesh(
-        positions=np.ascontiguousarray(positions, dtype=np.float32),
-        normals=np.ascontiguousarray(normals, dtype=np.float32),
+        positions=_snap(positions),
+        normals=_snap(normals),
         faces=np.ascontiguousarray(faces, dtype=np.int32).reshape(-1, 3),
         texcoords=None if texcoords is None else np.ascontiguousarray(texcoords, np.float32),
         name=name,

@@ -256,6 +256,12 @@ def _tname(v: Any) -> str:
     return type(v).__name__
 
 
+def _multiple_of_4(r: _Reader, n: int) -> int:
+    if n % 4:
+        r.fail(f"expected a multiple of 4 (a sector per face edge), got {n!r}", "front_triangles")
+    return n
+
+
 def _read_options(r: _Reader) -> RenderOptions:
     face = r.integer("cube_face", CUBE_FACE_PX, 16, 2048)
     if face & (face - 1):
@@ -265,7 +271,7 @@ def _read_options(r: _Reader) -> RenderOptions:
         ssbb=r.choice("ssbb", SsbbMode, SsbbMode.APPROXIMATE),
         ssbb_scale=r.number("ssbb_scale", SSBB_SCALE, lo=1.0),
         projective=r.boolean("projective", True),
-        front_triangles=r.integer("front_triangles", FRONT_TRIANGLES, 4, 256),
+        front_triangles=_multiple_of_4(r, r.integer("front_triangles", FRONT_TRIANGLES, 4, 256)),
         depth=r.choice("depth", DepthMode, DepthMode.AUTO),
         thickness=r.choice("thickness", ThicknessMode, ThicknessMode.VIEW),
     )
@@ -289,6 +295,7 @@ def _read_material(r: _Reader) -> Material:
             fresnel=r.boolean("fresnel", False),
             f0=r.number("f0", ReflectiveMaterial.f0, lo=0.0),
             base=r.color("base", ReflectiveMaterial.base),
+            highlight=r.number("highlight", ReflectiveMaterial.highlight, lo=0.0),
         )
     else:
         f0 = r.get("f0")
@@ -297,6 +304,7 @@ def _read_material(r: _Reader) -> Material:
             tint=r.color("tint", RefractiveMaterial.tint),
             fresnel=r.boolean("fresnel", False),
             f0=None if f0 is None else r.number("f0", 0.0, lo=0.0),
+            highlight=r.number("highlight", RefractiveMaterial.highlight, lo=0.0),
         )
     r.done()
     return mat

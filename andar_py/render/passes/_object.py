@@ -8,9 +8,9 @@ from typing import Any
 import numpy as np
 
 from ...scene import SceneObject
-from ..constants import FRAGMENT_UNITS_PER_MM, NEAR_PAD_MM
+from ..constants import FRAGMENT_UNITS_PER_MM, LIGHT_DIR_EYE, NEAR_PAD_MM
 
-__all__ = ["ObjectDraw", "depth_range", "transform_uniforms"]
+__all__ = ["ObjectDraw", "depth_range", "light_direction", "transform_uniforms"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,3 +72,9 @@ def depth_range(draw: ObjectDraw, near: float, pad: float = NEAR_PAD_MM) -> tupl
     farthest = max(float(dist.max()) + pad, nearest + 2.0 * pad)
     k = FRAGMENT_UNITS_PER_MM
     return nearest * k, 1.0 / ((farthest - nearest) * k)
+
+
+def light_direction() -> np.ndarray:
+    """Unit vector toward the camera-fixed light, eye space, (3,) float64."""
+    v = np.asarray(LIGHT_DIR_EYE, dtype=np.float64)
+    return v / np.linalg.norm(v)

@@ -5,10 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numpy as np
-
-from ..constants import LIGHT_DIR_EYE
-from ._object import ObjectDraw, transform_uniforms
+from ._object import ObjectDraw, light_direction, transform_uniforms
 from .base import Pass, PassTarget
 
 if TYPE_CHECKING:
@@ -39,11 +36,10 @@ class DiffusePass(Pass):
     def run(self, state: FrameState) -> None:
         gpu = state.gpu
         mat = self.draw.obj.material
-        light = np.asarray(LIGHT_DIR_EYE, dtype=np.float64)
         uniforms = transform_uniforms(self.draw, state.projection)
         uniforms.update(
             u_color=mat.color,  # type: ignore[union-attr]
-            u_light_dir=light / np.linalg.norm(light),
+            u_light_dir=light_direction(),
             u_ambient=mat.ambient,  # type: ignore[union-attr]
         )
         gpu.bind_screen()

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ._object import ObjectDraw, transform_uniforms
+from ._object import ObjectDraw, light_direction, transform_uniforms
 from .base import Pass, PassTarget
 
 if TYPE_CHECKING:
@@ -49,6 +49,8 @@ class ReflectPass(Pass):
         uniforms.update(
             u_env_from_eye=state.resources[f"reflect_env[{marker}]"],
             u_tint=mat.tint,  # type: ignore[union-attr]
+            u_light_dir=light_direction(),
+            u_highlight=mat.highlight,  # type: ignore[union-attr]
             u_base=mat.base,  # type: ignore[union-attr]
             u_f0=mat.f0,  # type: ignore[union-attr]
         )

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from ...scene import DepthMode, ThicknessMode
 from ..constants import FRAGMENT_UNITS_PER_MM
-from ._object import ObjectDraw, depth_range, transform_uniforms
+from ._object import ObjectDraw, depth_range, light_direction, transform_uniforms
 from .base import Pass, PassTarget
 
 if TYPE_CHECKING:
@@ -78,6 +78,8 @@ class RefractPass(Pass):
             u_depth_range=rng,
             u_eta=mat.eta,  # type: ignore[union-attr]
             u_tint=mat.tint,  # type: ignore[union-attr]
+            u_light_dir=light_direction(),
+            u_highlight=mat.highlight,  # type: ignore[union-attr]
             u_f0=mat.reflectance,  # type: ignore[union-attr]
         )
         textures = {

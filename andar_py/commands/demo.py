@@ -1,0 +1,72 @@
+"""``andar demo``: the bundled scenes on the bundled Hiro frame → PNGs and a summary.
+
+Renders a reflective sphere, a refractive sphere, and both beside a diffuse cube on the
+synthetic Hiro frame (:func:`andar_py.tracking.synth.default_frame`), writes
+``<scene>.png``, ``frame.png`` and ``summary.json`` / ``summary.txt`` (passes and modelled
+FPS per device) into ``--out`` (default ``andar_out/``, replaced atomically), and prints
+the paths. Needs nothing but the installed package.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+HELP = "render the bundled reflective/refractive scenes on the bundled Hiro frame"
+
+DEFAULT_OUT = "andar_out"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--device", default="xoom", help="device profile to render under (xoom)")
+    parser.add_argument("--mode", default="emulate", choices=("emulate", "strict"))
+    parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help="output folder")
+
+
+def run(args: argparse.Namespace) -> int:
+    import cv2
+
+    from .._io import atomic_dir
+    from ..cli import emit_json
+    from ..render import Renderer
+    from ..scene.bundled import BUNDLED_SCENES, bundled_scene
+    from ..tracking.synth import default_camera, default_frame
+    from .render import cost_summary, track_and_render
+
+    synth = default_frame()
+    frame = synth.image.copy()
+    h, w = frame.shape[:2]
+    camera = default_camera()
+    out_dir = Path(args.out)
+    summary: dict[str, dict] = {}
+    with Renderer(args.device, (w, h), args.mode) as renderer, atomic_dir(out_dir) as tmp:
+        cv2.imwrite(str(tmp / "frame.png"), frame)
+        for name in BUNDLED_SCENES:
+            out, tracking = track_and_render(
+                bundled_scene(name), frame, camera=camera, renderer=renderer
+            )
+            cv2.imwrite(str(tmp / f"{name}.png"), out.image)
+            summary[name] = {
+                "png": f"{name}.png",
+                "passes": out.passes,
+                "markers": [m.name for m in tracking.markers],
+                "fragments": int(out.stats["fragments"]),
+                "cost": cost_summary(out.trace),
+            }
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        lines = [f"andar demo on {args.device} ({args.mode}), frame {w}x{h}"]
+        for name, s in summary.items():
+            fps = ", ".join(f"{d} {c['fps']:.1f} FPS" for d, c in s["cost"].items())
+            lines.append(f"{name}: {' > '.join(s['passes'])}")
+            lines.append(f"    modelled: {fps}")
+        (tmp / "summary.txt").write_text("\n".join(lines) + "\n")
+    paths = [out_dir / "frame.png", *(out_dir / f"{n}.png" for n in summary)]
+    paths += [out_dir / "summary.json", out_dir / "summary.txt"]
+    if args.json:
+        emit_json({"out": str(out_dir), "files": [str(p) for p in paths], "scenes": summary})
+    else:
+        print("\n".join(lines[1:]))
+        for p in paths:
+            print(p)
+    return 0
