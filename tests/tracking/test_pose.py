@@ -338,3 +338,20 @@ def test_bad_arguments_raise_config_error(cam: CameraParams) -> None:
         estimate_pose(good, cam, SIZE_MM, previous=42)
     with pytest.raises(ConfigError, match="camera must be a CameraParams"):
         estimate_pose(good, "camera_para.dat", SIZE_MM)  # type: ignore[arg-type]
+
+
+def test_ippe_lm_falls_back_to_numpy_lm_when_opencv_refinement_fails(
+    cam: CameraParams, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    rng = np.random.default_rng(21)
+    R, t = _random_pose(rng)
+    c = _corners(cam, R, t) + rng.normal(0.0, 0.2, (4, 2))
+    reference = estimate_pose(c, cam, SIZE_MM, method="ippe+lm")
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise cv2.error("simulated failure")
+
+    monkeypatch.setattr(cv2, "solvePnPRefineLM", broken)
+    fallback = estimate_pose(c, cam, SIZE_MM, method="ippe+lm")
+    assert rotation_angle_deg(reference.rotation, fallback.rotation) < 1e-2
+    assert fallback.error_px == pytest.approx(reference.error_px, abs=1e-6)
