@@ -437,6 +437,12 @@ class DeviceContext:
 
     def release(self) -> None:
         """Release every GL object made here (and the context if this object created it)."""
+        try:
+            # moderngl re-binds the "current" framebuffer after creating others: make it the
+            # context's default one, not one of ours that is about to be deleted.
+            self.ctx.detect_framebuffer(0).use()
+        except Exception:  # no default framebuffer to park on: nothing to protect
+            pass
         for obj in self._owned:
             try:
                 obj.release()

@@ -20,6 +20,7 @@ from __future__ import annotations
 import enum
 import json
 import math
+import numbers
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
@@ -345,15 +346,21 @@ class FrameTrace:
 
 
 def _count(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool):
+        if value < 0:
+            raise FormatError(f"trace event field {name!r} must be >= 0, got {value!r}")
+        return int(value)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
         raise FormatError(f"trace event field {name!r} must be a finite count, got {value!r}")
     if value < 0:
         raise FormatError(f"trace event field {name!r} must be >= 0, got {value!r}")
-    return int(value)
+    return int(float(value))
 
 
 def _rate(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool):
+        value = min(int(value), 10**300)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
         raise FormatError(f"trace event field {name!r} must be a finite number, got {value!r}")
     if value < 0:
         raise FormatError(f"trace event field {name!r} must be >= 0, got {value!r}")
