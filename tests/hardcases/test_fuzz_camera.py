@@ -123,10 +123,6 @@ def test_every_truncation_of_the_real_dat_files_parses_or_names_the_file(fixture
 _SPECIAL = [math.nan, math.inf, -math.inf, 0.0, -0.0, 1e308, -1e308, 5e-324]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="reported: CAM, 1e308 / 5e-324 in mat or factors escapes as FloatingPointError",
-)
 @pytest.mark.parametrize("version", sorted(DAT_SIZES))
 @given(st.data())
 def test_non_finite_or_extreme_doubles_in_any_dat_field_raise_format_error_or_stay_finite(

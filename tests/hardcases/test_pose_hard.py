@@ -12,8 +12,9 @@ Tolerances (stated per estimator)
   relative. Both solve the exact homography in closed form (+ LM), so only float64 rounding
   through the undistortion (1e-9 px) and the SVD remains; grazing angles amplify it by
   ~1/cos(tilt) ≤ 600.
-- Exact corners, ``artoolkit``: reprojection ≤ 1 px. arGetTransMat stops once the mean squared
-  error is below ``AR_GET_TRANS_MAT_MAX_FIT_ERROR`` (1 px²), so that is all it promises.
+- Exact corners, ``artoolkit``: reprojection ≤ 1.05 px. arGetTransMat (and arGetTransMatCont)
+  stop once the mean squared ideal-pixel error is below 1 px² (``AR_GET_TRANS_MAT_MAX_FIT_ERROR``),
+  so that is all they promise; the distortion stretches it by up to 5 % in observed pixels.
 - Noisy corners, ``ippe+lm`` on a distortion-free camera: the RMS residual is at most the RMS
   of the noise itself (the true pose is a candidate the least-squares fit can only improve on),
   plus 1e-6 px.
@@ -48,7 +49,9 @@ FACING = np.diag([1.0, -1.0, -1.0])  # marker frame (y up, z to viewer) → came
 EXACT_PX = 1e-6
 EXACT_DEG = 1e-3
 EXACT_REL_T = 1e-6
-ARTOOLKIT_FIT_PX = 1.0
+# arGetTransMat's threshold is 1 px RMS in *ideal* pixels; the bundled camera's v1 distortion
+# maps that to at most 5 % more in the observed pixels error_px is measured in
+ARTOOLKIT_FIT_PX = 1.05
 
 
 def reals(lo: float, hi: float) -> st.SearchStrategy[float]:
@@ -319,10 +322,6 @@ def test_continuous_mode_with_a_wrong_previous_pose_still_fits_the_corners(
     assert p.error_px <= AMBIGUITY_SLACK_PX + EXACT_PX
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="reported: CAM, artoolkit continuous mode does not fall back to arGetTransMat",
-)
 @given(reals(0.0, 360.0), reals(90.0, 180.0))
 def test_artoolkit_continuous_mode_with_a_back_facing_previous_pose_falls_back_to_a_full_fit(
     axis, angle

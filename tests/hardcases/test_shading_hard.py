@@ -28,6 +28,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from andar_py.camera import FAR_MM, NEAR_MM
+from andar_py.render.constants import FRAGMENT_UNITS_PER_MM
 from glsl_es import SHADER_DIR
 
 from . import _mirror as m
@@ -113,29 +115,26 @@ def test_safe_normalize_just_above_the_threshold_is_unit_length(theta, phi, log_
         assert abs(float(np.linalg.norm(out)) - 1.0) <= UNIT_TOL[p] * 4
 
 
-@pytest.mark.parametrize(
-    "p",
-    [
-        FP20,
-        pytest.param(
-            FP16,
-            marks=pytest.mark.xfail(
-                strict=True, reason="reported: RENDER, dot(v, v) overflows fp16 for |v| > 256 mm"
-            ),
-        ),
-    ],
-    ids=str,
-)
+@pytest.mark.parametrize("p", [FP20, FP16], ids=str)
 def test_safe_normalize_of_eye_positions_stays_unit_in_mediump(p):
-    # v_eye_position of a marker 50 mm .. 5 m away (the default clip range)
+    # v_eye_position of a marker 50 mm .. 5 m away (the default clip range), in the units the
+    # renderer hands the fragment stage (decimetres: |v|² stays far below fp16's 65504)
     rng = np.random.default_rng(8)
     dirs = rng.normal(size=(200, 3))
     dirs[:, 2] = -np.abs(dirs[:, 2]) - 0.5
     dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
-    v = dirs * np.geomspace(50.0, 5000.0, 200)[:, None]
+    v = dirs * np.geomspace(NEAR_MM, FAR_MM, 200)[:, None] * FRAGMENT_UNITS_PER_MM
     out = m.safe_normalize(v, [0.0, 0.0, -1.0], p)
     assert np.all(np.isfinite(out))
     np.testing.assert_allclose(np.linalg.norm(out, axis=1), 1.0, atol=UNIT_TOL[p] * 4)
+
+
+def test_safe_normalize_in_fp16_overflows_past_256_units_so_lengths_must_stay_scaled():
+    # documents why the fragment stage works in decimetres: in millimetres an eye position of
+    # 300 mm would square past fp16's 65504 and normalise to the zero vector
+    v = np.array([[0.0, 0.0, -300.0]])
+    assert not np.any(m.safe_normalize(v, [0.0, 0.0, -1.0], FP16))
+    assert FAR_MM * FRAGMENT_UNITS_PER_MM * math.sqrt(3) < 256.0
 
 
 # ---------------------------------------------------------------------------------------------

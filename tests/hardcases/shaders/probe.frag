@@ -3,7 +3,9 @@
 // built-in the shipped shaders rely on) on the inputs v_a, v_b and writes the result to a float
 // render target. One PROBE_* define picks the operation (see tests/hardcases/test_shading_gl.py).
 
-#ifdef GL_FRAGMENT_PRECISION_HIGH
+// PROBE_MEDIUMP evaluates in mediump, as every shipped object shader declares (Mesa's llvmpipe
+// runs mediump as fp16); by default highp, to check the formulas themselves.
+#if defined(GL_FRAGMENT_PRECISION_HIGH) && !defined(PROBE_MEDIUMP)
 precision highp float;
 #else
 precision mediump float;
