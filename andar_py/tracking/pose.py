@@ -777,9 +777,11 @@ def _estimate(
         )
     k = _select(cands, prev)
 
-    def finish(R: np.ndarray, t: np.ndarray, alt: PoseEstimate | None) -> PoseEstimate:
-        proj = camera.project(X @ R.T + t)
-        return PoseEstimate(R, t, _rms(proj, corners), alt, method.value)
+    def finish(i: int, alt: PoseEstimate | None) -> PoseEstimate:
+        R, t, ideal_err = cands[i]
+        err = _rms(camera.project(X @ R.T + t), corners)
+        # A lens model can blow up far outside its image; the ideal-pixel error stands in then.
+        return PoseEstimate(R, t, err if math.isfinite(err) else ideal_err, alt, method.value)
 
     alternative = None
     others = [i for i in range(len(cands)) if i != k]
@@ -787,5 +789,5 @@ def _estimate(
         # The other branch of the ambiguity: the candidate whose rotation differs most.
         j = max(others, key=lambda i: rotation_angle_deg(cands[k][0], cands[i][0]))
         if rotation_angle_deg(cands[k][0], cands[j][0]) > 1e-6:
-            alternative = finish(cands[j][0], cands[j][1], None)
-    return finish(cands[k][0], cands[k][1], alternative)
+            alternative = finish(j, None)
+    return finish(k, alternative)
