@@ -672,6 +672,7 @@ class DeviceContext:
             incomplete = incomplete or "mipmap_incomplete"
         gl_size = size if allocated else (1, 1)
         tex_gl = self.ctx.texture(gl_size, components, dtype=dtype)
+        _luminance_swizzle(tex_gl, components)
         self._owned.append(tex_gl)
         self._apply_sampling(
             tex_gl, wrap, min_filter if made_mips else _no_mip(min_filter), mag_filter
@@ -763,6 +764,7 @@ class DeviceContext:
             allocated, incomplete = False, incomplete or "format_sample"
         n = face_size if allocated else 1
         cube_gl = self.ctx.texture_cube((n, n), components, dtype=dtype)
+        _luminance_swizzle(cube_gl, components)
         self._owned.append(cube_gl)
         mgl = self._mgl
         cube_gl.filter = (getattr(mgl, min_filter.upper()), getattr(mgl, mag_filter.upper()))
@@ -1152,6 +1154,7 @@ class DeviceContext:
         components: int = 3,
         viewport: tuple[int, int, int, int] | None = None,
         bgr: bool = True,
+        record: bool = True,
     ) -> np.ndarray:
         """Read pixels back (``glReadPixels``), recorded as a readback.
 
@@ -1163,6 +1166,10 @@ class DeviceContext:
             GL window coordinates (origin bottom-left).
         bgr : bool
             Return BGR(A) channel order (OpenCV), else RGB(A).
+        record : bool
+            Record a readback event (default). Pass False when the read only stands in for
+            the display (taking the headless frame's picture is not something the device
+            app did, and a readback serialises CPU and GPU in the cost model).
 
         Returns
         -------
@@ -1176,7 +1183,8 @@ class DeviceContext:
             raise ConfigError(f"components must be 3 or 4, got {components!r}")
         vp = viewport or (0, 0, *target.size)
         w, h = vp[2], vp[3]
-        self._builder.readback(target.target, w * h * 4, "rgba8", (w, h))
+        if record:
+            self._builder.readback(target.target, w * h * 4, "rgba8", (w, h))
         raw = target.gl.read(viewport=vp, components=components)
         img = np.frombuffer(raw, dtype=np.uint8).reshape(h, w, components)[::-1]
         if bgr:
@@ -1361,8 +1369,6 @@ class DeviceContext:
         if analyze is not None:
             try:
                 report = analyze(vertex, fragment, self.profile)
-            except ShaderError:
-                raise
             except Exception:  # the validator cannot run here (e.g. glslang missing)
                 report = None
             if report is not None:
@@ -1651,11 +1657,25 @@ class DeviceContext:
         else:
             copy = self.ctx.texture(tex.gl.size, tex.components, tex.gl.read(), dtype=tex.dtype)
         copy.filter = tex.gl.filter
+        if not (isinstance(tex, Texture) and tex.depth):
+            _luminance_swizzle(copy, tex.components)
         return copy
 
 
 # ----------------------------------------------------------------------------------------
 # helpers
+
+
+def _luminance_swizzle(tex_gl: Any, components: int) -> None:
+    """Make 1- and 2-component textures sample as GLES LUMINANCE / LUMINANCE_ALPHA.
+
+    Desktop GL stores them as R8 / RG8, which sample (r, 0, 0, 1) / (r, g, 0, 1); GLES gives
+    (L, L, L, 1) / (L, L, L, A).
+    """
+    if components == 1:
+        tex_gl.swizzle = "RRR1"
+    elif components == 2:
+        tex_gl.swizzle = "RRRG"
 
 
 def _no_mip(min_filter: str) -> str:
