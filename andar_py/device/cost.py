@@ -87,6 +87,7 @@ __all__ = [
     "estimate",
     "fit_parameter",
     "tracking_cost",
+    "without_display_readback",
 ]
 
 #: Camera preview rate, the ceiling of the tracking rate (Hz).
@@ -453,8 +454,27 @@ class CalibrationReport:
         return "\n".join(lines)
 
 
+def without_display_readback(trace: FrameTrace) -> FrameTrace:
+    """``trace`` without screen readbacks that come after its last draw.
+
+    A headless renderer reads the finished screen to get its picture; the device app showed it
+    instead (eglSwapBuffers), so that read is not part of the paper's workload.
+    """
+    events = list(trace.events)
+    last_draw = max((i for i, e in enumerate(events) if isinstance(e, Draw)), default=-1)
+    kept = tuple(
+        e
+        for i, e in enumerate(events)
+        if not (isinstance(e, Readback) and e.source == SCREEN and i > last_draw)
+    )
+    return FrameTrace(kept, trace.meta)
+
+
 def calibration_report(
-    trace_by_device: Mapping[str, FrameTrace], *, tolerance: float = PAPER_TOLERANCE
+    trace_by_device: Mapping[str, FrameTrace],
+    *,
+    tolerance: float = PAPER_TOLERANCE,
+    drop_display_readback: bool = True,
 ) -> CalibrationReport:
     """Compare the model on each device's reflection trace with the paper's figure.
 
@@ -463,6 +483,10 @@ def calibration_report(
     trace_by_device : mapping device name → FrameTrace
         The paper's reflection workload rendered (or hand-built) at each device's screen size,
         for any of ``droid``, ``harmony``, ``xoom``.
+    tolerance : float
+        Allowed relative error of the FPS.
+    drop_display_readback : bool
+        Ignore a final screen readback (see :func:`without_display_readback`).
 
     Returns
     -------
@@ -471,6 +495,8 @@ def calibration_report(
     """
     rows = []
     for device, trace in trace_by_device.items():
+        if drop_display_readback:
+            trace = without_display_readback(trace)
         if device not in PAPER_FPS:
             raise ProfileError(f"no paper figure for device {device!r}; known: {sorted(PAPER_FPS)}")
         p = load_profile(device)

@@ -267,7 +267,8 @@ def bench_trace(
     """The trace ``andar bench devices`` costs: a real render when the renderer offers one.
 
     Uses ``andar_py.render.bench_trace(effect, profile, order=order)`` if that function exists
-    (and returns a FrameTrace), otherwise :func:`effect_trace`.
+    (and returns a FrameTrace; a final screen readback, the headless display, is dropped),
+    otherwise :func:`effect_trace`.
     """
     p = load_profile(profile)
     if prefer_render:
@@ -275,7 +276,9 @@ def bench_trace(
         if hook is not None:
             trace = hook(effect, p, order=order)
             if isinstance(trace, FrameTrace):
-                return trace
+                from .cost import without_display_readback
+
+                return without_display_readback(trace)
     return effect_trace(effect, p, order=order)
 
 

@@ -93,3 +93,22 @@ def test_reordering_fbo_passes_saves_gpu_time_on_the_tiler():
     xp = estimate(effect_trace("reflection", "xoom", order="paper"), "xoom")
     xf = estimate(effect_trace("reflection", "xoom", order="fbo_first"), "xoom")
     assert 0 <= xp.gpu_ms - xf.gpu_ms < paper.gpu_ms - first.gpu_ms
+
+
+def test_bench_trace_uses_the_renderer_hook_when_present(monkeypatch):
+    import andar_py.device.workloads as workloads
+    from andar_py.device.trace import TraceBuilder
+
+    def hook(effect, profile, *, order):
+        b = TraceBuilder(meta={"source": "render", "effect": effect, "order": order})
+        b.bind_framebuffer("screen", profile.display.size)
+        b.draw("bg", fragments=10, cycles_per_fragment=1)
+        b.readback("screen", 40, "rgba8", (5, 2))
+        return b.build()
+
+    monkeypatch.setattr(workloads, "_render_hook", lambda: hook)
+    t = workloads.bench_trace("diffuse", "xoom", order="paper")
+    assert t.meta["source"] == "render" and t.meta["order"] == "paper"
+    assert t.counts().get("readback", 0) == 0  # the display stand-in is dropped
+    hand = workloads.bench_trace("diffuse", "xoom", prefer_render=False)
+    assert hand.meta["source"] == "hand-built"
