@@ -17,6 +17,11 @@ rasteriser, no texture-coordinate interpolation and no q-coordinates:
   the image border in that direction. A fan of ``n`` triangles with affine coordinates equals
   this map on its rim and differs inside by ``(1 - rho) |B(mid) - B(e)|``, which shrinks as 1/n.
 
+The fold is continuous across every edge (the regions meet), and seamless in parametrisation
+across the edges with the back and front faces; along the diagonal edges between two side
+faces each trapezoid's homography spaces the same image segment differently, the projective
+fold's inherent seam.
+
 Texels are addressed by the GL cube-map table (:mod:`.ref_cubemap`); the camera frame is
 sampled bilinearly at the exact image point with edge clamping, as a LINEAR, CLAMP_TO_EDGE
 texture would be. Fold frame: X right, Y up, Z toward the viewer; image pixels: origin
