@@ -418,7 +418,7 @@ def test_v1_undistortion_round_trips_for_any_lens_in_image(
 ) -> None:
     cam = CameraParams.from_artoolkit(640, 480, CLASSIC_MAT, 1, (318.5, 263.5, f, s))
     ideal = cam.observed_to_ideal([[ox, oy]])
-    np.testing.assert_allclose(cam.ideal_to_observed(ideal), [[ox, oy]], atol=1e-6)
+    assert np.abs(cam.ideal_to_observed(ideal) - [[ox, oy]]).max() <= 1e-6
 
 
 def test_undistortion_beyond_the_fold_is_finite_and_never_worse_than_the_start() -> None:

@@ -259,9 +259,10 @@ def test_pose_stays_finite_at_grazing_angles_and_any_scale(
     tilt: float, az: float, dist: float, size: float, noise: float, seed: int
 ) -> None:
     cam = CameraParams.load(data_path("camera_para.dat"))
-    R = _axis_angle([math.cos(az), math.sin(az), 0.0], tilt) @ FACING
-    t = np.array([0.05 * dist, -0.03 * dist, dist])
-    P = marker_points(size) @ R.T + t
+    with np.errstate(under="ignore"):  # hypothesis picks subnormal angles; harmless here
+        R = _axis_angle([math.cos(az), math.sin(az), 0.0], tilt) @ FACING
+        t = np.array([0.05 * dist, -0.03 * dist, dist])
+        P = marker_points(size) @ R.T + t
     if np.any(P[:, 2] <= 1.0):
         return
     c = cam.project(P) + np.random.default_rng(seed).normal(0.0, noise, (4, 2))
