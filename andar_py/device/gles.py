@@ -36,8 +36,13 @@ Modes
                                  *previous* contents (what a tiler does), via a snapshot.
     ``fragment_highp``,          compile/link failures on the device; emulate records the
     ``vertex_texture_fetch``,    warning and renders anyway so the rest of the frame can be
-    ``uniform_vectors``, ...     inspected (llvmpipe has the resources).
+    ``uniform_packing``,         inspected (llvmpipe has the resources). Rule names are the
+    ``varying_packing``,         shader validator's (andar_py.glsl.analyze_program).
+    ``attribute_count``,
+    ``sampler_count``
     ``texture_units``            more samplers than MAX_TEXTURE_IMAGE_UNITS: extra ones black.
+    ``element_index_uint``       32-bit indices without GL_OES_element_index_uint:
+                                 GL_INVALID_ENUM, draws of that geometry do nothing.
     ============================ ==========================================================
 
 Conventions
@@ -295,6 +300,7 @@ class Geometry:
     vertex_count: int
     index_buffer: Any = None
     index_count: int = 0
+    invalid_rule: str | None = None
     _vaos: dict[int, Any] = field(default_factory=dict)
 
     @property
@@ -1325,8 +1331,8 @@ class DeviceContext:
             The desktop compiler rejected the source (with the file's own line numbers).
         ProfileViolation
             strict: a rule the program breaks on this profile (``fragment_highp``,
-            ``vertex_texture_fetch``, ``uniform_vectors``, ``varying_vectors``,
-            ``attributes``, ``samplers``, ...).
+            ``vertex_texture_fetch``, ``uniform_packing``, ``varying_packing``,
+            ``attribute_count``, ``sampler_count``, ...).
         """
         label = self._label(label)
         for name, src, stage in (("vertex", vertex, "vertex"), ("fragment", fragment, "fragment")):
@@ -1429,6 +1435,7 @@ class DeviceContext:
             bufs[name] = (buf, arr.shape[1])
         assert n is not None
         ibuf, icount = None, 0
+        invalid: str | None = None
         if indices is not None:
             idx = np.asarray(indices).reshape(-1)
             if idx.dtype.kind not in "iu" or (idx.size and (idx.min() < 0 or idx.max() >= n)):
@@ -1441,12 +1448,14 @@ class DeviceContext:
                 self._violate(
                     "element_index_uint",
                     f"geometry({label!r}, indices up to {int(idx.max())})",
-                    "ES 2.0 indices are 16-bit without GL_OES_element_index_uint",
+                    "ES 2.0 indices are 16-bit without GL_OES_element_index_uint: "
+                    "GL_INVALID_ENUM, draws of this geometry do nothing",
                 )
+                invalid = "element_index_uint"
             ibuf = self.ctx.buffer(idx.astype(np.uint32).tobytes())
             self._owned.append(ibuf)
             icount = int(idx.size)
-        return Geometry(label, bufs, int(n), ibuf, icount)
+        return Geometry(label, bufs, int(n), ibuf, icount, invalid_rule=invalid)
 
     def _vao(self, program: Program, geom: Geometry) -> Any:
         key = id(program.gl)
@@ -1600,7 +1609,15 @@ class DeviceContext:
             flags |= mgl.BLEND
         fragments = 0
         measured = False
-        if not fb.complete:
+        bad_geometry = getattr(geometry, "invalid_rule", None)
+        if bad_geometry:
+            self.warn(
+                bad_geometry,
+                call,
+                "the device rejects this geometry's 32-bit indices (GL_INVALID_ENUM): the draw "
+                "does nothing",
+            )
+        elif not fb.complete:
             self.warn(
                 fb.incomplete_rule or "framebuffer_incomplete",
                 call,
@@ -1820,13 +1837,17 @@ def _fallback_analysis(
                         uvec[stage] += n
     varyings = sum(_ROWS.get(t, 1) * int(n or 1) for t, _, n in _VARYING.findall(v_act))
     checks = (
-        ("attributes", attrs, "MAX_VERTEX_ATTRIBS"),
-        ("uniform_vectors", uvec["vertex"], "MAX_VERTEX_UNIFORM_VECTORS"),
-        ("uniform_vectors", uvec["fragment"], "MAX_FRAGMENT_UNIFORM_VECTORS"),
-        ("varying_vectors", varyings, "MAX_VARYING_VECTORS"),
-        ("samplers", samplers["fragment"], "MAX_TEXTURE_IMAGE_UNITS"),
-        ("samplers", samplers["vertex"], "MAX_VERTEX_TEXTURE_IMAGE_UNITS"),
-        ("samplers", samplers["vertex"] + samplers["fragment"], "MAX_COMBINED_TEXTURE_IMAGE_UNITS"),
+        ("attribute_count", attrs, "MAX_VERTEX_ATTRIBS"),
+        ("uniform_packing", uvec["vertex"], "MAX_VERTEX_UNIFORM_VECTORS"),
+        ("uniform_packing", uvec["fragment"], "MAX_FRAGMENT_UNIFORM_VECTORS"),
+        ("varying_packing", varyings, "MAX_VARYING_VECTORS"),
+        ("sampler_count", samplers["fragment"], "MAX_TEXTURE_IMAGE_UNITS"),
+        ("sampler_count", samplers["vertex"], "MAX_VERTEX_TEXTURE_IMAGE_UNITS"),
+        (
+            "sampler_count",
+            samplers["vertex"] + samplers["fragment"],
+            "MAX_COMBINED_TEXTURE_IMAGE_UNITS",
+        ),
     )
     for rule, used, key in checks:
         if used > lim[key]:

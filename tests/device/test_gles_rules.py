@@ -349,7 +349,7 @@ def test_builtin_checks_cover_the_rules_when_the_validator_is_absent(make_dc, mo
         program(make_dc("xoom", "strict"), "quad.vert", "highp.frag")
     with pytest.raises(ProfileViolation, match="rule 'vertex_texture_fetch'"):
         program(make_dc("xoom", "strict"), "fetch.vert", "sample.frag")
-    with pytest.raises(ProfileViolation, match="rule 'uniform_vectors'"):
+    with pytest.raises(ProfileViolation, match="rule 'uniform_packing'"):
         program(make_dc("droid", "strict"), "quad.vert", "uniforms.frag")
     prog = program(make_dc("droid", "strict"), "quad.vert", "sample.frag")
     assert (
@@ -370,3 +370,54 @@ def test_too_many_texture_units_both_modes(make_dc):
     texes = {f"u_extra{i}": dc.texture(f"t{i}", (4, 4), 4) for i in range(9)}
     dc.draw(prog, quad(dc), textures=texes, mode="triangle_strip")
     assert "texture_units" in _rules(dc)
+
+
+@pytest.mark.parametrize(
+    ("device", "vert", "frag", "rule"),
+    [
+        ("droid", "varyings.vert", "varyings.frag", "varying_packing"),
+        ("es2-minimum", "attributes.vert", "sample.frag", "attribute_count"),
+        ("es2-minimum", "quad.vert", "samplers.frag", "sampler_count"),
+    ],
+)
+@pytest.mark.parametrize("validator", [True, False])
+def test_varying_attribute_and_sampler_limits_both_modes(
+    make_dc, monkeypatch, device, vert, frag, rule, validator
+):
+    import andar_py.device.gles as gles
+
+    if not validator:
+        monkeypatch.setattr(gles, "_analyzer", lambda: None)
+    with pytest.raises(ProfileViolation, match=f"rule '{rule}'"):
+        program(make_dc(device, "strict", size=(32, 32)), vert, frag)
+    dc = make_dc(device, size=(32, 32))
+    prog = program(dc, vert, frag)
+    assert rule in prog.violations and rule in _rules(dc)
+    program(make_dc("desktop", "strict", size=(32, 32)), vert, frag)
+
+
+def test_32_bit_indices_without_the_extension_both_modes(make_dc):
+    n = 70000
+    pos = np.zeros((n, 2), np.float32)
+    pos[-3:] = [[-1, -1], [1, -1], [-1, 1]]
+    idx = np.array([n - 3, n - 2, n - 1], np.int64)
+    with pytest.raises(ProfileViolation, match="rule 'element_index_uint'"):
+        make_dc("xoom", "strict").geometry("big", {"a_position": pos}, indices=idx)
+    dc = make_dc("xoom")
+    geom = dc.geometry("big", {"a_position": pos}, indices=idx)
+    dc.bind_framebuffer("screen")
+    prog = program(dc, "quad.vert", "solid.frag")
+    assert dc.draw(prog, geom, uniforms={"u_color": (1, 1, 1, 1)}) == 0
+    assert _rules(dc).count("element_index_uint") == 2
+    droid = make_dc("droid", "strict")
+    g = droid.geometry("big", {"a_position": pos}, indices=idx)
+    droid.bind_framebuffer("screen")
+    assert (
+        droid.draw(
+            program(droid, "quad.vert", "solid.frag"),
+            g,
+            uniforms={"u_color": (1, 1, 1, 1)},
+            depth_test=False,
+        )
+        > 0
+    )
