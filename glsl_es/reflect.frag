@@ -2,8 +2,9 @@
 // Reflection pass (the paper's reflection shader): the eye ray is reflected about
 // the interpolated normal and looks up the cube map folded from the camera frame.
 // u_env_from_eye rotates eye-space directions into the cube map's frame, whose back
-// face (-Z) lies behind the object (andar_py/render/fold.py, reflect_env_from_eye). FRESNEL mixes u_base and the reflection by
-// Schlick's term with reflectance u_f0 at normal incidence.
+// face (-Z) lies behind the object (andar_py/render/fold.py, reflect_env_from_eye).
+// FRESNEL mixes u_base and the reflection by Schlick's term with reflectance u_f0 at
+// normal incidence.
 
 precision mediump float;
 

@@ -33,7 +33,7 @@ def _renderers(gl_context):
 
 @pytest.fixture
 def renderer(gl, _renderers) -> Callable[..., Renderer]:
-    """``renderer(device="xoom", mode="emulate", size=SIZE)`` → a cached Renderer on the test context."""
+    """``renderer(device, mode, size)``: a Renderer cached per key, on the test context."""
 
     def make(device: str = "xoom", mode: str = "emulate", size: tuple[int, int] = SIZE) -> Renderer:
         key = (device, mode, size)

@@ -122,7 +122,7 @@ def test_an_untracked_marker_gets_nothing():
 
 
 def test_an_object_behind_the_camera_gets_nothing():
-    r, t = facing_pose(400)
+    r, _t = facing_pose(400)
     behind = ("hiro", r, np.array([0.0, 0.0, -400.0]))
     assert _names(_scene(("a", "refractive", "hiro", 0)), tracking(behind)) == ["background"]
 

@@ -158,7 +158,7 @@ def test_obj_errors_surface_as_scene_errors_with_the_key(tmp_path: Path):
 def test_with_options_replaces_only_what_is_named():
     s = Scene.from_dict({"render": {"cube_face": 64}}).with_options(depth=DepthMode.TEXTURE)
     assert s.options.cube_face == 64 and s.options.depth is DepthMode.TEXTURE
-    with pytest.raises(SceneError, match="render.bogus: unknown render option"):
+    with pytest.raises(SceneError, match=r"render\.bogus: unknown render option"):
         s.with_options(bogus=1)
 
 
