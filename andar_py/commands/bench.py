@@ -80,8 +80,8 @@ def bench_devices(
                     "tracking_fps": round(cost.tracking_fps, 3),
                     "fps_paper_order": round(cost_paper.fps, 3),
                     "ms_paper_order": round(cost_paper.ms, 3),
-                    "reorder_saves_ms": round(cost_paper.ms - cost.ms, 3),
-                    "reorder_saves_gpu_ms": round(cost_paper.gpu_ms - cost.gpu_ms, 3),
+                    "reorder_saves_ms": round(cost_paper.ms - cost.ms, 3) + 0.0,
+                    "reorder_saves_gpu_ms": round(cost_paper.gpu_ms - cost.gpu_ms, 3) + 0.0,
                     "switches_after_screen_paper_order": cost_paper.counts["switches_after_screen"],
                     "trace": str(trace.meta.get("source", "render")),
                 }

@@ -18,6 +18,7 @@ from typing import Any
 from ..errors import RenderError
 
 __all__ = [
+    "DEPTH_COMPONENT",
     "GL_COLOR_ATTACHMENT0",
     "GL_FRAMEBUFFER",
     "GL_FRAMEBUFFER_COMPLETE",
@@ -26,6 +27,8 @@ __all__ = [
     "attach_cube_face",
     "attach_texture_2d",
     "framebuffer_status",
+    "renderbuffer_depth_bits",
+    "set_depth_storage",
 ]
 
 GL_FRAMEBUFFER = 0x8D40
@@ -33,6 +36,10 @@ GL_COLOR_ATTACHMENT0 = 0x8CE0
 GL_TEXTURE_2D = 0x0DE1
 GL_TEXTURE_CUBE_MAP_POSITIVE_X = 0x8515  # +X, -X, +Y, -Y, +Z, -Z follow in that order
 GL_FRAMEBUFFER_COMPLETE = 0x8CD5
+GL_RENDERBUFFER = 0x8D41
+GL_RENDERBUFFER_DEPTH_SIZE = 0x8D54
+#: Sized depth formats by bits (moderngl always allocates DEPTH_COMPONENT24).
+DEPTH_COMPONENT = {16: 0x81A5, 24: 0x81A6, 32: 0x81A7}
 
 _LIBS = ("libOpenGL.so.0", "libOpenGL.so", "libGL.so.1", "libGL.so")
 
@@ -56,6 +63,21 @@ def _gl() -> Any:
         lib.glFramebufferTexture2D.restype = None
         lib.glCheckFramebufferStatus.argtypes = [ctypes.c_uint]
         lib.glCheckFramebufferStatus.restype = ctypes.c_uint
+        lib.glBindRenderbuffer.argtypes = [ctypes.c_uint, ctypes.c_uint]
+        lib.glBindRenderbuffer.restype = None
+        lib.glRenderbufferStorage.argtypes = [
+            ctypes.c_uint,
+            ctypes.c_uint,
+            ctypes.c_int,
+            ctypes.c_int,
+        ]
+        lib.glRenderbufferStorage.restype = None
+        lib.glGetRenderbufferParameteriv.argtypes = [
+            ctypes.c_uint,
+            ctypes.c_uint,
+            ctypes.POINTER(ctypes.c_int),
+        ]
+        lib.glGetRenderbufferParameteriv.restype = None
         return lib
     raise RenderError(
         "cannot load the OpenGL library for cube-map face attachment "
@@ -83,3 +105,26 @@ def attach_texture_2d(tex_glo: int, level: int = 0) -> None:
 def framebuffer_status() -> int:
     """``glCheckFramebufferStatus(GL_FRAMEBUFFER)`` of the bound framebuffer."""
     return int(_gl().glCheckFramebufferStatus(GL_FRAMEBUFFER))
+
+
+def set_depth_storage(rb_glo: int, bits: int, size: tuple[int, int]) -> None:
+    """Re-allocate depth renderbuffer ``rb_glo`` as DEPTH_COMPONENT{bits} of ``size``.
+
+    The Tegra 2 has only 16-bit depth; moderngl allocates 24, which would hide its z-fighting.
+    """
+    gl = _gl()
+    gl.glBindRenderbuffer(GL_RENDERBUFFER, rb_glo)
+    gl.glRenderbufferStorage(GL_RENDERBUFFER, DEPTH_COMPONENT[bits], int(size[0]), int(size[1]))
+    gl.glBindRenderbuffer(GL_RENDERBUFFER, 0)
+
+
+def renderbuffer_depth_bits(rb_glo: int) -> int:
+    """``GL_RENDERBUFFER_DEPTH_SIZE`` of renderbuffer ``rb_glo``."""
+    gl = _gl()
+    value = ctypes.c_int(0)
+    gl.glBindRenderbuffer(GL_RENDERBUFFER, rb_glo)
+    gl.glGetRenderbufferParameteriv(
+        GL_RENDERBUFFER, GL_RENDERBUFFER_DEPTH_SIZE, ctypes.byref(value)
+    )
+    gl.glBindRenderbuffer(GL_RENDERBUFFER, 0)
+    return int(value.value)

@@ -47,8 +47,9 @@ Modes
 
 Conventions
 -----------
-- The "screen" is an offscreen RGBA8 framebuffer of ``size`` with a depth buffer (the profile's
-  depth bits are recorded; llvmpipe stores 24). Headless: nothing is shown.
+- The "screen" is an offscreen RGBA8 framebuffer of ``size`` with a depth renderbuffer of the
+  profile's depth bits (16 on Tegra 2, so its z-fighting shows). Headless: nothing is shown.
+  Depth *textures* are 24-bit (only the desktop profile can sample them).
 - Texture rows are uploaded in order: ``data[0]`` becomes texture row t = 0 (GL's bottom row).
   :meth:`DeviceContext.read` returns images with origin top-left (rows flipped from GL).
 - Matrices passed as ``uniforms`` may be numpy (4, 4) / (3, 3) row-major (transposed to GL's
@@ -381,6 +382,8 @@ class DeviceContext:
         del vp_max
         color = ctx.renderbuffer(self.size, 4)
         depth = ctx.depth_renderbuffer(self.size)
+        if self.profile.depth_bits != 24:
+            _glraw.set_depth_storage(depth.glo, self.profile.depth_bits, self.size)
         self.screen = Framebuffer(
             SCREEN,
             self.size,
@@ -916,6 +919,8 @@ class DeviceContext:
                 )
                 allocated = False
             rb_gl = self.ctx.depth_renderbuffer(size if allocated else (1, 1))
+            if allocated and bits != 24:
+                _glraw.set_depth_storage(rb_gl.glo, bits, size)
         else:
             bits = 0
             name = self._choice("fmt", fmt, sorted(k for k in _fmt_components()))

@@ -294,3 +294,31 @@ def test_a_failing_validator_falls_back_to_the_builtin_checks(make_dc, monkeypat
     monkeypatch.setattr(gles, "_analyzer", lambda: broken)
     prog = program(make_dc("droid", "strict"), "quad.vert", "sample.frag")
     assert prog.report is None and prog.texture_lookups_per_fragment == 1
+
+
+@pytest.mark.parametrize(("device", "bits", "passes"), [("droid", 24, True), ("xoom", 16, False)])
+def test_screen_depth_has_the_profile_bits_so_tegra_z_fights(make_dc, device, bits, passes):
+    from andar_py.device import _glraw
+
+    dc = make_dc(device)
+    assert _glraw.renderbuffer_depth_bits(dc.screen.depth.gl.glo) == bits
+    prog = program(dc, "depth_quad.vert", "solid.frag", label="z")
+    q = quad(dc)
+    dc.bind_framebuffer("screen")
+    dc.clear()
+    dc.draw(prog, q, uniforms={"u_z": -0.5, "u_color": (1, 0, 0, 1)}, mode="triangle_strip")
+    # window depth 0.25 (mid-bin for 16 bits); 2e-6 nearer in NDC is 1e-6 in window depth:
+    # resolvable with 24 bits (6e-8 steps), not with 16 (1.5e-5 steps)
+    n = dc.draw(
+        prog, q, uniforms={"u_z": -0.5 - 2e-6, "u_color": (0, 1, 0, 1)}, mode="triangle_strip"
+    )
+    assert (n == SIZE[0] * SIZE[1]) if passes else (n == 0)
+
+
+def test_depth_renderbuffers_get_the_requested_bits(make_dc):
+    from andar_py.device import _glraw
+
+    dc = make_dc("droid")
+    for bits in (16, 24):
+        rb = dc.renderbuffer(f"z{bits}", (8, 8), depth=True, bits=bits)
+        assert _glraw.renderbuffer_depth_bits(rb.gl.glo) == bits
