@@ -40,6 +40,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="device profile (repeatable; 'all' for every profile; default droid, harmony, xoom)",
     )
     parser.add_argument(
+        "--fit",
+        action="store_true",
+        help="also re-fit the calibrated profile numbers to the paper and print them",
+    )
+    parser.add_argument(
         "--hand-built",
         action="store_true",
         help="cost the hand-built traces even when the renderer can provide real ones",
@@ -123,7 +128,29 @@ def _table(result: dict[str, Any]) -> str:
             )
     sources = sorted({r["trace"] for r in result["devices"]})
     lines.append(f"traces: {', '.join(sources)}")
+    for key, row in result.get("fit", {}).items():
+        lines.append(
+            f"fit {key}: {row['fitted']:.4g} (profile file: {row['profile']:.4g}; "
+            f"fitted to {row['fitted_to']})"
+        )
     return "\n".join(lines)
+
+
+def _fit() -> dict[str, Any]:
+    """The calibrated numbers re-fitted on the hand-built reflection traces, beside the files'."""
+    from ..device.profile import load_profile
+    from ..device.workloads import fit_calibration
+
+    out = {}
+    for key, value in fit_calibration().items():
+        device, section, name = key.split(".")
+        p = load_profile(device)
+        out[key] = {
+            "fitted": value,
+            "profile": float(getattr(getattr(p, section), name)),
+            "fitted_to": p.calibrated[f"{section}.{name}"].fitted_to,
+        }
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -137,6 +164,8 @@ def run(args: argparse.Namespace) -> int:
     if "all" in devices:
         devices = profile_names()
     result = bench_devices(devices, prefer_render=not args.hand_built)
+    if args.fit:
+        result["fit"] = _fit()
     if args.out:
         from .._io import write_json_atomic, write_text_atomic
 

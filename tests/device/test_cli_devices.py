@@ -103,3 +103,12 @@ def test_bench_tradeoffs_without_the_studies_is_a_config_error(monkeypatch, caps
 @pytest.mark.parametrize("bad", [["bench"], ["bench", "nothing"]])
 def test_bench_needs_devices_or_tradeoffs(bad, capsys):
     assert main(bad) == 2
+
+
+def test_bench_fit_reproduces_the_profile_numbers(capsys):
+    assert main(["bench", "devices", "--fit", "--hand-built", "--json"]) == 0
+    fit = _json(capsys)["fit"]
+    assert set(fit) == {"droid.tracking.cycles_per_pixel", "harmony.driver.debug_factor"}
+    for row in fit.values():
+        assert row["fitted"] == pytest.approx(row["profile"], rel=0.02)
+        assert "paper" in row["fitted_to"]
