@@ -341,16 +341,21 @@ class Pattern:
         tokens = _WS.findall(raw)
         try:
             values = np.array(tokens, dtype=np.int64) if tokens else np.zeros(0, np.int64)
-        except ValueError:
+        except (ValueError, OverflowError):
             values = None
         if values is None or values.size != len(tokens):
             for tok_start in _WS.finditer(raw):
                 tok = tok_start.group()
-                if not re.fullmatch(rb"[+-]?\d+", tok):
-                    line = raw.count(b"\n", 0, tok_start.start()) + 1
+                line = raw.count(b"\n", 0, tok_start.start()) + 1
+                text = tok.decode("utf-8", "replace")
+                if not re.fullmatch(rb"[+-]?[0-9]+", tok):
                     raise FormatError(
-                        f"pattern file {source!r}, line {line}: value "
-                        f"{tok.decode('utf-8', 'replace')!r} is not an integer"
+                        f"pattern file {source!r}, line {line}: value {text[:40]!r} is not an "
+                        "integer"
+                    ) from None
+                if not 0 <= int(tok) <= 255:
+                    raise FormatError(
+                        f"pattern file {source!r}, line {line}: value {text[:40]} is outside 0..255"
                     ) from None
             raise FormatError(f"pattern file {source!r}: unreadable values")  # pragma: no cover
         bad = np.flatnonzero((values < 0) | (values > 255))

@@ -82,6 +82,8 @@ def test_save_is_atomic_and_leaves_no_temporary(tmp_path: Path) -> None:
         (" 12\n" * 100 + " 1.5\n" + " 3\n" * 2971, r"line 101: value '1.5' is not an integer"),
         (" 12\n" * 10 + " 256\n" + " 3\n" * 3061, r"line 11: value 256 is outside 0\.\.255"),
         (" -1\n" + " 3\n" * 3071, r"line 1: value -1 is outside"),
+        (" 3\n" * 5 + " 99999999999999999999\n", r"line 6: value 99999999999999999999 is outside"),
+        (" 3\n" * 5 + " \u0661\n", r"line 6: value '\u0661' is not an integer"),
         (" 3" * 3071 + "\n", r"3071 values .*truncated"),
         (" 3" * (12 * 65 * 65) + "\n", r"N from 16 to 64"),
     ],

@@ -9,6 +9,8 @@ import cv2
 import numpy as np
 import pytest
 from _support import add_glare, marker_image_from_pattern, pose_at, rotation_error_deg
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import andar_py as ar
 from andar_py.camera import CameraParams
@@ -330,3 +332,33 @@ def test_bad_tracker_options_raise_config_errors(camera) -> None:
 def test_tracker_without_markers_returns_empty_results(camera) -> None:
     r = Tracker(camera, []).process(np.array(default_frame().image))
     assert r.markers == () and r.get("hiro") is None and r.camera is camera
+
+
+# ---------------------------------------------------------------------- properties
+@given(
+    tilt=st.integers(0, 895).map(lambda v: v / 10),
+    yaw=st.integers(-180, 180),
+    dist=st.integers(120, 3000),
+    dx=st.integers(-250, 250),
+    dy=st.integers(-200, 200),
+    noise=st.integers(0, 6),
+)
+@settings(max_examples=25)
+def test_any_pose_gives_finite_results_and_found_markers_are_right(
+    camera, tracker, tilt, yaw, dist, dx, dy, noise
+) -> None:
+    rot, tr = pose_at(tilt, yaw, dist)
+    tr = tr + np.array([dx * tr[2] / camera.fx, dy * tr[2] / camera.fy, 0.0])
+    f = render_marker_frame(
+        camera, hiro_image(), rot, tr, noise_sigma=noise, seed=int(tilt), supersample=1
+    )
+    r = tracker.process(f.image)
+    assert _all_finite(r)
+    assert r.get("kanji") is None
+    m = r.get("hiro")
+    if m is not None:
+        # Whatever is reported is the marker, not a neighbouring blob: its centre is within a
+        # quarter of the marker's size of the true centre, and rotations are proper.
+        side = np.linalg.norm(f.corners[1] - f.corners[0])
+        assert np.linalg.norm(m.corners.mean(0) - f.corners.mean(0)) < 0.25 * max(side, 8.0)
+        np.testing.assert_allclose(m.rotation @ m.rotation.T, np.eye(3), atol=1e-9)
