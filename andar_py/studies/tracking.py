@@ -32,6 +32,7 @@ ID_TOLERANCE_PX = 5.0  # px, largest corner distance that still counts as identi
 FRAMES = 24  # synthetic frames in the full run
 QUICK_FRAMES = 6  # under --quick
 SIZE_MM = 80.0  # marker side, mm
+MIN_SIDE_PX = 30.0  # px, shortest projected marker side kept
 
 
 @dataclass(frozen=True)
@@ -53,8 +54,10 @@ def _frames(n: int, seed: int) -> tuple[Any, list[_Truth]]:
 
     camera = synth.default_camera()
     rng = np.random.default_rng(seed)
-    out = []
-    for k in range(n):
+    out: list[_Truth] = []
+    k = 0
+    while len(out) < n:
+        k += 1
         dist = rng.uniform(300.0, 1000.0)
         tilt = np.radians(rng.uniform(0.0, 70.0))
         yaw = rng.uniform(0.0, 2.0 * np.pi)
@@ -65,6 +68,16 @@ def _frames(n: int, seed: int) -> tuple[Any, list[_Truth]]:
         ang = rng.uniform(0.0, 2.0 * np.pi)
         up = (np.sin(ang), np.cos(ang), 0.0)
         rot, tr = synth.look_at(eye, target_mm=target, up=up)
+        pts = camera.project(synth.marker_corners_3d(SIZE_MM) @ rot.T + tr)
+        side = np.linalg.norm(np.roll(pts, -1, 0) - pts, axis=1).min()
+        w, h = camera.width, camera.height
+        if (
+            side < MIN_SIDE_PX
+            or pts.min() < 10
+            or pts[:, 0].max() > w - 10
+            or pts[:, 1].max() > h - 10
+        ):
+            continue  # keep every marker whole in the frame and big enough to read
         fr = synth.render_marker_frame(
             camera,
             synth.hiro_image(),
@@ -192,6 +205,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         detail_columns=("translation mm", "identified %", "corner px"),
         notes=(
             f"{len(frames)} frames, 300-1000 mm, 0-70 deg tilt, table background, "
-            "noise 4 grey levels, blur 1 px, 30 % light gradient, seeded.",
+            "noise 4 grey levels, blur 1 px, 30 % light gradient, seeded; every marker whole "
+            f"in the frame with sides of at least {MIN_SIDE_PX:g} px.",
         ),
     )
