@@ -359,6 +359,12 @@ class DeviceContext:
         if size is None:
             size = self.profile.display.size
         self.size = self._check_size_arg("size", size)
+        self._labels: set[str] = set()
+        self._builder = TraceBuilder(self._meta())
+        self._black: dict[str, Any] = {}
+        self._programs_bound: str | None = None
+        # the window may exceed MAX_VIEWPORT_DIMS (strict raises before any GL object exists)
+        self._clamp_viewport((0, 0, *self.size), f"DeviceContext(size={self.size!r})")
         import moderngl as _mgl
 
         self._mgl = _mgl
@@ -372,14 +378,6 @@ class DeviceContext:
                     "llvmpipe: 'apt-get install libegl-mesa0 libgl1-mesa-dri' (Debian/Ubuntu)"
                 ) from exc
         self.ctx: Any = ctx
-        self._labels: set[str] = set()
-        self._builder = TraceBuilder(self._meta())
-        self._black: dict[str, Any] = {}
-        self._programs_bound: str | None = None
-        call = f"DeviceContext(size={self.size!r})"
-        vp_max = self.profile.limits["MAX_VIEWPORT_DIMS"]
-        self._screen_viewport = self._clamp_viewport((0, 0, *self.size), call)
-        del vp_max
         color = ctx.renderbuffer(self.size, 4)
         depth = ctx.depth_renderbuffer(self.size)
         if self.profile.depth_bits != 24:
@@ -392,7 +390,6 @@ class DeviceContext:
             ctx.framebuffer([color], depth),
         )
         self._bound: Framebuffer = self.screen
-        self._screen_bound_once = False
         self._owned: list[Any] = [color, depth, self.screen.gl]
 
     # ------------------------------------------------------------------------------------
