@@ -1,0 +1,296 @@
+"""Every ``andar`` subcommand rejects missing, unknown and invalid arguments the same way.
+
+Contract (andar_py/cli.py): exit status 2 and exactly one line on stderr that names the
+problem; with ``--json`` also ``{"error": {"type": ..., "message": ...}}`` as the one line on
+stdout. Most cases go through :func:`andar_py.cli.main` in-process (fast); a few run the
+installed ``andar`` script as a subprocess to check the real entry point.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from andar_py.cli import main
+from andar_py.data import data_path
+
+CAMERA = str(data_path("camera_para.dat"))
+HIRO = str(data_path("patt.hiro"))
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory) -> dict[str, str]:
+    d = tmp_path_factory.mktemp("cli")
+    img = d / "frame.png"
+    cv2.imwrite(str(img), np.full((48, 64, 3), 127, np.uint8))
+    scene = d / "scene.yaml"
+    scene.write_text("objects: []\n")
+    bad_scene = d / "bad_scene.yaml"
+    bad_scene.write_text("objects: [{material: {type: glass}}]\n")
+    bad_cam = d / "bad_camera.dat"
+    bad_cam.write_bytes(b"\0" * 17)
+    bad_patt = d / "bad.patt"
+    bad_patt.write_text("1 2 3\n")
+    bad_frag = d / "bad.frag"
+    bad_frag.write_text('#version 100\n#include "nope.glsl"\nvoid main() {}\n')
+    not_a_dir = d / "plain_file"
+    not_a_dir.write_text("x")
+    return {
+        "img": str(img),
+        "scene": str(scene),
+        "bad_scene": str(bad_scene),
+        "bad_cam": str(bad_cam),
+        "bad_patt": str(bad_patt),
+        "bad_frag": str(bad_frag),
+        "missing": str(d / "missing.png"),
+        "missing_yaml": str(d / "missing.yaml"),
+        "not_a_dir": str(not_a_dir),
+        "dir": str(d),
+    }
+
+
+# (id, argv with {placeholders}, substring the message must contain)
+CASES = [
+    # the dispatcher
+    ("no-command", [], "COMMAND"),
+    ("unknown-command", ["frobnicate"], "frobnicate"),
+    # argparse reports the missing COMMAND before the unknown flag
+    ("unknown-top-flag", ["--frobnicate"], "COMMAND"),
+    # demo
+    ("demo-unknown-flag", ["demo", "--frobnicate"], "--frobnicate"),
+    ("demo-unknown-device", ["demo", "--device", "nosuchphone", "--out", "{dir}/d"], "nosuchphone"),
+    ("demo-bad-mode", ["demo", "--mode", "lenient"], "lenient"),
+    ("demo-device-missing-value", ["demo", "--device"], "--device"),
+    # track
+    ("track-no-args", ["track"], "required"),
+    ("track-missing-camera", ["track", "{img}", "--marker", f"hiro={HIRO}"], "--camera"),
+    ("track-missing-marker", ["track", "{img}", "--camera", CAMERA], "--marker"),
+    (
+        "track-missing-frame",
+        ["track", "{missing}", "--camera", CAMERA, "--marker", f"hiro={HIRO}"],
+        "missing.png",
+    ),
+    (
+        "track-missing-camera-file",
+        ["track", "{img}", "--camera", "{missing_yaml}", "--marker", f"hiro={HIRO}"],
+        "missing.yaml",
+    ),
+    (
+        "track-bad-camera-file",
+        ["track", "{img}", "--camera", "{bad_cam}", "--marker", f"hiro={HIRO}"],
+        "bad_camera.dat",
+    ),
+    ("track-bad-marker-spec", ["track", "{img}", "--camera", CAMERA, "--marker", "hiro"], "hiro"),
+    (
+        "track-bad-marker-size",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}:big"],
+        "big",
+    ),
+    (
+        "track-negative-marker-size",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}:-80"],
+        "-80",
+    ),
+    (
+        "track-bad-pattern-file",
+        ["track", "{img}", "--camera", CAMERA, "--marker", "hiro={bad_patt}"],
+        "bad.patt",
+    ),
+    (
+        "track-bad-estimator",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--estimator", "guess"],
+        "guess",
+    ),
+    (
+        "track-bad-threshold",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--threshold", "300"],
+        "300",
+    ),
+    (
+        "track-bad-nv21-size",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--nv21", "axb"],
+        "axb",
+    ),
+    (
+        "track-bad-yuv-format",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--yuv-format", "rgb"],
+        "rgb",
+    ),
+    # render
+    ("render-no-args", ["render"], "required"),
+    ("render-missing-frame-flag", ["render", "{scene}", "--out", "{dir}/r.png"], "--frame"),
+    ("render-missing-out", ["render", "{scene}", "--frame", "{img}"], "--out"),
+    (
+        "render-missing-scene",
+        ["render", "{missing_yaml}", "--frame", "{img}", "--out", "{dir}/r.png"],
+        "missing.yaml",
+    ),
+    (
+        "render-bad-scene",
+        ["render", "{bad_scene}", "--frame", "{img}", "--out", "{dir}/r.png"],
+        "bad_scene.yaml",
+    ),
+    (
+        "render-missing-frame",
+        ["render", "{scene}", "--frame", "{missing}", "--out", "{dir}/r.png"],
+        "missing.png",
+    ),
+    (
+        "render-unknown-device",
+        [
+            "render",
+            "{scene}",
+            "--frame",
+            "{img}",
+            "--out",
+            "{dir}/r.png",
+            "--device",
+            "nosuchphone",
+        ],
+        "nosuchphone",
+    ),
+    (
+        "render-bad-mode",
+        ["render", "{scene}", "--frame", "{img}", "--out", "{dir}/r.png", "--mode", "lenient"],
+        "lenient",
+    ),
+    (
+        "render-bad-camera",
+        ["render", "{scene}", "--frame", "{img}", "--out", "{dir}/r.png", "--camera", "{bad_cam}"],
+        "bad_camera.dat",
+    ),
+    # validate
+    ("validate-unknown-device", ["validate", "--device", "nosuchphone"], "nosuchphone"),
+    ("validate-missing-shader", ["validate", "{dir}/nope.frag"], "nope.frag"),
+    ("validate-bad-define", ["validate", "--define", "1BAD=2"], "1BAD"),
+    ("validate-unknown-flag", ["validate", "--frobnicate"], "--frobnicate"),
+    # bench
+    ("bench-unknown-mode", ["bench", "sideways"], "sideways"),
+    ("bench-unknown-device", ["bench", "devices", "--device", "nosuchphone"], "nosuchphone"),
+    ("bench-unknown-flag", ["bench", "devices", "--frobnicate"], "--frobnicate"),
+    # devices
+    ("devices-unknown-profile", ["devices", "nosuchphone"], "nosuchphone"),
+    ("devices-extra-argument", ["devices", "xoom", "droid"], "droid"),
+    ("devices-bad-profile-file", ["devices", "{bad_scene}"], "bad_scene.yaml"),
+    # bundle
+    ("bundle-no-args", ["bundle"], "required"),
+    ("bundle-missing-out", ["bundle", "--device", "xoom"], "--out"),
+    (
+        "bundle-unknown-device",
+        ["bundle", "--device", "nosuchphone", "--out", "{dir}/b"],
+        "nosuchphone",
+    ),
+    (
+        "bundle-missing-scene",
+        ["bundle", "--device", "xoom", "--out", "{dir}/b", "--scene", "{missing_yaml}"],
+        "missing.yaml",
+    ),
+    (
+        "bundle-bad-camera",
+        ["bundle", "--device", "xoom", "--out", "{dir}/b", "--camera", "{bad_cam}"],
+        "bad_camera.dat",
+    ),
+]
+
+
+def _argv(template: list[str], files: dict[str, str]) -> list[str]:
+    return [a.format(**files) for a in template]
+
+
+def _with_json(argv: list[str]) -> list[str]:
+    # --json belongs to the subcommand (the dispatcher adds it to each); put it right after
+    return (
+        [argv[0], "--json", *argv[1:]]
+        if argv and not argv[0].startswith("-")
+        else ["--json", *argv]
+    )
+
+
+def _run(argv: list[str], capsys) -> tuple[int, str, str]:
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("case_id, template, needle", CASES, ids=[c[0] for c in CASES])
+def test_bad_arguments_exit_2_with_one_stderr_line_naming_the_problem(
+    case_id, template, needle, files, capsys
+):
+    code, _out, err = _run(_argv(template, files), capsys)
+    assert code == 2, f"exit {code}; stderr {err!r}"
+    lines = err.splitlines()
+    assert len(lines) == 1, f"stderr is not one line: {err!r}"
+    assert lines[0].startswith("andar"), lines[0]
+    assert needle in lines[0], f"{needle!r} not named in {lines[0]!r}"
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("case_id, template, needle", CASES, ids=[c[0] for c in CASES])
+def test_bad_arguments_with_json_print_one_error_object_on_stdout(
+    case_id, template, needle, files, capsys
+):
+    code, out, err = _run(_with_json(_argv(template, files)), capsys)
+    assert code == 2, f"exit {code}; stderr {err!r}"
+    assert len(err.splitlines()) == 1, err
+    lines = out.splitlines()
+    assert len(lines) == 1, f"stdout is not one JSON line: {out!r}"
+    obj = json.loads(lines[0])
+    assert set(obj) == {"error"} and set(obj["error"]) == {"type", "message"}
+    assert isinstance(obj["error"]["type"], str) and obj["error"]["type"]
+    assert needle in obj["error"]["message"], obj
+
+
+def test_usage_error_with_json_prints_error_object_via_main(capsys):
+    code, out, _ = _run(["--json"], capsys)
+    assert code == 2
+    assert json.loads(out)["error"]["type"] == "UsageError"
+
+
+def test_andar_errors_report_the_exception_type_in_json(files, capsys):
+    code, out, _ = _run(["devices", "--json", "nosuchphone"], capsys)
+    assert code == 2
+    assert json.loads(out)["error"]["type"] == "ProfileError"
+
+
+def test_help_exits_0_for_every_subcommand(capsys):
+    for cmd in ("demo", "track", "render", "validate", "bench", "devices", "bundle"):
+        assert main([cmd, "--help"]) == 0, cmd
+        out, err = capsys.readouterr()
+        assert f"andar {cmd}" in out and not err
+
+
+# --------------------------------------------------------------------------- real script
+
+
+def _andar() -> list[str]:
+    exe = Path(sys.executable).with_name("andar")
+    return [str(exe)] if exe.exists() else [sys.executable, "-m", "andar_py.cli"]
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["track", "--json", "nothing.png"], "--camera"),
+        (["devices", "--json", "nosuchphone"], "nosuchphone"),
+        (["frobnicate"], "frobnicate"),
+    ],
+)
+def test_the_andar_script_exits_2_with_one_line_and_json(argv, needle, tmp_path):
+    env = {**os.environ, "PYTHONWARNINGS": "ignore"}
+    proc = subprocess.run(
+        [*_andar(), *argv], capture_output=True, text=True, timeout=120, cwd=tmp_path, env=env
+    )
+    assert proc.returncode == 2, proc
+    assert len(proc.stderr.splitlines()) == 1 and needle in proc.stderr, proc.stderr
+    if "--json" in argv:
+        obj = json.loads(proc.stdout.strip())
+        assert needle in obj["error"]["message"]
+    else:
+        assert proc.stdout == ""
