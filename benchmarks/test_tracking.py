@@ -162,6 +162,26 @@ def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
         "median_translation_error_pct_ours": round(100 * float(tr_ours), 4),
         "median_translation_error_pct_aruco": round(100 * float(tr_theirs), 4),
     }
+    # What accuracy costs: every estimator, and the contour-only corners (subpixel off).
+    for estimator, subpixel in (("artoolkit", True), ("ippe", True), ("ippe+lm", False)):
+        t = Tracker(
+            cam,
+            [MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")), SIZE_MM)],
+            estimator=estimator,
+            subpixel=subpixel,
+        )
+        _ours(t, ours[:2])
+        t0 = time.perf_counter()
+        res = _ours(t, ours)
+        ms = (time.perf_counter() - t0) / len(ours) * 1e3
+        errs = np.array([_errors(m.rotation, m.translation, f) for m, f in zip(res, ours) if m])
+        key = f"{estimator}{'' if subpixel else '_no_subpixel'}"
+        info[f"variant_{key}"] = {
+            "ms_per_frame": round(ms, 3),
+            "detection": sum(m is not None for m in res) / len(ours),
+            "median_rotation_error_deg": round(float(np.median(errs[:, 0])), 4),
+            "median_translation_error_pct": round(100 * float(np.median(errs[:, 1])), 4),
+        }
     benchmark.extra_info.update(info)
     print(info)
     # Outputs must be right (the targets themselves are reported, not timed assertions).
