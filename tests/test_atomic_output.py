@@ -1,0 +1,312 @@
+"""No lost or half-written output: every file the CLI writes is renamed into place.
+
+For each writer (``andar render`` PNGs, ``andar demo`` folders, ``andar bench`` results,
+``andar bundle`` folders, and the library's own ``save`` methods) a first run produces the
+"previous" output; then a second run is made to fail midway — ``os.fsync`` or ``os.replace``
+raising, the PNG encoder failing, or the process killed — and the previous output must be
+byte-for-byte intact with no temporary file or folder left beside it (a SIGKILL cannot clean
+up, so there only a hidden ``.*.tmp`` may remain, never a partial file under the final name).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+import andar_py._io as aio
+from andar_py.camera import CameraParams
+from andar_py.cli import main
+from andar_py.data import data_path
+from andar_py.device import TraceBuilder
+from andar_py.tracking import Pattern
+
+
+def snapshot(root: Path) -> dict[str, bytes]:
+    """Every file under ``root`` (relative path → bytes), hidden ones included."""
+    return {
+        str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()
+    }
+
+
+def leftovers(folder: Path) -> list[str]:
+    """Temporary names the atomic writers use (``.<name>.*.tmp``, ``.<name>.old.<pid>``)."""
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+class Boom(OSError):
+    """The injected failure (an OSError, like a full disk)."""
+
+
+def fail_on_call(n: int, real):
+    """A stand-in for ``real`` that raises :class:`Boom` on its ``n``-th call (1-based)."""
+    calls = {"n": 0}
+
+    def fake(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == n:
+            raise Boom(28, "No space left on device (injected)")
+        return real(*args, **kwargs)
+
+    return fake
+
+
+def run_failing(argv: list[str]) -> None:
+    """Run the CLI expecting the injected failure: an exception, or a non-zero exit."""
+    try:
+        code = main(argv)
+    except OSError:
+        return
+    assert code != 0, "the command reported success although a write failed"
+
+
+@pytest.fixture
+def scene_and_frame(tmp_path):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(
+        "objects:\n"
+        "  - {name: ball, marker: hiro, mesh: {primitive: sphere, radius: 30, segments: 12,"
+        " rings: 6}, material: {type: diffuse}}\n"
+    )
+    frame = tmp_path / "frame.png"
+    cv2.imwrite(str(frame), np.full((120, 160, 3), 90, np.uint8))
+    return scene, frame
+
+
+def _render_argv(scene: Path, frame: Path, out: Path) -> list[str]:
+    return ["render", str(scene), "--frame", str(frame), "--out", str(out), "--device", "desktop"]
+
+
+# --------------------------------------------------------------------------- andar render
+
+
+@pytest.mark.parametrize("where", ["fsync", "replace", "encoder"])
+def test_render_png_survives_a_failed_rewrite(where, scene_and_frame, tmp_path, monkeypatch):
+    scene, frame = scene_and_frame
+    out_dir = tmp_path / "out"
+    out = out_dir / "render.png"
+    assert main(_render_argv(scene, frame, out)) == 0
+    before = snapshot(out_dir)
+    assert cv2.imread(str(out)) is not None
+    if where == "fsync":
+        monkeypatch.setattr(aio.os, "fsync", fail_on_call(1, os.fsync))
+    elif where == "replace":
+        monkeypatch.setattr(aio.os, "replace", fail_on_call(1, os.replace))
+    else:
+        monkeypatch.setattr(cv2, "imencode", lambda *a, **k: (False, None))
+    cv2.imwrite(str(frame), np.full((120, 160, 3), 200, np.uint8))  # new input, new output
+    run_failing(_render_argv(scene, frame, out))
+    assert snapshot(out_dir) == before
+    assert leftovers(out_dir) == []
+
+
+def test_render_writes_through_a_temporary_name(scene_and_frame, tmp_path, monkeypatch):
+    scene, frame = scene_and_frame
+    out = tmp_path / "o" / "r.png"
+    renames: list[tuple[str, str]] = []
+    real_replace = os.replace
+
+    def spy(src, dst):
+        renames.append((str(src), str(dst)))
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(aio.os, "replace", spy)
+    assert main(_render_argv(scene, frame, out)) == 0
+    assert [d for _, d in renames] == [str(out)]
+    assert Path(renames[0][0]).parent == out.parent and Path(renames[0][0]).name.startswith(".")
+
+
+def _kill_script(out: Path, scene: Path, frame: Path) -> str:
+    # the child blocks inside the atomic write (after the bytes, before the rename)
+    return (
+        "import os, sys, time\n"
+        "import andar_py._io as aio\n"
+        "def slow(fd):\n"
+        "    print('WRITING', flush=True)\n"
+        "    time.sleep(60)\n"
+        "aio.os.fsync = slow\n"
+        "from andar_py.cli import main\n"
+        f"sys.exit(main({_render_argv(scene, frame, out)!r}))\n"
+    )
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
+def test_render_png_survives_the_process_being_killed_mid_write(sig, scene_and_frame, tmp_path):
+    scene, frame = scene_and_frame
+    out_dir = tmp_path / "out"
+    out = out_dir / "render.png"
+    assert main(_render_argv(scene, frame, out)) == 0
+    before = snapshot(out_dir)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _kill_script(out, scene, frame)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        line = proc.stdout.readline()  # blocks until the child is inside the write
+        assert line.strip() == "WRITING", proc.stderr.read()
+        proc.send_signal(sig)
+        proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    after = snapshot(out_dir)
+    assert after["render.png"] == before["render.png"], "the previous PNG was damaged"
+    if sig == signal.SIGINT:
+        # KeyboardInterrupt runs the cleanup: exit 130 and nothing left behind
+        assert proc.returncode == 130, proc.stderr.read()
+        assert after == before and leftovers(out_dir) == []
+    else:
+        # nothing can clean up after SIGKILL: only a hidden temporary file may remain
+        extra = set(after) - set(before)
+        assert all(name.startswith(".render.png.") and name.endswith(".tmp") for name in extra)
+
+
+# --------------------------------------------------------------------------- andar demo
+
+
+@pytest.fixture(scope="module")
+def demo_output(tmp_path_factory) -> Path:
+    """One real ``andar demo`` run (the slow part, ~6 s), copied by each test that needs it."""
+    out = tmp_path_factory.mktemp("demo") / "demo"
+    assert main(["demo", "--device", "xoom", "--out", str(out)]) == 0
+    assert any(p.suffix == ".png" for p in out.iterdir())
+    return out
+
+
+def _prepare(demo_output: Path, tmp_path: Path) -> tuple[Path, dict[str, bytes]]:
+    out = tmp_path / "demo"
+    shutil.copytree(demo_output, out)
+    return out, snapshot(out)
+
+
+@pytest.mark.parametrize("nth", [1, 3])
+def test_demo_folder_survives_an_encoder_exception_midway(nth, demo_output, tmp_path, monkeypatch):
+    out, before = _prepare(demo_output, tmp_path)
+    monkeypatch.setattr(cv2, "imwrite", fail_on_call(nth, cv2.imwrite))
+    run_failing(["demo", "--device", "xoom", "--out", str(out)])
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+
+
+@pytest.mark.xfail(strict=True, reason="reported: RENDER, demo ignores cv2.imwrite returning False")
+def test_demo_folder_survives_an_encoder_that_reports_failure(demo_output, tmp_path, monkeypatch):
+    # cv2.imwrite signals a failed encode or write by returning False, not by raising
+    out, before = _prepare(demo_output, tmp_path)
+    monkeypatch.setattr(cv2, "imwrite", lambda *a, **k: False)
+    run_failing(["demo", "--device", "xoom", "--out", str(out)])
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+
+
+@pytest.mark.xfail(
+    strict=True, reason="reported: LEAD, atomic_dir leaves its temp folder after a failed rename"
+)
+def test_demo_folder_survives_a_failed_final_rename(demo_output, tmp_path, monkeypatch):
+    out, before = _prepare(demo_output, tmp_path)
+    # atomic_dir: first replace moves the old folder aside, second puts the new one in place
+    monkeypatch.setattr(aio.os, "replace", fail_on_call(2, os.replace))
+    run_failing(["demo", "--device", "xoom", "--out", str(out)])
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+
+
+# --------------------------------------------------------------------------- andar bench
+
+
+@pytest.mark.parametrize("nth", [1, 2])
+def test_bench_results_survive_a_failed_rewrite(nth, tmp_path, monkeypatch):
+    out = tmp_path / "bench"
+    argv = ["bench", "devices", "--out", str(out)]
+    assert main(argv) == 0
+    before = snapshot(out)
+    assert before, "bench wrote nothing"
+    monkeypatch.setattr(aio.os, "fsync", fail_on_call(nth, os.fsync))
+    run_failing(argv)
+    after = snapshot(out)
+    assert set(after) == set(before) and leftovers(out) == []
+    # each file is either the previous one or a complete new one, never a torn mix
+    for name, data in after.items():
+        assert data == before[name] or (nth == 2 and name.endswith(".json")), name
+
+
+# --------------------------------------------------------------------------- andar bundle
+
+
+@pytest.mark.parametrize("nth", [1, 4])
+def test_bundle_folder_survives_a_failed_write_midway(nth, tmp_path, monkeypatch):
+    out = tmp_path / "bundle"
+    argv = ["bundle", "--device", "xoom", "--out", str(out)]
+    assert main(argv) == 0
+    before = snapshot(out)
+    monkeypatch.setattr(aio.os, "fsync", fail_on_call(nth, os.fsync))
+    run_failing(argv)
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+
+
+# --------------------------------------------------------------------------- library writers
+
+
+def _camera_save(p: Path, variant: int) -> None:
+    cam = CameraParams.from_fov(640 + 2 * variant, 480, 60.0)
+    cam.save(p)
+
+
+def _pattern_save(p: Path, variant: int) -> None:
+    pat = Pattern.load(data_path("patt.hiro" if variant == 0 else "patt.kanji"))
+    pat.save(p)
+
+
+def _trace_save(p: Path, variant: int) -> None:
+    b = TraceBuilder(meta={"size": (64, 64)})
+    b.draw("reflect", fragments=100 + variant, cycles_per_fragment=4.0)
+    b.build().save(p)
+
+
+@pytest.mark.parametrize(
+    "writer, name",
+    [
+        (_camera_save, "camera.dat"),
+        (_camera_save, "camera.yaml"),
+        (_camera_save, "camera.json"),
+        (_pattern_save, "marker.patt"),
+        (_trace_save, "trace.json"),
+    ],
+)
+@pytest.mark.parametrize("where", ["fsync", "replace"])
+def test_library_save_keeps_the_previous_file_when_the_write_fails(
+    writer, name, where, tmp_path, monkeypatch
+):
+    p = tmp_path / name
+    writer(p, 0)
+    before = snapshot(tmp_path)
+    monkeypatch.setattr(aio.os, where, fail_on_call(1, getattr(os, where)))
+    with pytest.raises(OSError):
+        writer(p, 1)
+    assert snapshot(tmp_path) == before
+    assert leftovers(tmp_path) == []
+
+
+@pytest.mark.xfail(
+    strict=True, reason="reported: LEAD, atomic writes leave files 0600 and folders 0700"
+)
+def test_atomic_outputs_get_the_permissions_a_plain_write_would(tmp_path):
+    old = os.umask(0o022)
+    try:
+        aio.write_bytes_atomic(tmp_path / "f.bin", b"x")
+        with aio.atomic_dir(tmp_path / "d") as d:
+            (d / "inner.txt").write_text("y")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "f.bin").stat().st_mode & 0o777 == 0o644
+    assert (tmp_path / "d").stat().st_mode & 0o777 == 0o755
