@@ -6,10 +6,11 @@
      "markers": [{"name", "confidence", "corners", "rotation", "translation",
                   "modelview" (16 floats, column-major), "error_px"}]}
 
-Frames of another size than the camera file are tracked with ``camera.resized(w, h)`` (correct
-for any aspect change, unlike ARToolKit's ``arParamChangeSize``). Raw buffers (``--nv21 WxH``)
-are decoded by the ``yuv`` entry point of the ``andar.raw_frame_decoders`` group, which
-``android_bridge`` provides.
+FRAMES are image files, folders (their images, sorted by name) or videos (any container OpenCV
+reads; frame ``k`` of ``clip.mp4`` is named ``clip.mp4#k``). Frames of another size than the
+camera file are tracked with ``camera.resized(w, h)`` (correct for any aspect change, unlike
+ARToolKit's ``arParamChangeSize``). Raw buffers (``--nv21 WxH``) are decoded by the ``yuv``
+entry point of the ``andar.raw_frame_decoders`` group, which ``android_bridge`` provides.
 """
 
 from __future__ import annotations

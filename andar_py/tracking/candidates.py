@@ -598,8 +598,9 @@ def find_candidates(
     ----------
     gray : (H, W) uint8
         The frame (contiguous).
-    camera : CameraParams, optional
-        Lines are fitted in its ideal (undistorted) pixels; without it, in observed pixels.
+    camera : CameraParams or Lens, optional
+        Lines are fitted in its ideal (undistorted) pixels; without it, in observed pixels. A
+        :class:`Lens` keeps its undistortion table across frames (the tracker passes one).
     threshold : int, "otsu" or "adaptive"
         See :func:`binarize`.
     min_area, max_area : float

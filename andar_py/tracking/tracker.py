@@ -134,6 +134,12 @@ class MarkerPose:
     modelview: np.ndarray
     error_px: float
 
+    def __post_init__(self) -> None:
+        for name in ("corners", "rotation", "translation", "modelview"):
+            arr = np.array(getattr(self, name), dtype=np.float64)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
     def to_json(self) -> dict[str, Any]:
         """The marker's entry in ``andar track --json`` (modelview column-major, 16 floats)."""
         from ..geometry import gl_column_major
