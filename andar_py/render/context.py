@@ -181,9 +181,12 @@ class RenderContext:
         if fb is None:
             fb = self.device.framebuffer(f"cube_fbo{n}", cube)
             self._cube_fbos[n] = fb
-        if self.device.bound is not fb:
-            self.device.bind_framebuffer(fb)
+        # Always (re)bind: attach_cube_face is a raw call on the *GL-bound* framebuffer, and
+        # another Renderer on the same context may have bound its own since (a repeated bind
+        # of the same target records no event).
+        self.device.bind_framebuffer(fb)
         self.device.attach_cube_face(fb, cube, face)
+        self.device.bind_framebuffer(fb)
 
     def clear(self, *, color: tuple[float, float, float, float], depth: float = 1.0) -> None:
         self.device.clear(color, depth=depth is not None)
@@ -237,8 +240,12 @@ class RenderContext:
 
     # ------------------------------------------------------------------ readback
     def read_screen(self) -> np.ndarray:
-        """The screen as (H, W, 3) uint8 BGR, origin top-left (a traced glReadPixels)."""
-        return self.device.read("screen", components=3, bgr=True)
+        """The screen as (H, W, 3) uint8 BGR, origin top-left.
+
+        Not recorded in the trace: it stands in for the display (the device app shows the
+        frame; a glReadPixels would add a stall the paper's frame rates never paid).
+        """
+        return self.device.read("screen", components=3, bgr=True, record=False)
 
     def read_cube(self, cube: Any) -> np.ndarray:
         """All six faces, (6, N, N, 3) uint8 RGB, GL face order, rows t = 0 first."""

@@ -348,31 +348,33 @@ def _front_fan(inner: Rect, side: Rect, size: tuple[int, int], n: int) -> np.nda
     the only discontinuity left is inside the innermost ring, where every B(tau) meets.
     """
     outer = _image_rect(size)
-    rim = _perimeter(n)
+    rim = _perimeter(n)  # (n + 1, 2)
     radii = np.linspace(0.0, 1.0, FRONT_RINGS + 1)
-    rows = []
+    # Grid of (sector edge k, ring j) vertices, plus each sector's apex at its mid-point.
+    pts = rim[:, None, :]  # (n + 1, 1, 2)
+    r = radii[None, :, None]  # (1, R + 1, 1)
+    face_xy = pts * r  # (n + 1, R + 1, 2) points on the +Z face
+    img = (1.0 - r) * outer.point(pts[..., 0], pts[..., 1]) + r * side.point(
+        pts[..., 0], pts[..., 1]
+    )
+    mid = 0.5 * (rim[:-1] + rim[1:])  # (n, 2)
+    apex_img = outer.point(mid[:, 0], mid[:, 1])  # (n, 2)
 
-    def vertex(p: np.ndarray, r: float) -> np.ndarray:
-        face_pt = np.array([[p[0] * r, p[1] * r, 1.0]])
-        if r == 0.0:
-            face_pt = np.array([[0.0, 0.0, 1.0]])
-        img = (1.0 - r) * outer.point(p[0], p[1]) + r * side.point(p[0], p[1])
-        tex = _tex(img[None, :], size)
-        return np.hstack([face_ndc(4, face_pt), tex, np.ones((1, 1))])[0]
+    def rows(xy: np.ndarray, im: np.ndarray) -> np.ndarray:
+        # +Z face: s_c = +X, t_c = -Y (ES 2.0 Table 3.21), |m_a| = 1.
+        ndc = np.stack([xy[..., 0], -xy[..., 1]], axis=-1)
+        tex = np.stack([(im[..., 0] + 0.5) / size[0], (im[..., 1] + 0.5) / size[1]], axis=-1)
+        return np.concatenate([ndc, tex, np.ones(xy.shape[:-1] + (1,))], axis=-1)
 
-    for k in range(n):
-        a, b = rim[k], rim[k + 1]
-        for j in range(FRONT_RINGS):
-            r0, r1 = radii[j], radii[j + 1]
-            a0, b0, a1, b1 = vertex(a, r0), vertex(b, r0), vertex(a, r1), vertex(b, r1)
-            if j == 0:
-                # The centre: one triangle (a quad would be degenerate there).
-                mid = 0.5 * (a + b)
-                c = vertex(mid, 0.0)
-                rows += [c, a1, b1]
-            else:
-                rows += [a0, a1, b1, a0, b1, b0]
-    return np.asarray(rows, dtype=np.float32)
+    grid = rows(face_xy, img)  # (n + 1, R + 1, 5)
+    apex = rows(np.zeros((n, 2)), apex_img)  # (n, 5)
+    a0, a1 = grid[:-1, :-1], grid[:-1, 1:]  # sector edge k, rings j and j + 1
+    b0, b1 = grid[1:, :-1], grid[1:, 1:]  # sector edge k + 1
+    # The centre: one triangle per sector (a quad would be degenerate there).
+    centre = np.stack([apex, a1[:, 0], b1[:, 0]], axis=1)  # (n, 3, 5)
+    quads = np.stack([a0, a1, b1, a0, b1, b0], axis=2)[:, 1:]  # (n, R - 1, 6, 5)
+    out = np.concatenate([centre, quads.reshape(n, -1, 5)], axis=1)
+    return out.reshape(-1, 5).astype(np.float32)
 
 
 def env_from_eye(projection: np.ndarray, inner: Rect, size: tuple[int, int]) -> np.ndarray:

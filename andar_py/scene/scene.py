@@ -393,6 +393,10 @@ class Scene:
             text = p.read_text(encoding="utf-8")
         except OSError as exc:
             raise SceneError(f"{str(p)!r}: cannot read scene file ({exc.strerror})") from None
+        except UnicodeDecodeError as exc:
+            raise SceneError(
+                f"{str(p)!r}: scene file is not UTF-8 text (byte {exc.start})"
+            ) from None
         try:
             data = yaml.safe_load(text)
         except yaml.YAMLError as exc:

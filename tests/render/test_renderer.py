@@ -49,7 +49,7 @@ def _region_image(scene, trk, r):
     img[int(np.ceil(y0)) : int(np.floor(y1)) + 1, int(np.ceil(x0)) : int(np.floor(x1)) + 1] = (
         REGION_COLOURS[5]
     )
-    cy, cx = int(round(lay.inner.cy)), int(round(lay.inner.cx))
+    cy, cx = round(lay.inner.cy), round(lay.inner.cx)
     img[int(np.ceil(y0)) : cy, int(np.ceil(x0)) : cx] = BACK_MARK
     return img, lay
 
