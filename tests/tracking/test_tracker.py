@@ -362,3 +362,51 @@ def test_any_pose_gives_finite_results_and_found_markers_are_right(
         side = np.linalg.norm(f.corners[1] - f.corners[0])
         assert np.linalg.norm(m.corners.mean(0) - f.corners.mean(0)) < 0.25 * max(side, 8.0)
         np.testing.assert_allclose(m.rotation @ m.rotation.T, np.eye(3), atol=1e-9)
+
+
+# ---------------------------------------------------------------------- several markers
+def test_two_markers_in_one_frame_are_told_apart(camera) -> None:
+    rot_a, tr_a = pose_at(30.0, 20.0, 450.0, target=(-70.0, 0.0, 0.0))
+    rot_b, tr_b = pose_at(30.0, 20.0, 450.0, target=(70.0, 0.0, 0.0))
+    a = render_marker_frame(camera, hiro_image(), rot_a, tr_a, background="table", seed=1)
+    kanji_img = marker_image_from_pattern(KANJI, 240)
+    # The first frame is the second one's background: both markers, one frame.
+    b = render_marker_frame(
+        camera, kanji_img, rot_b, tr_b, background=a.image, noise_sigma=2.0, seed=2
+    )
+    r = Tracker(camera, [MarkerSpec("hiro", HIRO), MarkerSpec("kanji", KANJI)]).process(b.image)
+    assert [m.name for m in r.markers] == ["hiro", "kanji"]
+    assert np.max(np.linalg.norm(r.get("hiro").corners - a.corners, axis=1)) < 0.6
+    assert np.max(np.linalg.norm(r.get("kanji").corners - b.corners, axis=1)) < 0.6
+
+
+def test_a_marker_that_is_not_registered_is_not_reported(camera) -> None:
+    rot, tr = pose_at(20.0, 0.0, 400.0)
+    f = render_marker_frame(
+        camera, marker_image_from_pattern(KANJI, 240), rot, tr, background="table", seed=3
+    )
+    assert Tracker(camera, [MarkerSpec("hiro", HIRO)]).process(f.image).markers == ()
+
+
+@pytest.mark.parametrize("resolution", [32, 64])
+def test_finer_templates_track_too(camera, resolution) -> None:
+    fine = Pattern.from_image(hiro_image(), resolution=resolution)
+    t = Tracker(camera, [MarkerSpec("hiro", fine), MarkerSpec("kanji", KANJI)])
+    f = default_frame()
+    m = t.process(np.array(f.image)).get("hiro")
+    assert m is not None and m.confidence > 0.9
+    assert np.max(np.linalg.norm(m.corners - f.corners, axis=1)) < 0.5
+
+
+def test_automatic_thresholds_rescue_a_dim_frame(camera) -> None:
+    # Lit at ~35 %: the paper is darker than AndAR's fixed threshold of 100, so the black border
+    # merges with its surroundings; Otsu and the adaptive threshold follow the light.
+    rot, tr = pose_at(25.0, 30.0, 400.0)
+    f = render_marker_frame(camera, hiro_image(), rot, tr, noise_sigma=1.0, seed=4)
+    dim = np.rint(f.image.astype(np.float64) * 0.35).astype(np.uint8)
+    specs = [MarkerSpec("hiro", HIRO)]
+    assert Tracker(camera, specs, threshold=100).process(dim).get("hiro") is None
+    for mode in ("otsu", "adaptive"):
+        m = Tracker(camera, specs, threshold=mode).process(dim).get("hiro")
+        assert m is not None
+        assert np.max(np.linalg.norm(m.corners - f.corners, axis=1)) < 0.6
