@@ -341,12 +341,21 @@ def xoom_renderer(gl_context):
         yield r
 
 
+def _bt601_bilinear_chroma(img: frames.YuvImage) -> np.ndarray:
+    """Float BGR reference for the GPU path: chroma upsampled bilinearly (what LINEAR sampling of
+    the half-size LUMINANCE_ALPHA texture at full-size pixel centres does), BT.601 video range."""
+    h, w = img.height, img.width
+
+    def up(p: np.ndarray) -> np.ndarray:
+        return cv2.resize(p.astype(np.float32), (w, h), interpolation=cv2.INTER_LINEAR)
+
+    yy = 1.164383 * (img.y.astype(np.float32) - 16.0)
+    cb, cr = up(img.u) - 128.0, up(img.v) - 128.0
+    bgr = np.dstack([yy + 2.017232 * cb, yy - 0.391762 * cb - 0.812968 * cr, yy + 1.596027 * cr])
+    return np.clip(bgr, 0.0, 255.0)
+
+
 @pytest.mark.gl
-@pytest.mark.xfail(
-    strict=True,
-    reason="moderngl's 2-component texture is RG8, so the shader's chroma .a samples 1.0 "
-    "(LUMINANCE_ALPHA needs a RRRG swizzle in the device layer)",
-)
 @pytest.mark.parametrize("fmt", ["nv21", "nv12", "i420"])
 def test_yuv_planes_render_the_same_background_as_the_bgr_frame(
     gl, xoom_renderer, fmt: str
@@ -359,18 +368,23 @@ def test_yuv_planes_render_the_same_background_as_the_bgr_frame(
     cam = default_camera()
     bgr = np.ascontiguousarray(default_frame().image)
     buf = frames.encode_bgr(bgr, fmt)
-    planes = frames.to_yuv_planes(buf, 640, 480, fmt)
+    img = frames.parse(buf, 640, 480, fmt)
+    planes = frames.to_yuv_planes(img)
     assert isinstance(planes, YuvPlanes)
     assert planes.order == ("vu" if fmt == "nv21" else "uv")
     if fmt != "i420":
         assert np.shares_memory(planes.uv, buf) and np.shares_memory(planes.y, buf)
     empty = TrackingResult((), 640, 480, 0.0, cam)
     scene = Scene.from_dict({"objects": []})
-    from_yuv = xoom_renderer.render(scene, planes, empty, camera=cam).image
-    from_bgr = xoom_renderer.render(scene, frames.to_bgr(buf, 640, 480, fmt), empty, camera=cam)
-    # The shader's BT.601 conversion at mediump vs OpenCV's fixed-point one: a level or two.
-    diff = np.abs(from_yuv.astype(int) - from_bgr.image.astype(int))
-    assert float(diff.mean()) < 1.0 and int(diff.max()) <= 4
+    from_yuv = xoom_renderer.render(scene, planes, empty, camera=cam).image.astype(float)
+    from_bgr = xoom_renderer.render(scene, img.bgr(), empty, camera=cam).image.astype(float)
+    # Against the same conversion on the CPU (bilinear chroma, float BT.601): a level or two.
+    exact = np.abs(from_yuv - _bt601_bilinear_chroma(img))
+    assert float(exact.mean()) < 1.0 and float(exact.max()) <= 3.0
+    # Against OpenCV's conversion, which repeats each chroma sample over its 2x2 block: the
+    # same on average, apart at sharp colour edges only.
+    diff = np.abs(from_yuv - from_bgr)
+    assert float(diff.mean()) < 1.0 and float(np.percentile(diff, 99)) <= 4.0
 
 
 def test_memoryviews_and_2d_arrays_are_accepted_without_copies() -> None:
