@@ -28,6 +28,7 @@ screen-clockwise order (y down); which corner comes first is decided by pattern 
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -383,20 +384,25 @@ def find_quads(
 def _pca_line(pts: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
     """Line ``(a, b, c)``, ``a² + b² = 1``, ``a x + b y + c = 0``, by principal axis.
 
-    Port of the fit in ``arGetLine`` (``arMatrixPCA``).
+    Port of the fit in ``arGetLine`` (``arMatrixPCA``); the 2×2 eigenvector in closed form: the
+    principal axis of ``[[sxx, sxy], [sxy, syy]]`` is at ``atan2(2 sxy, sxx - syy) / 2``.
     """
     if weights is None:
         mean = pts.mean(axis=0)
         d = pts - mean
-        cov = d.T @ d
+        sxx = float(np.dot(d[:, 0], d[:, 0]))
+        syy = float(np.dot(d[:, 1], d[:, 1]))
+        sxy = float(np.dot(d[:, 0], d[:, 1]))
     else:
         wsum = weights.sum()
         mean = (weights[:, None] * pts).sum(axis=0) / wsum
         d = pts - mean
-        cov = (weights[:, None] * d).T @ d
-    _evals, evecs = np.linalg.eigh(cov)
-    direction = evecs[:, 1]  # largest eigenvalue
-    a, b = direction[1], -direction[0]
+        sxx = float(np.dot(weights * d[:, 0], d[:, 0]))
+        syy = float(np.dot(weights * d[:, 1], d[:, 1]))
+        sxy = float(np.dot(weights * d[:, 0], d[:, 1]))
+    theta = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
+    dx, dy = math.cos(theta), math.sin(theta)
+    a, b = dy, -dx
     return np.array([a, b, -(a * mean[0] + b * mean[1])])
 
 
@@ -412,11 +418,12 @@ def intersect_lines(lines: np.ndarray) -> np.ndarray | None:
     (4, 2) float64 or None
     """
     prev = np.roll(lines, 1, axis=0)
-    h = np.cross(prev, lines)
-    wv = h[:, 2]
-    if np.any(np.abs(wv) < 1e-9) or not np.all(np.isfinite(h)):
+    a1, b1, c1 = prev[:, 0], prev[:, 1], prev[:, 2]
+    a2, b2, c2 = lines[:, 0], lines[:, 1], lines[:, 2]
+    wv = a1 * b2 - b1 * a2
+    if np.any(np.abs(wv) < 1e-9) or not np.all(np.isfinite(wv)):
         return None
-    corners = h[:, :2] / wv[:, None]
+    corners = np.stack([b1 * c2 - c1 * b2, c1 * a2 - a1 * c2], axis=1) / wv[:, None]
     if not np.all(np.isfinite(corners)):
         return None
     return corners
