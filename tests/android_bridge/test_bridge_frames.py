@@ -334,7 +334,7 @@ def test_plane_count_must_be_three() -> None:
 
 @pytest.fixture(scope="module")
 def xoom_renderer(gl_context):
-    """One renderer for the module (the renderer caches GL objects per context)."""
+    """One renderer for the module (building one per test would only cost time)."""
     from andar_py.render import Renderer
 
     with Renderer(device="xoom", size=(640, 480), ctx=gl_context) as r:
