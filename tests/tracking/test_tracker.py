@@ -410,3 +410,24 @@ def test_automatic_thresholds_rescue_a_dim_frame(camera) -> None:
         m = Tracker(camera, specs, threshold=mode).process(dim).get("hiro")
         assert m is not None
         assert np.max(np.linalg.norm(m.corners - f.corners, axis=1)) < 0.6
+
+
+def test_colour_mode_tells_apart_markers_that_look_the_same_in_grey() -> None:
+    # Red (0, 0, 255) and green (0, 130, 0) have the same luma (~76): in grey both interiors
+    # are flat (rejected for contrast); in colour, halves and a checkerboard correlate below the cut-off.
+    cam = CameraParams.from_fov(640, 480, 60.0)
+    red, green = (0, 0, 255), (0, 130, 0)
+    a_img = np.zeros((200, 200, 3), np.uint8)
+    a_img[50:150, 50:100], a_img[50:150, 100:150] = red, green
+    b_img = np.zeros((200, 200, 3), np.uint8)
+    b_img[50:150, 50:150] = green
+    b_img[50:100, 50:100], b_img[100:150, 100:150] = red, red
+    a, b = Pattern.from_image(a_img), Pattern.from_image(b_img)
+    assert max(b.match(a.image(j), "color")[0] for j in range(4)) < 0.4  # under the cut-off
+    rot, tr = pose_at(20.0, 0.0, 400.0)
+    specs = [MarkerSpec("a", a), MarkerSpec("b", b)]
+    for img, name in ((a_img, "a"), (b_img, "b")):
+        f = render_marker_frame(cam, img, rot, tr, noise_sigma=1.0, seed=5)
+        colour = Tracker(cam, specs, match_mode="color").process(f.image)
+        assert [m.name for m in colour.markers] == [name]
+    assert Tracker(cam, specs, match_mode="gray").process(f.image).markers == ()
