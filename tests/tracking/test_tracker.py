@@ -414,7 +414,8 @@ def test_automatic_thresholds_rescue_a_dim_frame(camera) -> None:
 
 def test_colour_mode_tells_apart_markers_that_look_the_same_in_grey() -> None:
     # Red (0, 0, 255) and green (0, 130, 0) have the same luma (~76): in grey both interiors
-    # are flat (rejected for contrast); in colour, halves and a checkerboard correlate below the cut-off.
+    # are flat (rejected for contrast); in colour, halves and a checkerboard correlate below
+    # the cut-off.
     cam = CameraParams.from_fov(640, 480, 60.0)
     red, green = (0, 0, 255), (0, 130, 0)
     a_img = np.zeros((200, 200, 3), np.uint8)
