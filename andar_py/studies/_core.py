@@ -16,6 +16,7 @@ from typing import Any, TextIO
 
 __all__ = [
     "DEVICES",
+    "ModelledMs",
     "Progress",
     "Setting",
     "StudyConfig",
@@ -28,9 +29,29 @@ __all__ = [
 #: Device profiles every GPU study models, in report order.
 DEVICES: tuple[str, ...] = ("droid", "harmony", "xoom")
 
-WARMUP = 2  # untimed calls before timing (caches, shader compilation, first-touch allocations)
-REPEATS = 7  # timed calls; the median is reported
+WARMUP = 3  # untimed calls before timing (caches, shader compilation, first-touch allocations)
+REPEATS = 15  # timed calls; the median is reported
 QUICK_REPEATS = 3  # timed calls under --quick
+
+
+class ModelledMs(dict):  # type: ignore[type-arg]
+    """Modelled frame ms per device (a plain mapping), carrying the GPU part in ``gpu``.
+
+    The cost model's frame time is ``max(cpu, gpu)``: a CPU-bound device (the Droid, whose
+    tracking alone fills its frame) shows no change from a GPU knob, so the GPU milliseconds are
+    kept beside it for the tables.
+    """
+
+    def __init__(self, ms: Mapping[str, float | None], gpu: Mapping[str, float | None]) -> None:
+        super().__init__(ms)
+        self.gpu = dict(gpu)
+
+    def restricted(self, keep: Mapping[str, bool]) -> ModelledMs:
+        """A copy with None for every device where ``keep[device]`` is False."""
+        return ModelledMs(
+            {d: (v if keep.get(d, True) else None) for d, v in self.items()},
+            {d: (v if keep.get(d, True) else None) for d, v in self.gpu.items()},
+        )
 
 
 class StudyUnavailable(RuntimeError):

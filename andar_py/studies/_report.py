@@ -130,8 +130,11 @@ def render_markdown(
         lines += [f"- {n}" for n in r.notes]
         lines.append("")
         head = ["setting", f"error ({r.error_unit})", "ms here"]
+        gpu_split = modelled and any(hasattr(s.ms_model, "gpu") for s in r.settings)
         if modelled:
             head += [f"{d} ms" for d in DEVICES]
+        if gpu_split:
+            head.append("gpu ms " + " / ".join(DEVICES))
         head += [*r.detail_columns, "P"]
         lines.append("| " + " | ".join(head) + " |")
         lines.append("|" + "---|" * len(head))
@@ -148,6 +151,9 @@ def render_markdown(
             cells = [f"{star}`{s.value}`{where if star else ''}", _fmt(s.error), _fmt(s.ms)]
             if modelled:
                 cells += [_fmt(None if s.ms_model is None else s.ms_model.get(d)) for d in DEVICES]
+            if gpu_split:
+                g = getattr(s.ms_model, "gpu", {})
+                cells.append(" / ".join(_fmt(g.get(d)) for d in DEVICES))
             for c in r.detail_columns:
                 v = s.details.get(c)
                 cells.append(v if isinstance(v, str) else _fmt(None if v is None else float(v)))

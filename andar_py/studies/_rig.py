@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ._core import DEVICES, StudyConfig, StudyUnavailable
+from ._core import DEVICES, ModelledMs, StudyConfig, StudyUnavailable
 from .ref_optics import normalize
 
 __all__ = [
@@ -250,25 +250,31 @@ def render_ms(cfg: StudyConfig, scene: Any, *, device: str = REFERENCE_DEVICE) -
     return cfg.time(lambda: render_frame(scene, device=device))
 
 
-def modelled_ms(
-    scene: Any, available: Callable[[Any], bool] | None = None
-) -> dict[str, float | None]:
+def modelled_ms(scene: Any, available: Callable[[Any], bool] | None = None) -> ModelledMs:
     """Frame ms the cost model gives on each device for a render of ``scene`` under that
-    device's profile (emulate mode); None where ``available(profile)`` is False."""
+    device's profile (emulate mode); None where ``available(profile)`` is False.
+
+    The second frame's trace is costed, so one-off resource creation does not count. The GPU
+    part of each frame is kept in the result's ``gpu``.
+    """
     try:
         from ..device import estimate, load_profile
     except ImportError as exc:
         raise StudyUnavailable(f"device cost model: {exc}") from exc
     out: dict[str, float | None] = {}
+    gpu: dict[str, float | None] = {}
     for dev in DEVICES:
         prof = load_profile(dev)
         if available is not None and not available(prof):
-            out[dev] = None
+            out[dev] = gpu[dev] = None
             continue
+        render_frame(scene, device=dev)  # first frame: resource creation, not steady state
         fr = render_frame(scene, device=dev)
-        ms = float(estimate(fr.trace, prof).ms)
-        out[dev] = ms if math.isfinite(ms) else None
-    return out
+        cost = estimate(fr.trace, prof)
+        out[dev] = float(cost.ms) if math.isfinite(cost.ms) else None
+        g = float(getattr(cost, "gpu_ms", float("nan")))
+        gpu[dev] = g if math.isfinite(g) else None
+    return ModelledMs(out, gpu)
 
 
 def image_error(a: np.ndarray, b: np.ndarray, mask: np.ndarray) -> float:

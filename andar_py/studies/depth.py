@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from . import _rig
-from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._core import ModelledMs, Setting, StudyConfig, StudyResult, StudyUnavailable
 from ._shader_model import Arith, back_maps, refract_model
 from .ref_optics import trace_sphere
 from .ref_precision import (
@@ -105,15 +105,17 @@ def run(cfg: StudyConfig) -> StudyResult:
     ]
     face = 128 if cfg.quick else 256
     material = {"type": "refractive", "eta": ETA, "fresnel": False}
-    timing: dict[str, tuple[float, dict[str, float | None], Any]] = {}
+    from ..device import load_profile
+
+    timing: dict[str, tuple[float, ModelledMs, Any]] = {}
     reference: Any = None
     settings = []
     for value, decode, mode, avail, on_gpu, default_for in table:
         scene = _rig.sphere_scene(material, {"depth": mode, "cube_face": face})
         if mode not in timing:
             frame = _rig.render_frame(scene)
-            timing[mode] = (_rig.render_ms(cfg, scene), {}, frame)
-        ms, _, frame = timing[mode]
+            timing[mode] = (_rig.render_ms(cfg, scene), _rig.modelled_ms(scene), frame)
+        ms, model, frame = timing[mode]
         if reference is None:
             reference, _ = _rig.reference_refraction(_rig.fold_regions_of(frame, scene), ETA)
         stored = decode(true_dist)
@@ -131,7 +133,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 error=err_mm,
                 error_unit="mm",
                 ms=ms,
-                ms_model=_rig.modelled_ms(scene, avail),
+                ms_model=model.restricted({d: avail(load_profile(d)) for d in model}),
                 default=bool(default_for),
                 default_for=default_for,
                 details=details,
