@@ -2,7 +2,13 @@
 // Diffuse pass: Lambert shading with a light fixed in eye space plus ambient,
 // for objects that neither reflect nor refract.
 
+// highp where the device has it in fragment shaders (Droid, desktop, Mesa); mediump on
+// Tegra 2. The code is written to stay finite and accurate at fp16 mediump either way.
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
 precision mediump float;
+#endif
 
 #include "safe.glsl"
 

@@ -6,7 +6,13 @@
 // FRESNEL mixes u_base and the reflection by Schlick's term with reflectance u_f0 at
 // normal incidence.
 
+// highp where the device has it in fragment shaders (Droid, desktop, Mesa); mediump on
+// Tegra 2. The code is written to stay finite and accurate at fp16 mediump either way.
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
 precision mediump float;
+#endif
 
 #include "safe.glsl"
 

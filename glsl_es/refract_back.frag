@@ -5,7 +5,13 @@
 // instead: the back surface's linear depth, (-z - u_depth_range.x) * u_depth_range.y
 // in [0, 1), packed into RGBA8 (devices without GL_OES_depth_texture).
 
+// highp where the device has it in fragment shaders (Droid, desktop, Mesa); mediump on
+// Tegra 2. The code is written to stay finite and accurate at fp16 mediump either way.
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
 precision mediump float;
+#endif
 
 #include "safe.glsl"
 #ifdef DEPTH_PACKED

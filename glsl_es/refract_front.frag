@@ -13,7 +13,13 @@
 //   exit TIR                           -> reflect T1 about the back normal (one bounce)
 // Lengths are in dm (see object.vert: mediump may be fp16).
 
+// highp where the device has it in fragment shaders (Droid, desktop, Mesa); mediump on
+// Tegra 2. The code is written to stay finite and accurate at fp16 mediump either way.
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+precision highp float;
+#else
 precision mediump float;
+#endif
 
 #include "safe.glsl"
 #ifdef DEPTH_PACKED

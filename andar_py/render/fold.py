@@ -364,7 +364,7 @@ def _front_fan(inner: Rect, side: Rect, size: tuple[int, int], n: int) -> np.nda
         # +Z face: s_c = +X, t_c = -Y (ES 2.0 Table 3.21), |m_a| = 1.
         ndc = np.stack([xy[..., 0], -xy[..., 1]], axis=-1)
         tex = np.stack([(im[..., 0] + 0.5) / size[0], (im[..., 1] + 0.5) / size[1]], axis=-1)
-        return np.concatenate([ndc, tex, np.ones(xy.shape[:-1] + (1,))], axis=-1)
+        return np.concatenate([ndc, tex, np.ones((*xy.shape[:-1], 1))], axis=-1)
 
     grid = rows(face_xy, img)  # (n + 1, R + 1, 5)
     apex = rows(np.zeros((n, 2)), apex_img)  # (n, 5)

@@ -19,12 +19,14 @@ Materials map to passes through :data:`PASSES_FOR_MATERIAL` and :data:`DEPTH_PAS
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..errors import ConfigError
 from ..scene import DepthMode, MaterialKind, Scene
 from .passes import (
     BackgroundPass,
@@ -45,6 +47,7 @@ __all__ = [
     "DEPTH_PASSES",
     "PASSES_FOR_MATERIAL",
     "MaterialPasses",
+    "PassOrder",
     "pass_names",
     "plan",
     "resolve_depth_mode",
@@ -73,6 +76,24 @@ DEPTH_PASSES: dict[DepthMode, tuple[type[Pass], ...]] = {
 }
 
 _AUTO_DEPTH = {True: DepthMode.TEXTURE, False: DepthMode.PACKED}
+
+
+class PassOrder(enum.Enum):
+    """Where the FBO passes go relative to the screen draws."""
+
+    FBO_FIRST = "fbo_first"  # every FBO pass before the first screen draw (tilers)
+    PAPER = "paper"  # background first, then each marker's FBO passes before its objects
+
+
+def _order_for(profile: Any, order: PassOrder | str | None) -> PassOrder:
+    if order is None:
+        return PassOrder.FBO_FIRST if profile.tiler else PassOrder.PAPER
+    try:
+        return PassOrder(order)
+    except ValueError:
+        raise ConfigError(
+            f"order must be one of {[o.value for o in PassOrder]}, got {order!r}"
+        ) from None
 
 
 def resolve_depth_mode(requested: DepthMode, profile: Any) -> DepthMode:
@@ -104,6 +125,7 @@ def plan(
     size: tuple[int, int],
     *,
     projection: np.ndarray | None = None,
+    order: PassOrder | str | None = None,
 ) -> list[Pass]:
     """The ordered passes of one frame.
 
@@ -120,6 +142,9 @@ def plan(
         Render size, px.
     projection : (4, 4) float64, optional
         GL projection; default ``camera.gl_projection(viewport_exact=True)``.
+    order : {"fbo_first", "paper"}, optional
+        Override the order the profile implies (tiler → fbo_first, else paper); for
+        measuring what the order costs.
 
     Returns
     -------
@@ -158,7 +183,7 @@ def plan(
         per_marker.append(passes)
 
     flat = [p for group in per_marker for p in group]
-    if profile.tiler:
+    if _order_for(profile, order) is PassOrder.FBO_FIRST:
         offscreen = [p for p in flat if p.target is not PassTarget.SCREEN]
         onscreen = [p for p in flat if p.target is PassTarget.SCREEN]
         return [*offscreen, BackgroundPass(), *onscreen]

@@ -139,6 +139,7 @@ class Renderer:
         *,
         camera: Any = None,
         keep_intermediates: bool = False,
+        order: str | None = None,
     ) -> Frame:
         """Render ``scene`` over ``frame`` with the poses in ``tracking``.
 
@@ -154,6 +155,8 @@ class Renderer:
             Default ``tracking.camera``; resized to the render size either way.
         keep_intermediates : bool
             Read cube maps and back-face textures back into :attr:`Frame.intermediates`.
+        order : {"fbo_first", "paper"}, optional
+            Override the pass order the profile implies (see :func:`~andar_py.render.plan.plan`).
 
         Returns
         -------
@@ -166,7 +169,7 @@ class Renderer:
         frame = check_frame(frame)
         cam = self._camera(camera, tracking, scene)
         proj = cam.gl_projection(NEAR_MM, FAR_MM, viewport_exact=True)
-        passes = plan(scene, tracking, cam, self.profile, self.size, projection=proj)
+        passes = plan(scene, tracking, cam, self.profile, self.size, projection=proj, order=order)
         dev = self.device
         dev.begin_frame(
             camera_size=frame.size if isinstance(frame, YuvPlanes) else frame.shape[1::-1]
