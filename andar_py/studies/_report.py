@@ -70,6 +70,15 @@ def to_json(results: Sequence[StudyResult], *, full: bool) -> dict[str, Any]:
             fronts = {SOURCE_NAMES[src]: r.pareto(src) for src in SOURCES}
             for i, (s, sj) in enumerate(zip(r.settings, js["settings"], strict=True)):
                 sj["default"] = {SOURCE_NAMES[src]: s.is_default(src) for src in SOURCES}
+                gpu = getattr(s.ms_model, "gpu", None)
+                sj["ms_model_gpu"] = (
+                    None
+                    if gpu is None
+                    else {
+                        d: (None if gpu.get(d) is None else round(float(gpu[d]), 6))
+                        for d in DEVICES
+                    }
+                )
                 sj["pareto"] = {k: v[i] for k, v in fronts.items()}
                 sj["details"] = {
                     k: (
@@ -183,7 +192,7 @@ def _panel(r: StudyResult) -> np.ndarray:
 
     img = np.full((PANEL_H, PANEL_W, 3), 255, np.uint8)
     font = cv2.FONT_HERSHEY_SIMPLEX
-    cv2.putText(img, r.name, (8, 20), font, 0.55, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, f"{r.name} ({r.error_unit})", (8, 20), font, 0.55, (0, 0, 0), 1, cv2.LINE_AA)
     pts = []
     for src in SOURCES:
         for t, s in zip(r.times(src), r.settings, strict=True):
@@ -215,8 +224,7 @@ def _panel(r: StudyResult) -> np.ndarray:
         cv2.line(img, (x0, yy), (x1, yy), (235, 235, 235), 1)
         cv2.putText(img, _fmt(ev, 2), (4, yy + 4), font, 0.36, (80, 80, 80), 1, cv2.LINE_AA)
     cv2.putText(img, "ms (log)", (x1 - 60, PANEL_H - 8), font, 0.4, (0, 0, 0), 1, cv2.LINE_AA)
-    cv2.putText(img, r.error_unit, (4, y0 - 8), font, 0.4, (0, 0, 0), 1, cv2.LINE_AA)
-    legend_x = 120
+    legend_x = 40 + 11 * len(f"{r.name} ({r.error_unit})")
     for src in SOURCES:
         times = r.times(src)
         if all(t is None for t in times):
