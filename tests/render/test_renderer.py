@@ -309,3 +309,40 @@ def test_scene_object_with_an_empty_mesh_draws_nothing(renderer):
     scene = Scene((SceneObject(obj.name, obj.marker, empty, obj.material, obj.transform),))
     out = renderer().render(scene, gradient_image(), tracking(HIRO))
     assert out.image.shape == (SIZE[1], SIZE[0], 3)
+
+
+@pytest.mark.parametrize(
+    "render",
+    [{"thickness": "blend"}, {"projective": False}, {"ssbb": "exact"}, {"front_triangles": 4}],
+    ids=["thickness_blend", "affine_fold", "exact_ssbb", "four_front_sectors"],
+)
+def test_every_render_option_renders_and_changes_the_picture(renderer, render):
+    r = renderer()
+    trk, img = tracking(CLOSE), gradient_image()
+    # A mirror ball shows the front face (the fan); glass shows the sides and back.
+    mat = {"type": "reflective"} if "front_triangles" in render else {"type": "refractive"}
+    base = Scene.from_dict(sphere_scene(mat, render={"cube_face": 64}))
+    varied = Scene.from_dict(sphere_scene(mat, render={"cube_face": 64, **render}))
+    a = r.render(base, img, trk).image.astype(int)
+    out = r.render(varied, img, trk, keep_intermediates=True)
+    assert out.image.max(axis=2).min() >= 25
+    assert np.abs(out.image.astype(int) - a).mean() > 0.05
+
+
+def test_rendering_objects_without_a_camera_is_an_error(renderer):
+    from andar_py.errors import RenderError
+
+    scene = Scene.from_dict(sphere_scene({"type": "diffuse"}))
+    trk = dataclasses.replace(tracking(HIRO), camera=None)
+    with pytest.raises(RenderError, match="no camera"):
+        renderer().render(scene, gradient_image(), trk)
+
+
+def test_a_camera_of_another_size_is_resized_to_the_render(renderer):
+    from .helpers import camera
+
+    scene = Scene.from_dict(sphere_scene({"type": "diffuse"}))
+    small = renderer().render(scene, gradient_image(), tracking(HIRO))
+    big_cam = camera((640, 480))
+    resized = renderer().render(scene, gradient_image(), tracking(HIRO), camera=big_cam)
+    assert np.abs(small.image.astype(int) - resized.image.astype(int)).max() <= 2
