@@ -72,6 +72,7 @@ EDGE_SEARCH_PX = 3.0  # px, half-length of the profiles across an edge (first pa
 EDGE_STEP_PX = 0.5  # px between profile samples
 EDGE_MIN_STEP = 4.0  # grey levels per EDGE_STEP_PX: weaker profiles carry no edge
 EDGE_SAMPLES_MAX = 48  # profiles per side
+LENS_TABLE_MAX_PX = 1_500_000  # undistortion-table entries at most (larger frames: every k px)
 
 
 class ThresholdMode(enum.Enum):
@@ -183,11 +184,13 @@ class Candidate:
 
 # ---------------------------------------------------------------------- camera helpers
 class Lens:
-    """Observed ↔ ideal pixel mappings of a camera, with a per-pixel undistortion table.
+    """Observed ↔ ideal pixel mappings of a camera, with an undistortion table.
 
     ``CameraParams.observed_to_ideal`` is an iterative inverse; contour points are integer
     pixels, so the tracker looks them up in a table computed once per camera (exact at the
-    pixel centres, bilinear between them) instead of iterating per frame.
+    pixel centres, bilinear between them) instead of iterating per frame. Frames over
+    :data:`LENS_TABLE_MAX_PX` pixels get a table every ``step`` pixels (bilinear: the error is
+    the distortion's curvature over a few pixels, far below 0.01 px).
 
     Parameters
     ----------
@@ -199,17 +202,39 @@ class Lens:
         self.camera = camera
         self.distorted = _has_distortion(camera)
         self._lut: np.ndarray | None = None
+        self.step = 1
+        if camera is not None:
+            area = int(camera.width) * int(camera.height)
+            self.step = max(1, math.ceil(math.sqrt(area / LENS_TABLE_MAX_PX)))
 
     def table(self) -> np.ndarray:
-        """(H, W, 2) float32 ideal coordinates of every observed pixel centre (built lazily)."""
+        """(h, w, 2) float64 ideal coordinates of the observed pixels ``(step·i, step·j)``.
+
+        Covers the whole image (the last row / column may lie past the edge); built lazily.
+        """
         if self._lut is None:
             assert self.camera is not None
-            w, h = int(self.camera.width), int(self.camera.height)
+            s = self.step
+            w = (int(self.camera.width) - 1) // s + 2 if s > 1 else int(self.camera.width)
+            h = (int(self.camera.height) - 1) // s + 2 if s > 1 else int(self.camera.height)
             ys, xs = np.mgrid[0:h, 0:w]
-            pts = np.stack([xs.ravel(), ys.ravel()], axis=1).astype(np.float64)
+            pts = np.stack([xs.ravel(), ys.ravel()], axis=1).astype(np.float64) * s
             ideal = np.asarray(self.camera.observed_to_ideal(pts), dtype=np.float64)
-            self._lut = ideal.reshape(h, w, 2).astype(np.float32)
+            self._lut = ideal.reshape(h, w, 2)
         return self._lut
+
+    def ideal_grid(self, gx: np.ndarray, gy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Ideal coordinates of a dense grid of observed points (bilinear, for rendering)."""
+        lut = self.table().astype(np.float32)
+        s = float(self.step)
+        m = cv2.remap(
+            lut,
+            (gx / s).astype(np.float32),
+            (gy / s).astype(np.float32),
+            cv2.INTER_LINEAR,
+            borderMode=cv2.BORDER_REPLICATE,
+        )
+        return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
 
     def to_ideal(self, pts: np.ndarray) -> np.ndarray:
         """(N, 2) observed px → (N, 2) float64 ideal px."""
@@ -218,20 +243,24 @@ class Lens:
             return p
         assert self.camera is not None
         lut = self.table()
+        s = self.step
         h, w = lut.shape[:2]
-        inside = (p[:, 0] >= 0) & (p[:, 1] >= 0) & (p[:, 0] <= w - 1) & (p[:, 1] <= h - 1)
+        q = p / s
+        inside = (q[:, 0] >= 0) & (q[:, 1] >= 0) & (q[:, 0] <= w - 1) & (q[:, 1] <= h - 1)
         out = np.empty_like(p)
         if inside.any():
-            q = p[inside]
-            integral = np.all(q == np.round(q))
-            if integral:
-                qi = q.astype(np.int64)
-                out[inside] = lut[qi[:, 1], qi[:, 0]]
-            else:
-                mx = q[:, 0].astype(np.float32).reshape(-1, 1)
-                my = q[:, 1].astype(np.float32).reshape(-1, 1)
-                v = cv2.remap(lut, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-                out[inside] = v.reshape(-1, 2)
+            qi = q[inside]
+            if s == 1 and np.all(qi == np.round(qi)):
+                ii = qi.astype(np.int64)
+                out[inside] = lut[ii[:, 1], ii[:, 0]]
+            else:  # bilinear in float64 (cv2.remap would round positions to 1/32 px)
+                x0 = np.minimum(np.floor(qi[:, 0]).astype(np.int64), w - 2)
+                y0 = np.minimum(np.floor(qi[:, 1]).astype(np.int64), h - 2)
+                fx = (qi[:, 0] - x0)[:, None]
+                fy = (qi[:, 1] - y0)[:, None]
+                top = lut[y0, x0] * (1 - fx) + lut[y0, x0 + 1] * fx
+                bot = lut[y0 + 1, x0] * (1 - fx) + lut[y0 + 1, x0 + 1] * fx
+                out[inside] = top * (1 - fy) + bot * fy
         if not inside.all():
             out[~inside] = self.camera.observed_to_ideal(p[~inside])
         return out

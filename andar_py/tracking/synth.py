@@ -157,15 +157,7 @@ def _observed_grid(
     if not getattr(camera, "has_distortion", True):
         return gx, gy
     if (w, h) == (int(camera.width), int(camera.height)):
-        lut = _lens(camera).table()
-        m = cv2.remap(
-            lut,
-            gx.astype(np.float32),
-            gy.astype(np.float32),
-            cv2.INTER_LINEAR,
-            borderMode=cv2.BORDER_REPLICATE,
-        )
-        return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
+        return _lens(camera).ideal_grid(gx, gy)
     cx = np.arange(-_LUT_STEP, w + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
     cy = np.arange(-_LUT_STEP, h + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
     px, py = np.meshgrid(cx, cy)
