@@ -25,9 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import cv2
-
-    from .._io import atomic_dir
+    from .._io import atomic_dir, write_png_atomic, write_text_atomic
     from ..cli import emit_json
     from ..render import Renderer
     from ..scene.bundled import BUNDLED_SCENES, bundled_scene
@@ -41,12 +39,12 @@ def run(args: argparse.Namespace) -> int:
     out_dir = Path(args.out)
     summary: dict[str, dict] = {}
     with Renderer(args.device, (w, h), args.mode) as renderer, atomic_dir(out_dir) as tmp:
-        cv2.imwrite(str(tmp / "frame.png"), frame)
+        write_png_atomic(tmp / "frame.png", frame)
         for name in BUNDLED_SCENES:
             out, tracking = track_and_render(
                 bundled_scene(name), frame, camera=camera, renderer=renderer
             )
-            cv2.imwrite(str(tmp / f"{name}.png"), out.image)
+            write_png_atomic(tmp / f"{name}.png", out.image)
             summary[name] = {
                 "png": f"{name}.png",
                 "passes": out.passes,
@@ -54,13 +52,13 @@ def run(args: argparse.Namespace) -> int:
                 "fragments": int(out.stats["fragments"]),
                 "cost": cost_summary(out.trace),
             }
-        (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        write_text_atomic(tmp / "summary.json", json.dumps(summary, indent=2) + "\n")
         lines = [f"andar demo on {args.device} ({args.mode}), frame {w}x{h}"]
         for name, s in summary.items():
             fps = ", ".join(f"{d} {c['fps']:.1f} FPS" for d, c in s["cost"].items())
             lines.append(f"{name}: {' > '.join(s['passes'])}")
             lines.append(f"    modelled: {fps}")
-        (tmp / "summary.txt").write_text("\n".join(lines) + "\n")
+        write_text_atomic(tmp / "summary.txt", "\n".join(lines) + "\n")
     paths = [out_dir / "frame.png", *(out_dir / f"{n}.png" for n in summary)]
     paths += [out_dir / "summary.json", out_dir / "summary.txt"]
     if args.json:

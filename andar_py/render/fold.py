@@ -167,7 +167,8 @@ def fold_rect(ssbb: tuple[float, float, float, float], size: tuple[int, int], sc
     Rect
         Kept ``margin = max(FOLD_MARGIN_MIN_PX, FOLD_MARGIN_FRACTION * min(W, H))`` inside
         the image extent ``[-0.5, W - 0.5] x [-0.5, H - 0.5]`` so every trapezoid keeps an
-        area, and at least ``FOLD_MIN_HALF_PX`` in half-size.
+        area, and at least ``FOLD_MIN_HALF_PX`` in half-size (both capped at a quarter of
+        the short side on tiny images).
     """
     w, h = size
     x0, y0, x1, y1 = (float(v) for v in ssbb)
@@ -175,7 +176,11 @@ def fold_rect(ssbb: tuple[float, float, float, float], size: tuple[int, int], sc
         raise ConfigError(f"ssbb must be finite with x0 <= x1, y0 <= y1, got {ssbb!r}")
     if not (np.isfinite(scale) and scale >= 1.0):
         raise ConfigError(f"ssbb scale must be >= 1, got {scale!r}")
-    margin = max(FOLD_MARGIN_MIN_PX, FOLD_MARGIN_FRACTION * min(w, h))
+    # On tiny images both are capped at a quarter of the short side, so the clamp range
+    # never inverts (lo + min_half <= hi - min_half always holds).
+    short = float(min(w, h))
+    margin = min(max(FOLD_MARGIN_MIN_PX, FOLD_MARGIN_FRACTION * short), short / 4.0)
+    mh = min(FOLD_MIN_HALF_PX, short / 4.0)
     lo_x, hi_x = -0.5 + margin, w - 0.5 - margin
     lo_y, hi_y = -0.5 + margin, h - 0.5 - margin
     cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
@@ -183,7 +188,6 @@ def fold_rect(ssbb: tuple[float, float, float, float], size: tuple[int, int], sc
     bx0, bx1 = max(cx - hw, lo_x), min(cx + hw, hi_x)
     by0, by1 = max(cy - hh, lo_y), min(cy + hh, hi_y)
     # Collapsed (a point, or entirely clamped away): grow around the clamped centre.
-    mh = FOLD_MIN_HALF_PX
     ccx = min(max(0.5 * (bx0 + bx1), lo_x + mh), hi_x - mh)
     ccy = min(max(0.5 * (by0 + by1), lo_y + mh), hi_y - mh)
     if bx1 - bx0 < 2 * mh:
