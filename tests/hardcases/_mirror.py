@@ -37,11 +37,8 @@ FP32 = Precision("fp32", 24, float(np.finfo(np.float32).max))
 FP20 = Precision("fp20", 14, 2.0**32)
 FP16 = Precision("fp16", 11, 65504.0)
 
-SAFE_EPS2 = 1.0e-4  # glsl_es/include/safe.glsl
-PACK_SHIFT = (1.0, 255.0, 65025.0, 16581375.0)  # glsl_es/include/depth_pack.glsl
-PACK_MASK = (1.0 / 255.0, 1.0 / 255.0, 1.0 / 255.0, 0.0)
-PACK_CLAMP = 0.999999
-UNPACK_DOT = (1.0, 1.0 / 255.0, 1.0 / 65025.0, 1.0 / 16581375.0)
+SAFE_EPS = 1.0e-3  # glsl_es/include/safe.glsl
+PACK_MAX = 1.0 - 1.0 / 512.0  # glsl_es/include/depth_pack.glsl
 
 
 def rnd(x, p: Precision = FP64) -> np.ndarray:
@@ -68,14 +65,17 @@ def dot(a, b, p: Precision = FP64) -> np.ndarray:
 
 
 def safe_normalize(v, fallback, p: Precision = FP64) -> np.ndarray:
-    """safe.glsl: ``len2 < SAFE_EPS2 ? fallback : v * inversesqrt(len2)``; (N, 3) → (N, 3)."""
+    """safe.glsl: ``m = max |v_i|``; ``m < SAFE_EPS ? fallback : u * inversesqrt(dot(u, u))``
+    with ``u = v / m``; (N, 3) → (N, 3)."""
     v = rnd(v, p)
     fb = np.broadcast_to(rnd(fallback, p), v.shape)
-    len2 = dot(v, v, p)
+    m = np.max(np.abs(v), axis=-1)
+    small = m < SAFE_EPS
     with np.errstate(all="ignore"):
-        inv = rnd(1.0 / np.sqrt(len2), p)
-        out = rnd(v * inv[..., None], p)
-    return np.where((len2 < SAFE_EPS2)[..., None], fb, out)
+        u = rnd(v / np.where(small, 1.0, m)[..., None], p)
+        inv = rnd(1.0 / np.sqrt(dot(u, u, p)), p)
+        out = rnd(u * inv[..., None], p)
+    return np.where(small[..., None], fb, out)
 
 
 def reflect(i, n, p: Precision = FP64) -> np.ndarray:
@@ -108,21 +108,30 @@ def fresnel_schlick(cos_theta, f0, p: Precision = FP64) -> np.ndarray:
 
 
 def pack_depth(d, p: Precision = FP64) -> np.ndarray:
-    """depth_pack.glsl ``pack_depth``: (N,) depth → (N, 4) RGBA in [0, 1) (before storage)."""
-    shift = rnd(PACK_SHIFT, p)
-    mask = rnd(PACK_MASK, p)
-    hi = rnd(PACK_CLAMP, p)
-    dc = np.minimum(np.maximum(rnd(d, p), 0.0), hi)
+    """depth_pack.glsl ``pack_depth``: (N,) depth → (N, 4) RGBA in [0, 1) (before storage).
+
+    ``x = clamp(d, 0, PACK_MAX) * 255``, then four times ``byte = floor(x)``,
+    ``x = (x - byte) * 255``; the result is ``bytes / 255``.
+    """
+    hi = rnd(PACK_MAX, p)
+    x = rnd(np.minimum(np.maximum(rnd(d, p), 0.0), hi) * 255.0, p)
+    out = []
     with np.errstate(all="ignore"):
-        a = rnd(dc[..., None] * shift, p)
-        enc = rnd(a - np.floor(a), p)  # fract
-        enc = rnd(enc - rnd(enc[..., [1, 2, 3, 3]] * mask, p), p)
-    return enc
+        for k in range(4):
+            b = np.floor(x)
+            out.append(b)
+            if k < 3:
+                x = rnd(rnd(x - b, p) * 255.0, p)
+        return rnd(np.stack(out, axis=-1) / 255.0, p)
 
 
 def unpack_depth(enc, p: Precision = FP64) -> np.ndarray:
-    """depth_pack.glsl ``unpack_depth``: (N, 4) RGBA → (N,) depth."""
-    return dot(enc, np.broadcast_to(rnd(UNPACK_DOT, p), np.shape(enc)), p)
+    """depth_pack.glsl ``unpack_depth`` (Horner): (N, 4) RGBA → (N,) depth."""
+    e = rnd(enc, p)
+    with np.errstate(all="ignore"):
+        acc = rnd(e[..., 2] + rnd(e[..., 3] / 255.0, p), p)
+        acc = rnd(e[..., 1] + rnd(acc / 255.0, p), p)
+        return rnd(e[..., 0] + rnd(acc / 255.0, p), p)
 
 
 def to_rgba8(enc) -> np.ndarray:

@@ -261,9 +261,6 @@ def test_any_yaml_document_as_a_scene_builds_or_raises_scene_error(doc):
     _expect(out, Scene, SceneError)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="reported: RENDER, non-UTF-8 scene escapes as UnicodeDecodeError"
-)
 @given(st.binary(max_size=200))
 def test_random_bytes_as_a_scene_file_raise_scene_error(blob):
     p = _path(".yaml")

@@ -157,8 +157,8 @@ def test_probe_safe_normalize_matches_the_mirror_at_zero_and_at_the_threshold(gl
     got = run_probe(gl, "SAFE_NORMALIZE", _vec4(v), _vec4(np.tile(fb, (len(v), 1))))[:, :3]
     want = m.safe_normalize(v, fb)
     assert np.all(np.isfinite(got))
-    # at len² within fp32 rounding of SAFE_EPS2 either answer is right
-    edge = np.abs(lengths**2 - m.SAFE_EPS2) < 1e-9
+    # with the largest component within fp32 rounding of SAFE_EPS either answer is right
+    edge = np.abs(np.max(np.abs(v), axis=1) - m.SAFE_EPS) < 1e-9
     np.testing.assert_allclose(got[~edge], want[~edge], atol=1e-5)
 
 
@@ -233,25 +233,22 @@ def test_shader_depth_pack_round_trips_through_rgba8_at_0_1_and_every_byte_bound
     d = _byte_boundaries()
     stored = run_pack_rgba8(gl, d)
     back = m.unpack_depth(m.from_rgba8(stored))
-    want = np.minimum(d, m.PACK_CLAMP)
-    # fp32: d itself is good to 2^-24; fract(65025 d) to 2^-8 of a byte-2 step (see
-    # test_shading_hard.pack_tol)
-    np.testing.assert_allclose(back, want, atol=4 * FP32_EPS, rtol=0)
+    want = np.minimum(d, m.PACK_MAX)
+    # fp32: d itself is good to 2^-24, the last byte truncates (see test_shading_hard.pack_tol)
+    np.testing.assert_allclose(back, want, atol=4 * FP32_EPS + 1 / 255.0**4, rtol=0)
     assert back[d == 0.0][0] == 0.0
     assert np.all(np.diff(back) >= -4 * FP32_EPS), "packing is not monotonic"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="reported: RENDER, pack_depth in mediump (fp16 on llvmpipe) is NaN and wraps near 1",
-)
 def test_shader_depth_pack_in_mediump_round_trips_through_rgba8(gl):
     # what refract_back.frag (precision mediump) stores on this machine; fp16 keeps 11
     # significant bits, so about 2 bytes of depth: within 4·2^-11 + 2/65025
     d = np.concatenate([np.linspace(0.0, 0.999, 200), [0.9995, 0.9999, 0.999999, 1.0]])
     stored = run_pack_rgba8(gl, d, mediump=True)
     back = m.unpack_depth(m.from_rgba8(stored))
-    np.testing.assert_allclose(back, np.minimum(d, 1.0), atol=4 * 2.0**-11 + 2 / 65025, rtol=0)
+    np.testing.assert_allclose(
+        back, np.minimum(d, m.PACK_MAX), atol=4 * 2.0**-11 + 2 / 65025, rtol=0
+    )
 
 
 def test_shader_depth_unpack_matches_the_mirror_for_any_rgba8_value(gl):

@@ -9,13 +9,12 @@ mediump formats the device profiles name (Tegra 2's fp20, the Droid's fp16).
 Tolerances
 ----------
 - Unit vectors: |v| = 1 within 8 ulp of the format (4e-15 fp64; 1e-6 fp32).
-- Depth packing, float64: bytes 0..2 are exact k/255 steps and byte 3 is rounded, but where
-  ``255³·d`` lands within rounding of an integer, ``fract`` gives 1 - ulp and byte 3 stores 255
-  instead of carrying: one unit of byte 3, |unpack(pack(d)) - d| ≤ 1/255³ ≈ 6e-8 — plus the
-  documented clamp to 0.999999.
+- Depth packing, float64: four ``floor`` steps truncate d to four base-255 digits, so
+  |unpack(pack(d)) - d| ≤ 1/255⁴ ≈ 2.4e-10 — plus the documented clamp to PACK_MAX = 1 - 1/512.
 - Depth packing at precision p (significand bits b): the input itself is only good to 2^-b,
-  and ``fract(65025·d)`` loses 16 - b bits, so TOL(p) = 4·2^-b + 2/65025 (both at most
-  ~3.3e-5 for fp20; the second term vanishes for fp32, where TOL is 2.4e-7).
+  and each ``(x - floor x)·255`` step multiplies the rounding error of x by 255, so the bytes
+  past the second carry little: TOL(p) = 4·2^-b + 2/65025 (fp20: 3e-4; fp16: 2e-3); fp32
+  keeps all but the last byte: 4·2^-24 + 1/255⁴.
 """
 
 from __future__ import annotations
@@ -40,9 +39,9 @@ UNIT_TOL = {FP64: 4e-15, FP32: 1e-6, FP20: 8 * 2.0**-14, FP16: 8 * 2.0**-11}
 
 def pack_tol(p: m.Precision) -> float:
     if p is FP64:
-        return 1.0 / 255.0**3 + 1e-12
+        return 1.0 / 255.0**4 + 1e-12
     if p is FP32:
-        return 4 * 2.0**-p.bits
+        return 4 * 2.0**-p.bits + 1.0 / 255.0**4
     return 4 * 2.0**-p.bits + 2.0 / 65025.0
 
 
@@ -67,9 +66,10 @@ def unit(theta: float, phi: float) -> np.ndarray:
         (
             "safe.glsl",
             [
-                r"const float SAFE_EPS2 = 1\.0e-4;",
-                r"if \(len2 < SAFE_EPS2\) \{\s*return fallback;",
-                r"return v \* inversesqrt\(len2\);",
+                r"const float SAFE_EPS = 1\.0e-3;",
+                r"float m = max\(max\(abs\(v\.x\), abs\(v\.y\)\), abs\(v\.z\)\);",
+                r"if \(m < SAFE_EPS\) \{\s*return fallback;",
+                r"vec3 u = v / m;\s*return u \* inversesqrt\(dot\(u, u\)\);",
                 r"float m = clamp\(1\.0 - cos_theta, 0\.0, 1\.0\);",
                 r"return f0 \+ \(1\.0 - f0\) \* m2 \* m2 \* m;",
             ],
@@ -77,11 +77,13 @@ def unit(theta: float, phi: float) -> np.ndarray:
         (
             "depth_pack.glsl",
             [
-                r"PACK_SHIFT = vec4\(1\.0, 255\.0, 65025\.0, 16581375\.0\);",
-                r"PACK_MASK = vec4\(1\.0 / 255\.0, 1\.0 / 255\.0, 1\.0 / 255\.0, 0\.0\);",
-                r"fract\(clamp\(d, 0\.0, 0\.999999\) \* PACK_SHIFT\);",
-                r"enc -= enc\.yzww \* PACK_MASK;",
-                r"dot\(enc, vec4\(1\.0, 1\.0 / 255\.0, 1\.0 / 65025\.0, 1\.0 / 16581375\.0\)\)",
+                r"const float PACK_MAX = 1\.0 - 1\.0 / 512\.0;",
+                r"float x = clamp\(d, 0\.0, PACK_MAX\) \* 255\.0;",
+                r"enc\.x = floor\(x\);\s*x = \(x - enc\.x\) \* 255\.0;",
+                r"enc\.y = floor\(x\);\s*x = \(x - enc\.y\) \* 255\.0;",
+                r"enc\.z = floor\(x\);\s*x = \(x - enc\.z\) \* 255\.0;",
+                r"enc\.w = floor\(x\);\s*return enc / 255\.0;",
+                r"return enc\.x \+ \(enc\.y \+ \(enc\.z \+ enc\.w / 255\.0\) / 255\.0\) / 255\.0;",
             ],
         ),
     ],
@@ -101,7 +103,7 @@ def test_numpy_mirrors_follow_the_shipped_include_text(include, lines):
 @pytest.mark.parametrize("p", [FP64, FP32, FP20, FP16], ids=str)
 def test_safe_normalize_of_a_zero_or_tiny_vector_is_the_fallback(p):
     fb = np.array([0.0, 0.0, -1.0])
-    v = np.array([[0.0, 0.0, 0.0], [1e-30, 0.0, 0.0], [0.0, 0.00999, 0.0], [-0.005, 0.005, 0.005]])
+    v = np.array([[0.0, 0.0, 0.0], [1e-30, 0.0, 0.0], [0.0, 0.000999, 0.0], [-5e-4, 5e-4, 9e-4]])
     np.testing.assert_array_equal(m.safe_normalize(v, fb, p), np.broadcast_to(fb, v.shape))
 
 
@@ -116,25 +118,29 @@ def test_safe_normalize_just_above_the_threshold_is_unit_length(theta, phi, log_
 
 
 @pytest.mark.parametrize("p", [FP20, FP16], ids=str)
-def test_safe_normalize_of_eye_positions_stays_unit_in_mediump(p):
-    # v_eye_position of a marker 50 mm .. 5 m away (the default clip range), in the units the
-    # renderer hands the fragment stage (decimetres: |v|² stays far below fp16's 65504)
+@pytest.mark.parametrize("units_per_mm", [FRAGMENT_UNITS_PER_MM, 1.0], ids=["dm", "mm"])
+def test_safe_normalize_of_eye_positions_stays_unit_in_mediump(p, units_per_mm):
+    # v_eye_position of a marker 50 mm .. 5 m away (the default clip range), in the renderer's
+    # fragment units and in millimetres: dividing by the largest component first keeps
+    # dot(u, u) in [1, 3], so neither overflows fp16 (65504)
     rng = np.random.default_rng(8)
     dirs = rng.normal(size=(200, 3))
     dirs[:, 2] = -np.abs(dirs[:, 2]) - 0.5
     dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
-    v = dirs * np.geomspace(NEAR_MM, FAR_MM, 200)[:, None] * FRAGMENT_UNITS_PER_MM
+    v = dirs * np.geomspace(NEAR_MM, FAR_MM, 200)[:, None] * units_per_mm
     out = m.safe_normalize(v, [0.0, 0.0, -1.0], p)
     assert np.all(np.isfinite(out))
     np.testing.assert_allclose(np.linalg.norm(out, axis=1), 1.0, atol=UNIT_TOL[p] * 4)
 
 
-def test_safe_normalize_in_fp16_overflows_past_256_units_so_lengths_must_stay_scaled():
-    # documents why the fragment stage works in decimetres: in millimetres an eye position of
-    # 300 mm would square past fp16's 65504 and normalise to the zero vector
-    v = np.array([[0.0, 0.0, -300.0]])
-    assert not np.any(m.safe_normalize(v, [0.0, 0.0, -1.0], FP16))
-    assert FAR_MM * FRAGMENT_UNITS_PER_MM * math.sqrt(3) < 256.0
+@pytest.mark.parametrize("p", [FP32, FP16], ids=str)
+@given(reals(0.0, math.pi), reals(0.0, 2 * math.pi), st.floats(-2.9, 4.8))
+def test_safe_normalize_of_any_length_is_unit_or_the_fallback(p, theta, phi, log_len):
+    v = 10.0**log_len * unit(theta, phi)[None]
+    out = m.safe_normalize(v, [0.0, 0.0, -1.0], p)
+    assert np.all(np.isfinite(out))
+    if np.max(np.abs(m.rnd(v, p))) >= m.SAFE_EPS:
+        assert abs(float(np.linalg.norm(out)) - 1.0) <= UNIT_TOL[p] * 4
 
 
 # ---------------------------------------------------------------------------------------------
@@ -289,7 +295,8 @@ def _byte_boundaries() -> np.ndarray:
     near = np.concatenate(
         [np.nextafter(edges, -np.inf), edges, np.nextafter(edges, np.inf), edges + 1e-9]
     )
-    return np.unique(np.clip(np.concatenate([near, [0.0, 1.0, 0.999999, 0.5]]), 0.0, 1.0))
+    extra = [0.0, 1.0, 0.999999, 0.5, m.PACK_MAX, np.nextafter(m.PACK_MAX, 0.0)]
+    return np.unique(np.clip(np.concatenate([near, extra]), 0.0, 1.0))
 
 
 BOUNDARIES = _byte_boundaries()
@@ -307,52 +314,44 @@ def _round_trip(d: np.ndarray, p: m.Precision) -> np.ndarray:
 def test_depth_pack_round_trips_at_0_1_and_every_byte_boundary(p):
     d = BOUNDARIES
     back = _round_trip(d, p)
-    want = np.minimum(d, m.PACK_CLAMP)  # the documented clamp keeps 1.0 from wrapping to 0
+    want = np.minimum(d, m.PACK_MAX)  # the documented clamp keeps 1.0 from wrapping to 0
     np.testing.assert_allclose(back, want, atol=pack_tol(p), rtol=0)
     assert back[d == 0.0][0] == 0.0
 
 
-@pytest.mark.parametrize("p", [FP64, FP32, FP20], ids=str)
-@given(st.floats(0.0, 0.999))
+@pytest.mark.parametrize("p", [FP64, FP32, FP20, FP16], ids=str)
+@given(st.floats(0.0, 0.998))
 def test_depth_pack_round_trips_within_the_precision_of_the_format(p, d):
     back = _round_trip(np.array([d]), p)
     assert abs(float(back[0]) - d) <= pack_tol(p)
 
 
-def test_depth_pack_bytes_are_exact_multiples_of_one_255th_in_exact_maths():
-    enc = m.pack_depth(BOUNDARIES)
-    bytes_ = enc[:, :3] * 255.0
-    np.testing.assert_allclose(bytes_, np.round(bytes_), atol=1e-6)
+@pytest.mark.parametrize("p", [FP64, FP32, FP20, FP16], ids=str)
+def test_depth_pack_bytes_are_whole_steps_of_one_255th_below_255(p):
+    # the final enc / 255 rounds in the format itself; the RGBA8 store rounds back to the byte
+    enc = m.pack_depth(BOUNDARIES, p)
+    bytes_ = enc * 255.0
+    np.testing.assert_allclose(bytes_, np.round(bytes_), atol=max(1e-9, 255.0 * 2.0**-p.bits))
+    # floor of a value below 255: no channel can reach 1.0 and wrap
+    assert np.all(m.to_rgba8(enc) <= 254)
 
 
-@pytest.mark.parametrize(
-    "p",
-    [
-        FP32,
-        pytest.param(
-            FP20,
-            marks=pytest.mark.xfail(
-                strict=True, reason="reported: RENDER, clamp 0.999999 rounds to 1.0 in fp20"
-            ),
-        ),
-    ],
-    ids=str,
-)
+@pytest.mark.parametrize("p", [FP32, FP20, FP16], ids=str)
 def test_depth_pack_of_the_far_end_does_not_wrap_to_zero_in_mediump(p):
     d = np.array([0.999, 0.9999, 0.99995, 0.99999, 0.999999, 1.0])
     back = _round_trip(d, p)
     assert np.all(back >= 0.99 * d), f"far depths unpack as {back.tolist()!r}"
 
 
-@pytest.mark.xfail(
-    strict=True, reason="reported: RENDER, PACK_SHIFT 16581375 overflows fp16 mediump"
-)
 def test_depth_pack_stays_finite_in_fp16_mediump():
-    enc = m.pack_depth(np.array([0.0, 0.25, 0.5, 0.75]), FP16)
+    enc = m.pack_depth(BOUNDARIES, FP16)
     assert np.all(np.isfinite(enc))
+    back = m.unpack_depth(m.from_rgba8(m.to_rgba8(enc)), FP16)
+    with np.errstate(under="ignore"):  # BOUNDARIES holds the subnormal next to 0
+        np.testing.assert_allclose(back, np.minimum(BOUNDARIES, m.PACK_MAX), atol=pack_tol(FP16))
 
 
-@pytest.mark.parametrize("p", [FP64, FP32, FP20], ids=str)
+@pytest.mark.parametrize("p", [FP64, FP32, FP20, FP16], ids=str)
 def test_depth_unpack_of_any_rgba8_value_is_finite_and_in_range(p):
     rng = np.random.default_rng(3)
     b = np.concatenate(
