@@ -6,8 +6,9 @@ scenes: no object (background only), a diffuse sphere, a reflective sphere and a
 sphere (r = 30 mm, 48 x 24 segments, resting on the marker). A timed call is one whole
 ``Renderer.render``: plan, camera upload, every pass, the screen read-back and
 ``ctx.finish()``. After a warm-up, the four scenes are timed interleaved (round-robin, 21
-rounds) and the medians give the ratios; pytest-benchmark then times each scene on its own for
-the tables. Targets (issue 5): diffuse <= 1.2x, reflective <= 2.5x, refractive <= 4x the
+rounds); the ratio of an effect is the median over rounds of its time over that round's
+background time (pairing calls made milliseconds apart cancels drifts in this shared machine's
+load). pytest-benchmark then times each scene on its own for the tables. Targets (issue 5): diffuse <= 1.2x, reflective <= 2.5x, refractive <= 4x the
 background-only frame. Each benchmark also checks its picture is right.
 """
 
@@ -50,7 +51,11 @@ def rig():
             run(e)
             times[e].append(time.perf_counter() - t0)
     medians = {e: float(np.median(v)) * 1e3 for e, v in times.items()}
-    yield run, medians, frame
+    # Each round's ratio pairs calls made a few ms apart, so a drift in the shared machine's
+    # load cancels; the median over rounds then drops the rounds a preemption hit.
+    bg = np.asarray(times["background"])
+    ratios = {e: float(np.median(np.asarray(v) / bg)) for e, v in times.items()}
+    yield run, medians, ratios, frame
     renderer.close()
 
 
@@ -74,10 +79,10 @@ def _check(effect, out, frame):
 
 @pytest.mark.parametrize("effect", EFFECTS)
 def test_frame_cost_relative_to_background(benchmark, rig, effect):
-    run, medians, frame = rig
+    run, medians, ratios, frame = rig
     out = benchmark(run, effect)
     _check(effect, out, frame)
-    ratio = medians[effect] / medians["background"]
+    ratio = ratios[effect]
     benchmark.extra_info.update(
         effect=effect,
         median_ms_interleaved=round(medians[effect], 3),

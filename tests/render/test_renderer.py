@@ -267,6 +267,7 @@ MATERIALS = {
     "refractive": {"type": "refractive", "fresnel": True},
     "eta_below_one": {"type": "refractive", "eta": 0.7},
     "eta_to_one": {"type": "refractive", "eta": 1.0001},
+    "eta_high_exit_tir": {"type": "refractive", "eta": 2.4},
 }
 
 
