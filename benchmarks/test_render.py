@@ -8,8 +8,9 @@ sphere (r = 30 mm, 48 x 24 segments, resting on the marker). A timed call is one
 ``ctx.finish()``. After a warm-up, the four scenes are timed interleaved (round-robin, 21
 rounds); the ratio of an effect is the median over rounds of its time over that round's
 background time (pairing calls made milliseconds apart cancels drifts in this shared machine's
-load). pytest-benchmark then times each scene on its own for the tables. Targets (issue 5): diffuse <= 1.2x, reflective <= 2.5x, refractive <= 4x the
-background-only frame. Each benchmark also checks its picture is right.
+load). pytest-benchmark then times each scene on its own for the tables. Targets (issue 5):
+diffuse <= 1.2x, reflective <= 2.5x, refractive <= 4x the background-only frame. Each
+benchmark also checks its picture is right, and records both ratios in extra_info.
 """
 
 from __future__ import annotations
