@@ -89,6 +89,7 @@ def test_frame_cost_relative_to_background(benchmark, rig, effect):
         median_ms_interleaved=round(medians[effect], 3),
         background_ms_interleaved=round(medians["background"], 3),
         ratio_to_background=round(ratio, 3),
+        ratio_of_medians=round(medians[effect] / medians["background"], 3),
         target_ratio=TARGETS.get(effect, 1.0),
         passes=out.passes,
     )
