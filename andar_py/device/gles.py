@@ -63,7 +63,7 @@ import enum
 import math
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
@@ -71,7 +71,7 @@ import numpy as np
 from ..errors import ConfigError, ProfileViolation, RenderError, ShaderError
 from . import _glraw
 from .profile import DeviceProfile, load_profile
-from .trace import SCREEN, FrameTrace, TraceBuilder
+from .trace import SCREEN, Draw, FrameTrace, TraceBuilder
 
 if TYPE_CHECKING:
     import moderngl
@@ -361,6 +361,10 @@ class DeviceContext:
         self.size = self._check_size_arg("size", size)
         self._labels: set[str] = set()
         self._builder = TraceBuilder(self._meta())
+        # (event index, samples-passed query) of draws whose count is read only when the
+        # trace is (``draw(..., count=False)``): reading a query right after its draw makes
+        # the driver finish the whole frame so far, once per draw.
+        self._pending: list[tuple[int, Any]] = []
         self._black: dict[str, Any] = {}
         self._programs_bound: str | None = None
         # the window may exceed MAX_VIEWPORT_DIMS (strict raises before any GL object exists)
@@ -406,7 +410,19 @@ class DeviceContext:
     @property
     def trace(self) -> FrameTrace:
         """The events recorded since :meth:`begin_frame` (a snapshot)."""
+        self._resolve_pending()
         return self._builder.build()
+
+    def _resolve_pending(self) -> None:
+        """Read the deferred samples-passed queries into their draw events."""
+        pending, self._pending = self._pending, []
+        for index, query in pending:
+            try:
+                event = self._builder.events[index]
+                if isinstance(event, Draw):
+                    self._builder.events[index] = replace(event, fragments=int(query.samples))
+            finally:
+                query.release() if hasattr(query, "release") else None
 
     @property
     def strict(self) -> bool:
@@ -419,6 +435,7 @@ class DeviceContext:
         The currently bound framebuffer stays bound; a bind event for it is recorded first so
         the trace is self-contained.
         """
+        self._resolve_pending()
         self._builder = TraceBuilder({**self._meta(), **meta})
         self._programs_bound = None
         self._record_bind(self._bound)
@@ -426,6 +443,7 @@ class DeviceContext:
     def end_frame(self) -> FrameTrace:
         """Finish the frame (``ctx.finish()``) and return its trace; a new one begins."""
         self.ctx.finish()
+        self._resolve_pending()
         out = self._builder.build()
         self._builder = TraceBuilder(self._meta())
         self._programs_bound = None
@@ -1493,6 +1511,7 @@ class DeviceContext:
         blend: bool = False,
         vertices: int | None = None,
         first: int = 0,
+        count: bool = True,
     ) -> int:
         """Draw ``geometry`` with ``program`` into the bound framebuffer.
 
@@ -1517,12 +1536,17 @@ class DeviceContext:
             SRC_ALPHA, ONE_MINUS_SRC_ALPHA.
         vertices, first : int
             Draw a sub-range (default: all).
+        count : bool
+            True: read the fragment count now and return it. False: leave the query pending
+            and fill the count in when :attr:`trace` or :meth:`end_frame` is read (no
+            per-draw pipeline stall), and return 0. The trace is exact either way.
 
         Returns
         -------
         int
             Fragments that passed the depth test (samples-passed query), also recorded in the
-            trace with the program's cycles per fragment and texture lookups.
+            trace with the program's cycles per fragment and texture lookups; 0 with
+            ``count=False``.
         """
         if not isinstance(program, Program):
             raise ConfigError(
@@ -1598,10 +1622,10 @@ class DeviceContext:
         else:
             vao = geometry
             total = int(getattr(geometry, "vertices", 0))
-        count = total - first if vertices is None else int(vertices)
-        if count < 0 or first < 0:
+        n_vertices = total - first if vertices is None else int(vertices)
+        if n_vertices < 0 or first < 0:
             raise ConfigError(f"{call}: bad range first={first!r}, vertices={vertices!r}")
-        prims = _MODES[mode][1](count)
+        prims = _MODES[mode][1](n_vertices)
         flags = 0
         if depth_test:
             flags |= mgl.DEPTH_TEST
@@ -1626,7 +1650,7 @@ class DeviceContext:
                 "the framebuffer is incomplete on the device: GL_INVALID_FRAMEBUFFER_OPERATION, "
                 "the draw does nothing",
             )
-        elif count > 0:
+        elif n_vertices > 0:
             self.ctx.enable_only(flags)
             if depth_test:
                 self.ctx.depth_func = {"always": "1", "never": "0"}.get(depth_func, depth_func)
@@ -1639,12 +1663,15 @@ class DeviceContext:
             query = self.ctx.query(samples=True)
             try:
                 with query:
-                    vao.render(getattr(mgl, _MODES[mode][0]), vertices=count, first=first)
-                fragments = int(query.samples)
+                    vao.render(getattr(mgl, _MODES[mode][0]), vertices=n_vertices, first=first)
+                if count:
+                    fragments = int(query.samples)
                 measured = True
             finally:
                 fb.gl.depth_mask = old_dm
-                query.release() if hasattr(query, "release") else None
+                if count or not measured:
+                    query.release() if hasattr(query, "release") else None
+                    query = None
         for s in snapshots:
             s.release()
         self._builder.draw(
@@ -1652,13 +1679,15 @@ class DeviceContext:
             fragments=fragments,
             cycles_per_fragment=program.cycles_per_fragment,
             lookups=program.texture_lookups_per_fragment,
-            vertices=count,
+            vertices=n_vertices,
             primitives=prims,
             mode=mode,
             textures=[t.label for t in textures.values()],
             depth_test=depth_test,
             measured=measured,
         )
+        if measured and not count:
+            self._pending.append((len(self._builder.events) - 1, query))
         return fragments
 
     def _snapshot(self, tex: Texture | CubeMap) -> Any:
