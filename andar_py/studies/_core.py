@@ -200,6 +200,23 @@ class StudyConfig:
         """:func:`median_ms` with this configuration's repeats and warm-up."""
         return median_ms(fn, repeats=self.repeats, warmup=self.warmup)
 
+    def time_many(self, fns: Sequence[Callable[[], object]]) -> list[float]:
+        """Median ms of each of ``fns``, timed round-robin (one call of each per round).
+
+        Interleaving spreads any change in the machine's load over every setting alike, so the
+        ratios between settings hold even when the absolute times drift.
+        """
+        for _ in range(self.warmup):
+            for fn in fns:
+                fn()
+        samples: list[list[float]] = [[] for _ in fns]
+        for _ in range(max(1, self.repeats)):
+            for k, fn in enumerate(fns):
+                t0 = time.perf_counter()
+                fn()
+                samples[k].append((time.perf_counter() - t0) * 1e3)
+        return [float(statistics.median(x)) for x in samples]
+
     def tick(self, label: str) -> None:
         """Advance the progress bar by one step."""
         if self.progress is not None:

@@ -10,6 +10,7 @@ projection the renderer is given (so GL's and the references' pixels agree to th
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from collections.abc import Callable, Mapping
@@ -18,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ._core import DEVICES, ModelledMs, StudyConfig, StudyUnavailable
+from ._core import DEVICES, ModelledMs, Setting, StudyConfig, StudyUnavailable
 from .ref_optics import normalize
 
 __all__ = [
@@ -243,6 +244,15 @@ def intermediates(frame: Any) -> Mapping[str, np.ndarray]:
             return getattr(frame, attr)  # type: ignore[no-any-return]
     stats = getattr(frame, "stats", {}) or {}
     return stats.get("intermediates", {})  # type: ignore[no-any-return]
+
+
+def with_render_times(
+    cfg: StudyConfig, settings: list[Setting], scenes: list[Any]
+) -> list[Setting]:
+    """``settings`` with ``ms`` set to the median render time here of the matching scene, all
+    scenes timed round-robin in one renderer (:meth:`StudyConfig.time_many`)."""
+    times = cfg.time_many([functools.partial(render_frame, sc) for sc in scenes])
+    return [dataclasses.replace(s, ms=t) for s, t in zip(settings, times, strict=True)]
 
 
 def render_ms(cfg: StudyConfig, scene: Any, *, device: str = REFERENCE_DEVICE) -> float:

@@ -16,6 +16,7 @@ precision, fp16 the Droid's mediump).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -108,13 +109,15 @@ def run(cfg: StudyConfig) -> StudyResult:
     from ..device import load_profile
 
     timing: dict[str, tuple[float, ModelledMs, Any]] = {}
+    mode_scenes: dict[str, Any] = {}
     reference: Any = None
     settings = []
     for value, decode, mode, avail, on_gpu, default_for in table:
         scene = _rig.sphere_scene(material, {"depth": mode, "cube_face": face})
         if mode not in timing:
             frame = _rig.render_frame(scene)
-            timing[mode] = (_rig.render_ms(cfg, scene), _rig.modelled_ms(scene), frame)
+            timing[mode] = (float("nan"), _rig.modelled_ms(scene), frame)
+            mode_scenes[mode] = scene
         ms, model, frame = timing[mode]
         if reference is None:
             reference, _ = _rig.reference_refraction(_rig.fold_regions_of(frame, scene), ETA)
@@ -140,6 +143,11 @@ def run(cfg: StudyConfig) -> StudyResult:
             )
         )
         cfg.tick(f"depth: {value}")
+    modes = list(mode_scenes)
+    timed = _rig.with_render_times(cfg, [settings[0]] * len(modes), [mode_scenes[m] for m in modes])
+    times = {m: t.ms for m, t in zip(modes, timed, strict=True)}
+    by_value = {row[0]: row[2] for row in table}
+    settings = [dataclasses.replace(s, ms=times[by_value[s.value]]) for s in settings]
     return StudyResult(
         name=NAME,
         knob="depth",

@@ -12,6 +12,7 @@ faces). Time: the whole reflective frame's render here (median) and the cost mod
 from __future__ import annotations
 
 import itertools
+from typing import Any
 
 import numpy as np
 
@@ -49,7 +50,8 @@ def run(cfg: StudyConfig) -> StudyResult:
     face_px = 128 if cfg.quick else CUBE_FACE_PX
     material = {"type": "reflective"}
     reference: np.ndarray | None = None
-    settings = []
+    settings: list[Setting] = []
+    scenes: list[Any] = []
     r = _rig.rig()
     for projective, n in _grid(cfg.quick):
         scene = _rig.sphere_scene(
@@ -68,7 +70,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 value=f"{'projective' if projective else 'affine'}/n={n}",
                 error=err,
                 error_unit="levels",
-                ms=_rig.render_ms(cfg, scene),
+                ms=float("nan"),  # timed below, round-robin
                 ms_model=_rig.modelled_ms(scene),
                 default=projective and n == FRONT_TRIANGLES,
                 details={
@@ -78,7 +80,9 @@ def run(cfg: StudyConfig) -> StudyResult:
                 },
             )
         )
+        scenes.append(scene)
         cfg.tick(f"fold: {settings[-1].value}")
+    settings = _rig.with_render_times(cfg, settings, scenes)
     return StudyResult(
         name=NAME,
         knob="projective × front_triangles",

@@ -71,7 +71,8 @@ def run(cfg: StudyConfig) -> StudyResult:
     reference = _rig.reference_reflection(
         FoldRegions.from_layout(fold_layout(truth, r.size, scale=scale))
     )
-    settings = []
+    settings: list[Setting] = []
+    scenes: list[Any] = []
     for mode in MODES:
         scene = _rig.sphere_scene({"type": "reflective"}, {"ssbb": mode, "cube_face": face})
         frame = _rig.render_frame(scene)
@@ -95,7 +96,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 value=mode,
                 error=_rig.image_error(frame.image, reference, mask),
                 error_unit="levels",
-                ms=_rig.render_ms(cfg, scene),
+                ms=float("nan"),  # timed below, round-robin
                 ms_model=_rig.modelled_ms(scene),
                 default=mode == default,
                 details={
@@ -105,7 +106,9 @@ def run(cfg: StudyConfig) -> StudyResult:
                 },
             )
         )
+        scenes.append(scene)
         cfg.tick(f"ssbb: {mode}")
+    settings = _rig.with_render_times(cfg, settings, scenes)
     return StudyResult(
         name=NAME,
         knob="ssbb",

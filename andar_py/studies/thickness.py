@@ -71,7 +71,8 @@ def run(cfg: StudyConfig) -> StudyResult:
     default = RenderOptions().thickness.value
     _, mask, _ = _rig.analytic()
     face = 128 if cfg.quick else 256
-    settings = []
+    settings: list[Setting] = []
+    scenes: list[Any] = []
     reference: Any = None
     for mode in MODES:
         scene = _rig.sphere_scene(
@@ -86,13 +87,15 @@ def run(cfg: StudyConfig) -> StudyResult:
                 value=mode,
                 error=_rig.image_error(frame.image, reference, mask),
                 error_unit="levels",
-                ms=_rig.render_ms(cfg, scene),
+                ms=float("nan"),  # timed below, round-robin
                 ms_model=_rig.modelled_ms(scene),
                 default=mode == default,
                 details=model_errors(mode),
             )
         )
+        scenes.append(scene)
         cfg.tick(f"thickness: {mode}")
+    settings = _rig.with_render_times(cfg, settings, scenes)
     return StudyResult(
         name=NAME,
         knob="thickness",
