@@ -12,7 +12,7 @@ import pytest
 from andar_py.errors import ConfigError, ProfileViolation
 from andar_py.render import YuvPlanes
 from andar_py.render.fold import fold_layout
-from andar_py.scene import Scene, SceneObject, plane, sphere
+from andar_py.scene import Scene, SceneObject, ThicknessMode, plane, sphere
 
 from .helpers import SIZE, facing_pose, gradient_image, sphere_scene, tracking
 
@@ -154,6 +154,7 @@ def test_refraction_is_not_black_on_the_papers_devices(renderer, device):
     out = r.render(scene, gradient_image(), tracking(HIRO), keep_intermediates=True)
     assert out.stats["depth_mode"] == "packed"
     assert "refract_depth[ball]" in out.passes
+    assert out.stats["warnings"] == []  # NPOT camera frame, targets, programs: all legal there
     inside = _object_pixels(out, "ball")
     assert inside.sum() > 200
     assert out.image[inside].max(axis=1).min() > 30  # no black pixel on the glass
@@ -347,3 +348,40 @@ def test_a_camera_of_another_size_is_resized_to_the_render(renderer):
     big_cam = camera((640, 480))
     resized = renderer().render(scene, gradient_image(), tracking(HIRO), camera=big_cam)
     assert np.abs(small.image.astype(int) - resized.image.astype(int)).max() <= 2
+
+
+# es2-minimum is left out: its MAX_TEXTURE_SIZE (64) cannot hold a camera frame at all.
+@pytest.mark.parametrize("device", ["droid", "harmony", "xoom", "desktop"])
+def test_the_default_paths_are_legal_on_the_papers_devices_in_strict_mode(renderer, device):
+    scene = Scene.from_dict(
+        {
+            "render": {"cube_face": 64},
+            "objects": [
+                {
+                    "name": "m",
+                    "mesh": {"primitive": "sphere", "radius": 15},
+                    "transform": {"translate": [-20, 0, 15]},
+                    "material": {"type": "reflective", "fresnel": True},
+                },
+                {
+                    "name": "g",
+                    "mesh": {"primitive": "sphere", "radius": 15},
+                    "transform": {"translate": [20, 0, 15]},
+                    "material": {"type": "refractive", "fresnel": True},
+                },
+                {
+                    "name": "d",
+                    "mesh": {"primitive": "cube", "size": 15},
+                    "transform": {"translate": [0, -20, 8]},
+                    "material": {"type": "diffuse"},
+                },
+            ],
+        }
+    )
+    for thickness in ("view", "blend"):
+        out = renderer(device, "strict").render(
+            scene.with_options(thickness=ThicknessMode(thickness)),
+            gradient_image(),
+            tracking(HIRO),
+        )
+        assert out.stats["warnings"] == [] and len(out.passes) == 8
