@@ -62,7 +62,7 @@ def run_failing(argv: list[str]) -> None:
     """Run the CLI expecting the injected failure: an exception, or a non-zero exit."""
     try:
         code = main(argv)
-    except OSError:
+    except (OSError, cv2.error):
         return
     assert code != 0, "the command reported success although a write failed"
 
@@ -189,28 +189,37 @@ def _prepare(demo_output: Path, tmp_path: Path) -> tuple[Path, dict[str, bytes]]
     return out, snapshot(out)
 
 
+def _break_png_encoding(monkeypatch, nth: int, how: str) -> None:
+    """Make the ``nth`` PNG encode fail, however the writer encodes (cv2.imencode for
+    write_png_atomic, cv2.imwrite for a direct write): by raising, or by reporting failure
+    the way OpenCV does (a False flag)."""
+    for name in ("imencode", "imwrite"):
+        real = getattr(cv2, name)
+        calls = {"n": 0}
+
+        def fake(*args, _real=real, _calls=calls, _name=name, **kwargs):
+            _calls["n"] += 1
+            if _calls["n"] == nth:
+                if how == "raise":
+                    raise cv2.error("injected encoder failure")
+                return (False, None) if _name == "imencode" else False
+            return _real(*args, **kwargs)
+
+        monkeypatch.setattr(cv2, name, fake)
+
+
+@pytest.mark.parametrize("how", ["raise", "report"])
 @pytest.mark.parametrize("nth", [1, 3])
-def test_demo_folder_survives_an_encoder_exception_midway(nth, demo_output, tmp_path, monkeypatch):
+def test_demo_folder_survives_an_encoder_failure_midway(
+    nth, how, demo_output, tmp_path, monkeypatch
+):
     out, before = _prepare(demo_output, tmp_path)
-    monkeypatch.setattr(cv2, "imwrite", fail_on_call(nth, cv2.imwrite))
+    _break_png_encoding(monkeypatch, nth, how)
     run_failing(["demo", "--device", "xoom", "--out", str(out)])
     assert snapshot(out) == before
     assert leftovers(tmp_path) == []
 
 
-@pytest.mark.xfail(strict=True, reason="reported: RENDER, demo ignores cv2.imwrite returning False")
-def test_demo_folder_survives_an_encoder_that_reports_failure(demo_output, tmp_path, monkeypatch):
-    # cv2.imwrite signals a failed encode or write by returning False, not by raising
-    out, before = _prepare(demo_output, tmp_path)
-    monkeypatch.setattr(cv2, "imwrite", lambda *a, **k: False)
-    run_failing(["demo", "--device", "xoom", "--out", str(out)])
-    assert snapshot(out) == before
-    assert leftovers(tmp_path) == []
-
-
-@pytest.mark.xfail(
-    strict=True, reason="reported: LEAD, atomic_dir leaves its temp folder after a failed rename"
-)
 def test_demo_folder_survives_a_failed_final_rename(demo_output, tmp_path, monkeypatch):
     out, before = _prepare(demo_output, tmp_path)
     # atomic_dir: first replace moves the old folder aside, second puts the new one in place

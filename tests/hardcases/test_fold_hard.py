@@ -111,18 +111,7 @@ def test_fold_of_a_zero_area_ssbb_stays_drawable(size, x, y, shape, scale):
     check_maps(layout, size)
 
 
-_TINY = pytest.mark.xfail(strict=True, reason="reported: RENDER, fold S outside tiny images")
-
-
-@pytest.mark.parametrize(
-    "size",
-    [
-        pytest.param((2, 2), marks=_TINY),
-        pytest.param((3, 2), marks=_TINY),
-        (8, 8),
-        pytest.param((16, 2), marks=_TINY),
-    ],
-)
+@pytest.mark.parametrize("size", [(2, 2), (3, 2), (8, 8), (16, 2)])
 def test_fold_on_tiny_images_is_drawable_or_a_config_error(size):
     try:
         layout = fold_layout((0.0, 0.0, 1.0, 1.0), size)

@@ -137,7 +137,6 @@ _include_args = st.one_of(
 )
 
 
-@pytest.mark.xfail(strict=True, reason="reported: GLSL, ENAMETOOLONG escapes as OSError")
 @pytest.mark.parametrize("long_name", ["include", "shader"])
 def test_an_over_long_shader_or_include_name_raises_shader_error(long_name):
     name = "x" * 300

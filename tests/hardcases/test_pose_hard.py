@@ -260,10 +260,10 @@ def test_both_ippe_solutions_are_valid_near_the_frontal_ambiguity(
         return
     branches = [p] + ([p.alternative] if p.alternative is not None else [])
     for b in branches:
-        # both explain the corners about as well as the noise allows; plain IPPE's losing
-        # branch is a first-order (centre-tangent) solution left unrefined, worth up to
-        # 1.5 px more at 80 mm and 400 mm
-        slack = 1.5 if (method == "ippe" and b is not p) else 0.0
+        # both explain the corners about as well as the noise allows; plain IPPE is a
+        # first-order (centre-tangent) solution left unrefined, worth up to 0.5 px more for
+        # the winning branch and 1.5 px for the losing one at 80 mm and 400 mm
+        slack = (0.5 if b is p else 1.5) if method == "ippe" else 0.0
         assert b.error_px <= 4.0 * sigma + slack + 1e-6
     # with the true pose as the previous frame, continuous mode keeps the branch nearer to it
     q = solve(c, CAM, method=method, previous=(R, t))
