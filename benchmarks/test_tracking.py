@@ -7,7 +7,8 @@ id 7 for OpenCV, with the same paper margin, wooden-table background, lighting g
 (sigma 0.6 px) and noise (sigma 2 grey levels, same seed). Each pipeline runs detect + identify
 + pose on all its frames inside the timed function; we report ms per frame, detection rate and
 median rotation / translation errors against ground truth, and the time ratio ours / ArUco
-(extra_info). Targets (README status): detection >= 99 %, median rotation error <= 0.4 deg,
+(extra_info); each frame's time is the fastest of 5 runs, the two pipelines alternating frame by
+frame. Targets (README status): detection >= 99 %, median rotation error <= 0.4 deg,
 median translation error <= 0.5 % of distance, ratio <= 1.0.
 """
 
@@ -33,6 +34,7 @@ from andar_py.tracking.synth import (
 N_POSES = 40
 SIZE_MM = 80.0
 ARUCO_ID = 7
+ROUNDS = 5  # timing repetitions per frame (the fastest counts)
 
 
 def _camera() -> CameraParams:
@@ -129,20 +131,25 @@ def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
     params = cv2.aruco.DetectorParameters()
     params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
     detector = cv2.aruco.ArucoDetector(dictionary, params)
-    # Warm both, then time each over the whole set, alternating, best of 3 (same run).
+    # Warm both; then, frame by frame and alternating between the two pipelines, time each
+    # frame ROUNDS times and keep its fastest run: this shared machine's load spikes hit single
+    # runs, and alternating exposes both pipelines to the same background load.
     _ours(tracker, ours[:2])
     _aruco(detector, cam, theirs[:2])
-    t_ours, t_theirs = [], []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        res_ours = _ours(tracker, ours)
-        t_ours.append(time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        res_theirs = _aruco(detector, cam, theirs)
-        t_theirs.append(time.perf_counter() - t0)
-    benchmark.pedantic(_ours, args=(tracker, ours), rounds=1, iterations=1)
-    ms_ours = min(t_ours) / len(ours) * 1e3
-    ms_theirs = min(t_theirs) / len(theirs) * 1e3
+    best_ours = np.full(len(ours), np.inf)
+    best_theirs = np.full(len(theirs), np.inf)
+    for _ in range(ROUNDS):
+        for i in range(len(ours)):
+            t0 = time.perf_counter()
+            _ours(tracker, ours[i : i + 1])
+            best_ours[i] = min(best_ours[i], time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            _aruco(detector, cam, theirs[i : i + 1])
+            best_theirs[i] = min(best_theirs[i], time.perf_counter() - t0)
+    res_ours = benchmark.pedantic(_ours, args=(tracker, ours), rounds=1, iterations=1)
+    res_theirs = _aruco(detector, cam, theirs)
+    ms_ours = float(best_ours.mean()) * 1e3
+    ms_theirs = float(best_theirs.mean()) * 1e3
 
     err_ours = [_errors(m.rotation, m.translation, f) for m, f in zip(res_ours, ours) if m]
     err_theirs = [_errors(p[0], p[1], f) for p, f in zip(res_theirs, theirs) if p]
@@ -171,9 +178,14 @@ def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
             subpixel=subpixel,
         )
         _ours(t, ours[:2])
-        t0 = time.perf_counter()
+        best = np.full(len(ours), np.inf)
+        for _ in range(ROUNDS):
+            for i in range(len(ours)):
+                t0 = time.perf_counter()
+                _ours(t, ours[i : i + 1])
+                best[i] = min(best[i], time.perf_counter() - t0)
         res = _ours(t, ours)
-        ms = (time.perf_counter() - t0) / len(ours) * 1e3
+        ms = float(best.mean()) * 1e3
         errs = np.array([_errors(m.rotation, m.translation, f) for m, f in zip(res, ours) if m])
         key = f"{estimator}{'' if subpixel else '_no_subpixel'}"
         info[f"variant_{key}"] = {
