@@ -384,4 +384,5 @@ def test_the_default_paths_are_legal_on_the_papers_devices_in_strict_mode(render
             gradient_image(),
             tracking(HIRO),
         )
-        assert out.stats["warnings"] == [] and len(out.passes) == 8
+        assert out.stats["warnings"] == []
+        assert len(out.passes) == (7 if device == "desktop" else 8)  # desktop: depth texture
