@@ -182,7 +182,7 @@ class Candidate:
     inner: bool = False
 
 
-# ---------------------------------------------------------------------- camera helpers
+# ---------------------------------------------------------------------- lens mappings
 class Lens:
     """Observed ↔ ideal pixel mappings of a camera, with an undistortion table.
 

@@ -10,8 +10,11 @@ purpose:
   back through the lens (ARToolKit samples with the raw contour vertices).
 - Each candidate is assigned to at most one marker and each marker to at most one candidate,
   best confidence first (ARToolKit could report one square as two markers).
-- No "history" re-emission of lost markers (``arDetectMarker``'s ghost detections, §5 of the
-  reference notes): a marker not seen in this frame is not reported.
+- No "history" re-emission of lost markers (``arDetectMarker`` keeps reporting a lost marker
+  for up to 3 frames: ghost detections): a marker not seen in this frame is not reported.
+- An accepted match below :data:`ALIGN_BELOW` has its interior re-aligned to the template
+  (:meth:`Tracker._align`) before its confidence is reported: creased prints score as what
+  they are.
 - Flat interiors (standard deviation below :data:`~.patterns.MIN_CONTRAST`) are rejected before
   matching, as ARToolKit5 does; ARToolKit 2 matched them and produced false positives.
 
@@ -206,7 +209,7 @@ class TrackingResult:
         }
 
 
-# ---------------------------------------------------------------------- helpers
+# ---------------------------------------------------------------------- utilities
 @functools.lru_cache(maxsize=8)
 def _lens_for(camera: CameraParams) -> _cand.Lens:
     return _cand.Lens(camera)

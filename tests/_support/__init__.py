@@ -1,7 +1,7 @@
-"""Helpers shared by the tests: synthetic marker frames and their ground truth.
+"""Shared test utilities: synthetic marker frames and their ground truth.
 
 The renderer itself lives in the library (:mod:`andar_py.tracking.synth`, also used by the demo
-and the benchmarks); it is re-exported here with the test-only helpers.
+and the benchmarks); it is re-exported here with the test-only utilities.
 """
 
 from __future__ import annotations

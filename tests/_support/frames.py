@@ -1,4 +1,4 @@
-"""Synthetic-frame helpers on top of :mod:`andar_py.tracking.synth`."""
+"""Synthetic-frame utilities on top of :mod:`andar_py.tracking.synth`."""
 
 from __future__ import annotations
 
