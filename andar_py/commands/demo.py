@@ -2,9 +2,12 @@
 
 Renders a reflective sphere, a refractive sphere, and both beside a diffuse cube on the
 synthetic Hiro frame (:func:`andar_py.tracking.synth.default_frame`), writes
-``<scene>.png``, ``frame.png`` and ``summary.json`` / ``summary.txt`` (passes and modelled
-FPS per device) into ``--out`` (default ``andar_out/``, replaced atomically), and prints
-the paths. Needs nothing but the installed package.
+``<scene>.png``, ``<scene>.yaml`` (the scene, ready for ``andar render``), ``frame.png`` and
+``summary.json`` / ``summary.txt`` (passes and modelled FPS per device) into ``--out``
+(default ``andar_out/``, replaced atomically), and prints the paths. Needs nothing but the
+installed package. Then, e.g.::
+
+    andar render andar_out/mixed.yaml --frame andar_out/frame.png --device droid --out droid.png
 """
 
 from __future__ import annotations
@@ -25,6 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    import yaml
+
     from .._io import atomic_dir, write_png_atomic, write_text_atomic
     from ..cli import emit_json
     from ..render import Renderer
@@ -45,6 +50,10 @@ def run(args: argparse.Namespace) -> int:
                 bundled_scene(name), frame, camera=camera, renderer=renderer
             )
             write_png_atomic(tmp / f"{name}.png", out.image)
+            write_text_atomic(
+                tmp / f"{name}.yaml",
+                yaml.safe_dump(BUNDLED_SCENES[name], sort_keys=False, default_flow_style=None),
+            )
             summary[name] = {
                 "png": f"{name}.png",
                 "passes": out.passes,
@@ -60,6 +69,7 @@ def run(args: argparse.Namespace) -> int:
             lines.append(f"    modelled: {fps}")
         write_text_atomic(tmp / "summary.txt", "\n".join(lines) + "\n")
     paths = [out_dir / "frame.png", *(out_dir / f"{n}.png" for n in summary)]
+    paths += [out_dir / f"{n}.yaml" for n in summary]
     paths += [out_dir / "summary.json", out_dir / "summary.txt"]
     if args.json:
         emit_json({"out": str(out_dir), "files": [str(p) for p in paths], "scenes": summary})

@@ -111,3 +111,10 @@ def test_demo_writes_every_scene_and_a_summary(tmp_path, capsys):
     assert "refract[glass_ball]" in summary["mixed"]["passes"]
     assert summary["mixed"]["markers"] == ["hiro"]
     assert (out / "summary.txt").read_text().count("FPS") >= 9
+    from andar_py.scene import Scene
+
+    assert [o.name for o in Scene.load(out / "mixed.yaml").objects] == [
+        "chrome_ball",
+        "glass_ball",
+        "red_cube",
+    ]
