@@ -50,7 +50,8 @@ class _Parser(argparse.ArgumentParser):
 def _fail(line: str, etype: str, message: str, *, json_mode: bool) -> NoReturn:
     if json_mode:
         print(json.dumps({"error": {"type": etype, "message": message}}), flush=True)
-    print(line.replace("\n", " "), file=sys.stderr, flush=True)
+    # One line whatever the message holds (str.splitlines also splits on \r, \x0b, \u2028...).
+    print(" ".join(line.splitlines()), file=sys.stderr, flush=True)
     raise SystemExit(2)
 
 
