@@ -193,13 +193,11 @@ def test_fragment_precision_emulation(benchmark: Any, precision: Precision) -> N
     arith = Arith(FORMATS[precision])
     got = benchmark(lambda: reflect_model(arith, fr.position, fr.normal, rot))
     exact = reflect(fr.ray, fr.normal)
-    ok = np.linalg.norm(got, axis=-1) > 0
-    if precision is Precision.MEDIUMP:
-        assert not ok.any()  # |p|^2 of eye positions past 256 mm overflows fp16
-    else:
-        err = _rig.angle_deg(got, exact)
-        assert ok.all() and float(np.max(err)) < 0.05  # degrees
-        benchmark.extra_info["max_error_deg"] = float(np.max(err))
+    err = _rig.angle_deg(got, exact)
+    # fp16 keeps ~11 bits: a few hundredths of a degree here; fp32 and FP20 far less.
+    bound = {Precision.HIGHP: 1e-3, Precision.TEGRA2: 0.05, Precision.MEDIUMP: 0.5}[precision]
+    assert np.all(np.isfinite(err)) and float(np.max(err)) < bound  # degrees
+    benchmark.extra_info["max_error_deg"] = float(np.max(err))
     dirs, _, _ = _rig.analytic()
     back = back_maps(dirs, r.centre, r.radius)
     refr, _ = refract_model(

@@ -93,6 +93,27 @@ def rig() -> Rig:
     return Rig(np.array(fr.image), cam, fr.rotation, fr.translation, mv, proj, centre)
 
 
+def shader_precision(source: str, shader: str = "reflect.frag") -> Any:
+    """The fragment precision ``shader`` runs at on ``source`` ("here" or a device name).
+
+    highp when the shader asks for it behind ``GL_FRAGMENT_PRECISION_HIGH`` and the profile has
+    fragment highp; otherwise the profile's mediump (16 bits: fp16, 20 bits: the Tegra 2's FP20).
+    "here" is the reference renders' profile (:data:`REFERENCE_DEVICE`).
+    """
+    from glsl_es import SHADER_DIR
+
+    from ..device import load_profile
+    from .ref_precision import Precision
+
+    prof = load_profile(REFERENCE_DEVICE if source == "here" else source)
+    text = (SHADER_DIR / shader).read_text(encoding="utf-8")
+    asks_highp = "GL_FRAGMENT_PRECISION_HIGH" in text and "precision highp float" in text
+    if prof.fragment_highp and (asks_highp or "precision mediump float" not in text):
+        return Precision.HIGHP
+    bits = int(getattr(prof, "fragment_mediump_bits", 16))
+    return {16: Precision.MEDIUMP, 20: Precision.TEGRA2}.get(bits, Precision.HIGHP)
+
+
 def eye_dirs(r: Rig) -> np.ndarray:
     """Unit GL eye-space rays through every pixel centre, (H, W, 3) float64.
 

@@ -22,7 +22,7 @@ from .ref_precision import FloatFormat, round_to
 
 __all__ = ["Arith", "BackMaps", "back_maps", "reflect_model", "refract_model"]
 
-SAFE_EPS2 = 1.0e-4  # glsl_es/include/safe.glsl: squared length below which a vector is zero
+SAFE_EPS = 1.0e-3  # glsl_es/include/safe.glsl: largest component below which a vector is zero
 
 
 class Arith:
@@ -43,12 +43,14 @@ class Arith:
         return acc
 
     def normalize(self, v: np.ndarray, fallback: np.ndarray) -> np.ndarray:
-        """safe_normalize: ``v * inversesqrt(dot(v, v))``, or ``fallback`` when too short."""
-        len2 = self.dot(v, v)
+        """safe.glsl's safe_normalize: ``u = v / max|v_i|``, ``u * inversesqrt(dot(u, u))``, or
+        ``fallback`` when the largest component is below ``SAFE_EPS``."""
+        m = self.r(np.max(np.abs(v), axis=-1))
+        short = ~(m >= SAFE_EPS)
         with np.errstate(divide="ignore", invalid="ignore"):
-            inv = self.r(1.0 / np.sqrt(len2))
-            out = self.r(v * inv[..., None])
-        short = ~(len2 >= SAFE_EPS2)
+            u = self.r(v / np.where(short, 1.0, m)[..., None])
+            inv = self.r(1.0 / np.sqrt(self.dot(u, u)))
+            out = self.r(u * inv[..., None])
         return np.where(short[..., None], fallback, out)
 
     def reflect(self, i: np.ndarray, n: np.ndarray) -> np.ndarray:

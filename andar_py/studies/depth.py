@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from . import _rig
-from ._core import ModelledMs, Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._core import DEVICES, ModelledMs, Setting, StudyConfig, StudyResult, StudyUnavailable
 from ._shader_model import Arith, back_maps, refract_model
 from .ref_optics import trace_sphere
 from .ref_precision import (
@@ -91,23 +91,57 @@ def run(cfg: StudyConfig) -> StudyResult:
     lo, hi = _range(r, NEAR_MM)
     exact = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, ETA).direction[:, 0]
     true_dist = back.distance[fr.pixels[:, 1], fr.pixels[:, 0]]
+    from ..device import load_profile
+
     f32, f16, f20 = FORMATS[Precision.HIGHP], FORMATS[Precision.MEDIUMP], FORMATS[Precision.TEGRA2]
     highp = lambda p: bool(p.fragment_highp)  # noqa: E731
     mediump16 = lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 16  # noqa: E731
     fp20 = lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 20  # noqa: E731
     nowhere = lambda p: bool(p.has_extension("GL_OES_depth_texture"))  # noqa: E731
     # value, decode, GPU depth mode timed, availability, emulated on llvmpipe, default on
+    sources = ("here", *DEVICES)
+    has_tex = {
+        src: load_profile(_rig.REFERENCE_DEVICE if src == "here" else src).has_extension(
+            "GL_OES_depth_texture"
+        )
+        for src in sources
+    }
+    packs_at = {src: _rig.shader_precision(src, "refract_back.frag") for src in sources}
+
+    def packed_default(prec: Precision) -> tuple[str, ...]:
+        return tuple(s for s in sources if not has_tex[s] and packs_at[s] is prec)
+
+    tex_default = tuple(s for s in sources if has_tex[s])
     table: list[tuple[str, Callable[[np.ndarray], np.ndarray], str, Any, bool, tuple[str, ...]]] = [
-        ("texture-24", _texture(24, NEAR_MM, FAR_MM), "texture", nowhere, True, ("here",)),
+        ("texture-24", _texture(24, NEAR_MM, FAR_MM), "texture", nowhere, True, tex_default),
         ("texture-16", _texture(16, NEAR_MM, FAR_MM), "texture", nowhere, False, ()),
-        ("packed-fp32", _packed(f32, lo, hi), "packed", highp, True, ()),
-        ("packed-fp16", _packed(f16, lo, hi), "packed", mediump16, False, ("droid",)),
-        ("packed-fp20", _packed(f20, lo, hi), "packed", fp20, False, ("harmony", "xoom")),
+        (
+            "packed-fp32",
+            _packed(f32, lo, hi),
+            "packed",
+            highp,
+            True,
+            packed_default(Precision.HIGHP),
+        ),
+        (
+            "packed-fp16",
+            _packed(f16, lo, hi),
+            "packed",
+            mediump16,
+            False,
+            packed_default(Precision.MEDIUMP),
+        ),
+        (
+            "packed-fp20",
+            _packed(f20, lo, hi),
+            "packed",
+            fp20,
+            False,
+            packed_default(Precision.TEGRA2),
+        ),
     ]
     face = 128 if cfg.quick else 256
     material = {"type": "refractive", "eta": ETA, "fresnel": False}
-    from ..device import load_profile
-
     timing: dict[str, tuple[float, ModelledMs, Any]] = {}
     mode_scenes: dict[str, Any] = {}
     reference: Any = None

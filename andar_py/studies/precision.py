@@ -11,8 +11,10 @@ lookup direction and the exact one, degrees; a fragment whose direction came out
 not-a-number (e.g. ``dot(p, p)`` overflowing fp16's 65504 for eye distances past 256 mm) counts
 as 180 degrees, and its share is in the table, with the image error of the lookups (8-bit) and
 the refraction shader's exit direction against the exact two-interface trace.
-Time: the reflective frame here (the same for every setting: precision is not a cost on
-llvmpipe); modelled on the devices that offer that precision.
+Time: the reflective frame here (the same for every setting: the emulation changes no GL
+work); modelled on the devices that offer that precision. The default on each device is the
+precision the shipped shader gets there (highp behind ``GL_FRAGMENT_PRECISION_HIGH`` where the
+profile has it, else the profile's mediump).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _rig
-from ._core import Setting, StudyConfig, StudyResult
+from ._core import DEVICES, Setting, StudyConfig, StudyResult
 from ._shader_model import Arith, back_maps, reflect_model, refract_model
 from .ref_fold import fold_lookup
 from .ref_optics import reflect, trace_sphere
@@ -66,10 +68,10 @@ def run(cfg: StudyConfig) -> StudyResult:
         Precision.MEDIUMP: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 16,
         Precision.TEGRA2: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 20,
     }
+    sources = ("here", *DEVICES)
+    runs_at = {src: _rig.shader_precision(src, "reflect.frag") for src in sources}
     default_for = {
-        Precision.HIGHP: ("here",),  # llvmpipe runs mediump as fp32
-        Precision.MEDIUMP: ("droid",),  # the shaders declare mediump
-        Precision.TEGRA2: ("harmony", "xoom"),  # FP20 is all the Tegra 2 has
+        prec: tuple(src for src in sources if runs_at[src] is prec) for prec in Precision
     }
     from ..device import load_profile
 
@@ -92,7 +94,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 error_unit="deg",
                 ms=ms,
                 ms_model=ms_model,
-                default=True,
+                default=bool(default_for[prec]),
                 default_for=default_for[prec],
                 details={
                     "broken %": 100.0 * float(np.mean(broken)),

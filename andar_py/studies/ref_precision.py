@@ -19,9 +19,9 @@ Depth storage
                            the Droid, 16 on the Tegra 2 [devices.md §1]), storing GL window depth
                            (the non-linear ``0.5 (z_ndc + 1)``), round to nearest.
 ``pack_rgba8`` / ``unpack_rgba8``  the byte encoding of a [0, 1) value into four 8-bit channels
-                           (``fract(d * 255^k)`` with the carry correction, then the framebuffer's
-                           round-to-nearest of each channel to k/255), evaluated in a chosen
-                           arithmetic format.
+                           (successive ``floor(x * 255)`` digits, decoded in Horner form, as the
+                           shader's depth_pack.glsl defines it), evaluated in a chosen arithmetic
+                           format.
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ import numpy as np
 
 __all__ = [
     "FORMATS",
+    "PACK_MAX",
     "FloatFormat",
     "Precision",
     "linear_from_window_depth",
@@ -142,16 +143,16 @@ def window_depth_quantised(z_eye: np.ndarray, near: float, far: float, bits: int
     return np.asarray(np.round(d * levels) / levels, dtype=np.float64)
 
 
-_SHIFT = np.array([1.0, 255.0, 65025.0, 16581375.0])
-_MASK = np.array([1.0 / 255.0, 1.0 / 255.0, 1.0 / 255.0, 0.0])
-_UNSHIFT = np.array([1.0, 1.0 / 255.0, 1.0 / 65025.0, 1.0 / 16581375.0])
+PACK_MAX = 1.0 - 1.0 / 512.0  # largest packed value (exact in fp16 and FP20)
 
 
 def pack_rgba8(d: np.ndarray, fmt: FloatFormat | None = None) -> np.ndarray:
-    """Encode ``d`` in [0, 1) as four bytes, the way a fragment shader packs depth into RGBA8.
+    """Encode ``d`` in [0, 1) as four bytes, the way the fragment shader packs depth into RGBA8.
 
-    Each arithmetic step is rounded to ``fmt`` (None: exact float64), then each channel is
-    stored as an 8-bit unorm (``round(c * 255) / 255``, ES 2.0 §2.1.2).
+    The encoding (glsl_es/include/depth_pack.glsl): ``x = clamp(d, 0, PACK_MAX) * 255``, then
+    four times ``byte = floor(x)``, ``x = (x - byte) * 255``; each channel stores ``byte / 255``.
+    Every arithmetic step is rounded to ``fmt`` (None: exact float64); the framebuffer stores
+    each channel as an 8-bit unorm (``round(c * 255) / 255``, ES 2.0 §2.1.2).
 
     Parameters
     ----------
@@ -167,25 +168,27 @@ def pack_rgba8(d: np.ndarray, fmt: FloatFormat | None = None) -> np.ndarray:
     def r(v: np.ndarray) -> np.ndarray:
         return v if fmt is None else round_to(v, fmt)
 
-    dd = r(np.clip(np.asarray(d, dtype=np.float64), 0.0, 0.999999))[..., None]
-    with np.errstate(invalid="ignore"):
-        prod = r(dd * r(_SHIFT))
-        enc = r(prod - np.floor(prod))
-    carry = r(enc[..., [1, 2, 3, 3]] * _MASK)
-    enc = r(enc - carry)
-    # A channel that overflowed (fp16 cannot hold 255^3: the constant itself becomes inf and
-    # fract(inf) is NaN) has no defined unorm conversion in ES 2.0; it is stored as 0 here.
+    x = r(r(np.clip(np.asarray(d, dtype=np.float64), 0.0, PACK_MAX)) * 255.0)
+    out = []
+    for _ in range(4):
+        byte = np.floor(x)
+        out.append(byte)
+        x = r(r(x - byte) * 255.0)
+    enc = r(np.stack(out, axis=-1) / 255.0)
+    # A channel that is not finite has no defined unorm conversion in ES 2.0; stored as 0.
     enc = np.where(np.isfinite(enc), enc, 0.0)
     return np.asarray(np.round(np.clip(enc, 0.0, 1.0) * 255.0) / 255.0, dtype=np.float64)
 
 
 def unpack_rgba8(enc: np.ndarray, fmt: FloatFormat | None = None) -> np.ndarray:
-    """Decode :func:`pack_rgba8`'s bytes: ``dot(enc, (1, 1/255, 1/255^2, 1/255^3))`` in ``fmt``."""
+    """Decode :func:`pack_rgba8`'s bytes in Horner form,
+    ``x + (y + (z + w / 255) / 255) / 255``, each step rounded to ``fmt``."""
     e = np.asarray(enc, dtype=np.float64)
-    if fmt is None:
-        return np.asarray(e @ _UNSHIFT, dtype=np.float64)
-    terms = round_to(e * round_to(_UNSHIFT, fmt), fmt)
-    acc = terms[..., 0]
-    for k in range(1, 4):
-        acc = round_to(acc + terms[..., k], fmt)
-    return np.asarray(acc, dtype=np.float64)
+
+    def r(v: np.ndarray) -> np.ndarray:
+        return v if fmt is None else round_to(v, fmt)
+
+    acc = r(e[..., 3] / 255.0)
+    for k in (2, 1):
+        acc = r(r(e[..., k] + acc) / 255.0)
+    return np.asarray(r(e[..., 0] + acc), dtype=np.float64)

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from andar_py.studies.ref_precision import (
     FORMATS,
+    PACK_MAX,
     Precision,
     linear_from_window_depth,
     pack_rgba8,
@@ -55,14 +56,15 @@ def test_quantised_window_depth_is_within_half_a_step(bits: int) -> None:
 
 
 def test_rgba8_packing_round_trips_to_the_fourth_byte() -> None:
-    d = np.random.default_rng(2).uniform(0.0, 0.999, 4000)
+    d = np.random.default_rng(2).uniform(0.0, PACK_MAX, 4000)
     back = unpack_rgba8(pack_rgba8(d))
     assert np.max(np.abs(back - d)) < 1.0 / 255.0**3
 
 
-def test_rgba8_packing_in_fp16_loses_the_bytes_fp16_cannot_hold_but_stays_finite() -> None:
-    d = np.random.default_rng(3).uniform(0.0, 0.999, 4000)
+def test_rgba8_packing_in_fp16_stays_finite_but_keeps_only_fp16s_eleven_bits() -> None:
+    d = np.random.default_rng(3).uniform(0.0, PACK_MAX, 4000)
     back = unpack_rgba8(pack_rgba8(d, F16), F16)
     err = np.abs(back - d)
     assert np.all(np.isfinite(back))
-    assert 1e-5 < np.max(err) < 2e-3
+    # The decode's running sum is an fp16 number: spacing 2^-11 below 1, so not two bytes.
+    assert 1.0 / 255.0**2 < np.max(err) <= 2.0**-10
