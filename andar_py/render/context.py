@@ -185,18 +185,25 @@ class RenderContext:
         # another Renderer on the same context may have bound its own since (a repeated bind
         # of the same target records no event).
         self.device.bind_framebuffer(fb)
-        self.device.attach_cube_face(fb, cube, face)
-        self.device.bind_framebuffer(fb)
+        if fb.cube is not cube or fb.face != face:  # a new FBO already holds face 0
+            self.device.attach_cube_face(fb, cube, face)
+            self.device.bind_framebuffer(fb)
 
     def clear(self, *, color: tuple[float, float, float, float], depth: float = 1.0) -> None:
         self.device.clear(color, depth=depth is not None)
 
     # ------------------------------------------------------------------ draws
+    # Draws pass count=False: the fragment count (a samples-passed query) is resolved when
+    # the frame's trace is built, so llvmpipe is not made to finish after every draw.
     def draw_quad(self, program: Any, textures: Mapping[str, Any], *, label: str = "") -> int:
         """A full-screen quad without depth test."""
         return int(
             self.device.draw(
-                program, self._fullscreen_quad(), textures=dict(textures), depth_test=False
+                program,
+                self._fullscreen_quad(),
+                textures=dict(textures),
+                depth_test=False,
+                count=False,
             )
         )
 
@@ -207,7 +214,9 @@ class RenderContext:
         geom = self._dynamic_geometry(
             f"fold{len(rows)}", {"a_position": rows[:, :2], "a_texcoord": rows[:, 2:5]}
         )
-        return int(self.device.draw(program, geom, textures=dict(textures), depth_test=False))
+        return int(
+            self.device.draw(program, geom, textures=dict(textures), depth_test=False, count=False)
+        )
 
     def draw_mesh(
         self,
@@ -235,6 +244,7 @@ class RenderContext:
                 uniforms=u,
                 depth_test=True,
                 cull=cull,  # type: ignore[arg-type]
+                count=False,
             )
         )
 

@@ -52,13 +52,15 @@ class ReflectiveMaterial:
     """A mirror: the reflected eye ray looks up the cube map folded from the camera frame.
 
     With ``fresnel`` the reflection is mixed over ``base`` by Schlick's term with
-    reflectance ``f0`` at normal incidence (a coated, not a metal, look).
+    reflectance ``f0`` at normal incidence, rising to 1 at grazing angles. The default
+    ``f0 = 0.8`` is a polished metal (silver and aluminium are 0.9+); lower it (glass and
+    lacquer are ~0.04) for a coated look where ``base`` shows face-on.
     """
 
     tint: Rgb = (1.0, 1.0, 1.0)
     fresnel: bool = False
-    f0: float = 0.04
-    base: Rgb = (0.05, 0.05, 0.05)
+    f0: float = 0.8
+    base: Rgb = (0.12, 0.12, 0.13)
     highlight: float = 0.6  # specular highlight of the camera-fixed light (0: none)
 
     kind = MaterialKind.REFLECTIVE

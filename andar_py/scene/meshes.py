@@ -73,20 +73,27 @@ class Mesh:
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """(lo, hi), each (3,) float64: the axis-aligned bounding box, mm (may be flat)."""
-        if self.vertex_count == 0:
-            z = np.zeros(3)
-            return z, z.copy()
-        p = self.positions.astype(np.float64)
-        return p.min(axis=0), p.max(axis=0)
+        """(lo, hi), each (3,) float64: the axis-aligned bounding box, mm (may be flat; cached)."""
+        if "bounds" not in self._cache:
+            if self.vertex_count == 0:
+                lo = hi = np.zeros(3)
+            else:
+                p = self.positions.astype(np.float64)
+                lo, hi = p.min(axis=0), p.max(axis=0)
+            lo.setflags(write=False)
+            hi.setflags(write=False)
+            self._cache["bounds"] = (lo, hi)
+        return self._cache["bounds"]
 
     @property
     def aabb(self):
-        """The object-space AABB as :class:`andar_py.geometry.Aabb`."""
-        from ..geometry import Aabb
+        """The object-space AABB as :class:`andar_py.geometry.Aabb` (cached)."""
+        if "aabb" not in self._cache:
+            from ..geometry import Aabb
 
-        lo, hi = self.bounds
-        return Aabb(lo=lo, hi=hi)
+            lo, hi = self.bounds
+            self._cache["aabb"] = Aabb(lo=lo, hi=hi)
+        return self._cache["aabb"]
 
     def thickness_n(self) -> np.ndarray:
         """Wyman's d_N per vertex, (N,) float32 mm (cached): see :func:`thickness_along_normals`."""

@@ -19,6 +19,17 @@ A scene file::
         transform: {translate: [0, 0, 30], rotate: [0, 0, 45], scale: 1.0}   # mm, degrees
         material: {type: refractive, eta: 1.2, fresnel: true, tint: [0.9, 1.0, 0.95]}
 
+Materials (colours are [r, g, b] in 0..1 or "#rrggbb"):
+
+* ``diffuse``: ``color`` (0.8 grey), ``ambient`` (0.25).
+* ``reflective``: ``tint`` (white), ``highlight`` (0.6, the camera light's specular
+  spot), ``fresnel`` (false); with ``fresnel: true`` the reflection is mixed over ``base``
+  (dark grey) by Schlick's term with ``f0`` (0.8, a polished metal; ~0.04 for a lacquer
+  look where ``base`` dominates face-on).
+* ``refractive``: ``eta`` (1.2, the paper's), ``tint`` (white), ``highlight`` (0.6),
+  ``fresnel`` (false; mixes in the reflection by Schlick's term), ``f0`` (default
+  ((eta - 1) / (eta + 1))^2).
+
 Transforms are relative to the marker frame (origin at the marker's centre, x right,
 y up, z toward the viewer, mm); ``rotate`` is XYZ Euler angles in degrees applied
 x first (R = Rz Ry Rx). Every error names the file and the key path, e.g.

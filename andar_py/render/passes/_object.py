@@ -74,7 +74,10 @@ def depth_range(draw: ObjectDraw, near: float, pad: float = NEAR_PAD_MM) -> tupl
     return nearest * k, 1.0 / ((farthest - nearest) * k)
 
 
+_LIGHT = np.asarray(LIGHT_DIR_EYE, dtype=np.float64) / np.linalg.norm(LIGHT_DIR_EYE)
+_LIGHT.setflags(write=False)
+
+
 def light_direction() -> np.ndarray:
-    """Unit vector toward the camera-fixed light, eye space, (3,) float64."""
-    v = np.asarray(LIGHT_DIR_EYE, dtype=np.float64)
-    return v / np.linalg.norm(v)
+    """Unit vector toward the camera-fixed light, eye space, (3,) float64 (read-only)."""
+    return _LIGHT
