@@ -5,8 +5,9 @@ Reference: the synthetic ground truth. Every frame is rendered by
 cast of the marker plane, supersampled, with blur, noise and an uneven light), so the true
 rotation and translation are the ones the frame was made from, not the output of any estimator.
 Errors: the geodesic rotation error in degrees (median over the frames where the marker was
-identified) and, in the table, the translation error in mm and the identification rate (the
-marker reported as ``hiro`` with its corners, in order, within ``ID_TOLERANCE_PX`` of the truth).
+identified) and, in the table, the translation error in mm, the identification rate (the
+marker reported as ``hiro`` with its corners, in order, within ``ID_TOLERANCE_PX`` of the truth,
+while the tracker also knows a mirrored Hiro as a distractor) and the median match confidence.
 Time: the median per-frame :meth:`Tracker.process` wall time here (one call per frame after a
 warm-up frame). Tracking runs on the CPU, so no device model is given.
 """
@@ -145,6 +146,11 @@ def run(cfg: StudyConfig) -> StudyResult:
     cfg.tick("tracking: frames")
     hiro = synth.hiro_image()
     patterns = {r: Pattern.from_image(hiro, resolution=r) for r in RESOLUTIONS}
+    # A distractor: the same marker mirrored, so identification has something to get wrong.
+    mirrored = {
+        r: Pattern.from_image(np.ascontiguousarray(hiro[:, ::-1]), resolution=r)
+        for r in RESOLUTIONS
+    }
     default_key = (
         str(defaults.get("estimator", "ippe+lm")),
         bool(defaults.get("subpixel", True)),
@@ -155,13 +161,16 @@ def run(cfg: StudyConfig) -> StudyResult:
     for est, sub, thr, res in _grid(cfg.quick, defaults):
         tracker = Tracker(
             camera,
-            [MarkerSpec("hiro", patterns[res], size_mm=SIZE_MM)],
+            [
+                MarkerSpec("hiro", patterns[res], size_mm=SIZE_MM),
+                MarkerSpec("hiro-mirrored", mirrored[res], size_mm=SIZE_MM),
+            ],
             estimator=est,
             subpixel=sub,
             threshold=thr,
         )
         tracker.process(frames[0].image)  # warm-up
-        rot_err, tr_err, corner_err, times = [], [], [], []
+        rot_err, tr_err, corner_err, times, confidence = [], [], [], [], []
         found = 0
         for fr in frames:
             t0 = time.perf_counter()
@@ -174,6 +183,7 @@ def run(cfg: StudyConfig) -> StudyResult:
             if dc > ID_TOLERANCE_PX:
                 continue
             found += 1
+            confidence.append(float(m.confidence))
             corner_err.append(dc)
             rot_err.append(rotation_error_deg(np.asarray(m.rotation), fr.rotation))
             tr_err.append(float(np.linalg.norm(np.asarray(m.translation) - fr.translation)))
@@ -190,6 +200,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                     "translation mm": float(np.median(tr_err)) if tr_err else float("nan"),
                     "identified %": rate,
                     "corner px": float(np.median(corner_err)) if corner_err else float("nan"),
+                    "confidence": float(np.median(confidence)) if confidence else float("nan"),
                 },
             )
         )
@@ -202,7 +213,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         reference="synthetic ground-truth pose of each rendered frame",
         timed="Tracker.process per 640x480 frame, median over frames",
         settings=tuple(settings),
-        detail_columns=("translation mm", "identified %", "corner px"),
+        detail_columns=("translation mm", "identified %", "corner px", "confidence"),
         notes=(
             f"{len(frames)} frames, 300-1000 mm, 0-70 deg tilt, table background, "
             "noise 4 grey levels, blur 1 px, 30 % light gradient, seeded; every marker whole "
