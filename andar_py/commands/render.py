@@ -7,8 +7,8 @@
      "out": str, "device": str, "markers": [names found]}
 
 Defaults: the bundled AndAR camera (``camera_para.dat``) resized to the frame, and every
-marker the scene declares (``hiro`` = bundled ``patt.hiro``, 80 mm); ``--marker`` adds or
-replaces one.
+marker the scene's objects use (``hiro`` = bundled ``patt.hiro``, 80 mm, unless the scene
+declares otherwise); ``--marker NAME=PATT[:SIZE]`` adds one or replaces its pattern / size.
 """
 
 from __future__ import annotations
@@ -58,12 +58,14 @@ def load_frame(path: str | Path) -> np.ndarray:
 
 
 def marker_specs(scene: Any, extra: list[str]) -> list[Any]:
-    """MarkerSpecs for the scene's markers, overridden / extended by NAME=PATT[:SIZE] strings."""
+    """MarkerSpecs for the markers the scene's objects use, overridden / extended by
+    NAME=PATT[:SIZE] strings (markers declared but unused are not tracked)."""
     from ..tracking import MarkerSpec, Pattern
     from .track import parse_marker
 
     table: dict[str, tuple[Path, float]] = {
-        name: (ref.pattern, ref.size_mm) for name, ref in scene.markers.items()
+        name: (scene.markers[name].pattern, scene.markers[name].size_mm)
+        for name in scene.marker_names
     }
     for text in extra:
         name, path, size = parse_marker(text)

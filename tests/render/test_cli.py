@@ -118,3 +118,31 @@ def test_demo_writes_every_scene_and_a_summary(tmp_path, capsys):
         "glass_ball",
         "red_cube",
     ]
+
+
+def test_render_takes_markers_and_a_camera_from_the_command_line(tmp_path, frame_png, capsys):
+    from andar_py.data import data_path
+
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(SCENE.replace("- name: glass", "- name: glass\n    marker: mine"))
+    scene.write_text(
+        "markers: {mine: {pattern: patt.kanji}}\n" + scene.read_text()
+    )  # declared as kanji; the command line says it is the Hiro pattern
+    out = tmp_path / "o.png"
+    rc = main(
+        [
+            "render",
+            str(scene),
+            "--frame",
+            str(frame_png),
+            "--out",
+            str(out),
+            "--json",
+            "--marker",
+            f"mine={data_path('patt.hiro')}:80",
+            "--camera",
+            str(data_path("camera_para.dat")),
+        ]
+    )
+    report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert rc == 0 and "mine" in report["markers"] and "refract[glass]" in report["passes"]
