@@ -86,7 +86,7 @@ def run(cfg: StudyConfig) -> StudyResult:
             arith, fr.position, fr.normal, fr.pixels, back, lambda x: x, r.projection, r.size, ETA
         )
         rerr, _ = _errors(refr, exact_t)
-        ms_model = {d: (v if avail[prec](load_profile(d)) else None) for d, v in per_device.items()}
+        ms_model = per_device.restricted({d: avail[prec](load_profile(d)) for d in per_device})
         settings.append(
             Setting(
                 value=fmt.name,
