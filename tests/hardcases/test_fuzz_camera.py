@@ -138,6 +138,19 @@ def test_non_finite_or_extreme_doubles_in_any_dat_field_raise_format_error_or_st
         assert isinstance(out, FormatError), f"accepted {value!r} in double slot {slot}"
 
 
+@pytest.mark.xfail(
+    strict=True, reason="reported: LEAD, subnormal mat[2][2] escapes as FloatingPointError"
+)
+@pytest.mark.parametrize("version", sorted(DAT_SIZES))
+@pytest.mark.parametrize("value", [5e-324, -5e-324])
+def test_a_subnormal_mat_scale_raises_format_error(version, value):
+    # found by the thorough profile: mat[2][2] (double slot 10) divides the focal lengths
+    raw = bytearray(_valid_dat(version))
+    struct.pack_into(">d", raw, 8 + 8 * 10, value)
+    with pytest.raises(FormatError, match=SOURCE):
+        CameraParams.from_dat_bytes(bytes(raw), source=SOURCE)
+
+
 @given(st.integers(-(2**31), 2**31 - 1), st.integers(-(2**31), 2**31 - 1))
 def test_any_header_size_parses_or_raises_format_error(xsize, ysize):
     raw = bytearray(_valid_dat(1))
