@@ -9,7 +9,8 @@ identified) and, in the table, the translation error in mm, the identification r
 marker reported as ``hiro`` with its corners, in order, within ``ID_TOLERANCE_PX`` of the truth,
 while the tracker also knows a mirrored Hiro as a distractor) and the median match confidence.
 Time: the median per-frame :meth:`Tracker.process` wall time here (one call per frame after a
-warm-up frame). Tracking runs on the CPU, so no device model is given.
+warm-up frame; the settings take turns on each frame). Tracking runs on the CPU, so no device
+model is given.
 """
 
 from __future__ import annotations
@@ -157,25 +158,30 @@ def run(cfg: StudyConfig) -> StudyResult:
         defaults.get("threshold", 100),
         16,
     )
-    settings = []
-    for est, sub, thr, res in _grid(cfg.quick, defaults):
-        tracker = Tracker(
-            camera,
-            [
-                MarkerSpec("hiro", patterns[res], size_mm=SIZE_MM),
-                MarkerSpec("hiro-mirrored", mirrored[res], size_mm=SIZE_MM),
-            ],
-            estimator=est,
-            subpixel=sub,
-            threshold=thr,
-        )
+    grid = _grid(cfg.quick, defaults)
+    trackers = []
+    for est, sub, thr, res in grid:
+        specs = [
+            MarkerSpec("hiro", patterns[res], size_mm=SIZE_MM),
+            MarkerSpec("hiro-mirrored", mirrored[res], size_mm=SIZE_MM),
+        ]
+        tracker = Tracker(camera, specs, estimator=est, subpixel=sub, threshold=thr)
         tracker.process(frames[0].image)  # warm-up
-        rot_err, tr_err, corner_err, times, confidence = [], [], [], [], []
-        found = 0
-        for fr in frames:
+        trackers.append(tracker)
+    # Round-robin: every frame goes through every setting in turn, so a change in the
+    # machine's load lands on all settings alike.
+    outputs: list[list[Any]] = [[] for _ in grid]
+    times: list[list[float]] = [[] for _ in grid]
+    for fr in frames:
+        for k, tracker in enumerate(trackers):
             t0 = time.perf_counter()
-            res_ = tracker.process(fr.image)
-            times.append((time.perf_counter() - t0) * 1e3)
+            outputs[k].append(tracker.process(fr.image))
+            times[k].append((time.perf_counter() - t0) * 1e3)
+    settings = []
+    for k, (est, sub, thr, res) in enumerate(grid):
+        rot_err, tr_err, corner_err, confidence = [], [], [], []
+        found = 0
+        for fr, res_ in zip(frames, outputs[k], strict=True):
             m = res_.get("hiro")
             if m is None:
                 continue
@@ -193,7 +199,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 value=label(est, sub, thr, res),
                 error=float(np.median(rot_err)) if rot_err else float("nan"),
                 error_unit="deg",
-                ms=float(np.median(times)),
+                ms=float(np.median(times[k])),
                 ms_model=None,
                 default=(est, sub, thr, res) == default_key,
                 details={
@@ -211,7 +217,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         title="Tracking: pose estimator, subpixel corners, threshold, pattern resolution",
         error_unit="deg",
         reference="synthetic ground-truth pose of each rendered frame",
-        timed="Tracker.process per 640x480 frame, median over frames",
+        timed="Tracker.process per 640x480 frame, median over frames, settings interleaved",
         settings=tuple(settings),
         detail_columns=("translation mm", "identified %", "corner px", "confidence"),
         notes=(
