@@ -25,6 +25,15 @@ __all__ = ["Arith", "BackMaps", "back_maps", "reflect_model", "refract_model"]
 SAFE_EPS = 1.0e-3  # glsl_es/include/safe.glsl: largest component below which a vector is zero
 
 
+def fragment_units_per_mm() -> float:
+    """The length unit of the object shaders' varyings per mm (object.vert: dm, 0.01)."""
+    try:
+        from ..render.constants import FRAGMENT_UNITS_PER_MM
+    except ImportError:  # an older renderer: varyings in mm
+        return 1.0
+    return float(FRAGMENT_UNITS_PER_MM)
+
+
 class Arith:
     """Vector arithmetic with every result rounded to ``fmt`` (None: float64)."""
 
@@ -74,8 +83,9 @@ class Arith:
 def reflect_model(
     arith: Arith, eye_pos: np.ndarray, eye_normal: np.ndarray, env_from_eye: np.ndarray
 ) -> np.ndarray:
-    """reflect.frag's lookup direction for varyings ``eye_pos``, ``eye_normal`` (N, 3)."""
-    pos = arith.r(eye_pos)
+    """reflect.frag's lookup direction for ``eye_pos`` (mm) and ``eye_normal`` (N, 3); the
+    position is handed over in the shaders' varying unit (:func:`fragment_units_per_mm`)."""
+    pos = arith.r(eye_pos * fragment_units_per_mm())
     nrm = arith.r(eye_normal)
     view = arith.normalize(pos, np.array([0.0, 0.0, -1.0]))
     n = arith.normalize(nrm, -view)
@@ -123,8 +133,9 @@ def refract_model(
     """refract_front.frag's exit direction (eye space) for fragments at ``pixels`` (N, 2) int.
 
     ``decode_distance(distance)`` returns what the shader reads back as the back surface's eye
-    distance (storage mode applied). ``thickness_n`` (N,) switches on Wyman's d_V / d_N blend.
-    Back normals are stored as ``0.5 n + 0.5`` in ``normal_bits``-bit channels (None: exact).
+    distance in mm (storage mode applied). Positions, distances and ``thickness_n`` (mm) are
+    converted to the shader's varying unit before any rounding. ``thickness_n`` (N,) switches
+    on Wyman's d_V / d_N blend. Back normals are stored as ``0.5 n + 0.5`` in ``normal_bits``-bit channels (None: exact).
 
     Returns
     -------
@@ -133,7 +144,8 @@ def refract_model(
         The exit refraction was total internal reflection (fallback: reflect about -N2).
     """
     w_img, h_img = size
-    pos = arith.r(eye_pos)
+    units = fragment_units_per_mm()  # lengths in the shader's varying unit (dm)
+    pos = arith.r(eye_pos * units)
     view = arith.normalize(pos, np.array([0.0, 0.0, -1.0]))
     n1 = arith.normalize(arith.r(eye_normal), -view)
     reflected = arith.reflect(view, n1)
@@ -141,7 +153,7 @@ def refract_model(
     entry_tir = np.sum(t1 * t1, axis=-1) < 0.5
     px, py = pixels[:, 0], pixels[:, 1]
     covered_here = back.covered[py, px]
-    dist_here = arith.r(decode_distance(np.where(covered_here, back.distance[py, px], 0.0)))
+    dist_here = arith.r(decode_distance(np.where(covered_here, back.distance[py, px], 0.0)) * units)
     thickness = arith.r(dist_here + pos[:, 2])
     d = arith.r(thickness / np.maximum(-view[:, 2], 0.05))
     if thickness_n is not None:
@@ -150,7 +162,7 @@ def refract_model(
         theta_i = arith.r(np.arccos(cos_i))
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(theta_i > 1.0e-2, arith.r(np.arccos(cos_t) / theta_i), 1.0 / eta)
-        d = arith.r(arith.r(ratio * d) + arith.r((1.0 - ratio) * arith.r(thickness_n)))
+        d = arith.r(arith.r(ratio * d) + arith.r((1.0 - ratio) * arith.r(thickness_n * units)))
     p2 = arith.r(pos + arith.r(d[:, None] * t1))
     clip = p2 @ projection[[0, 1, 3], :3].T
     w = clip[:, 2]
