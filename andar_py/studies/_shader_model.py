@@ -135,7 +135,8 @@ def refract_model(
     ``decode_distance(distance)`` returns what the shader reads back as the back surface's eye
     distance in mm (storage mode applied). Positions, distances and ``thickness_n`` (mm) are
     converted to the shader's varying unit before any rounding. ``thickness_n`` (N,) switches
-    on Wyman's d_V / d_N blend. Back normals are stored as ``0.5 n + 0.5`` in ``normal_bits``-bit channels (None: exact).
+    on Wyman's d_V / d_N blend. Back normals are stored as ``0.5 n + 0.5`` in
+    ``normal_bits``-bit channels (None: exact).
 
     Returns
     -------
