@@ -110,7 +110,9 @@ def render_markdown(
         + (" (quick run: fewer frames, sizes, repeats)." if quick else "."),
         "Times: *here* is the median wall time on the machine that ran the command (Mesa llvmpipe "
         "for GL work, after warm-up); *droid*, *harmony*, *xoom* are the frame milliseconds the "
-        "device cost model (`andar_py.device.estimate`) predicts from the recorded GL trace. "
+        "device cost model (`andar_py.device.estimate`) predicts from the recorded GL trace of a "
+        "steady-state frame, i.e. max(CPU, GPU) before the vsync cap; *gpu ms* is its GPU part "
+        "(a CPU-bound device shows a GPU knob there only). "
         "★ marks the library's default; P lists where a setting is Pareto-optimal "
         "(no other setting is both faster and more accurate).",
         "",
