@@ -306,9 +306,6 @@ def test_library_save_keeps_the_previous_file_when_the_write_fails(
     assert leftovers(tmp_path) == []
 
 
-@pytest.mark.xfail(
-    strict=True, reason="reported: LEAD, atomic writes leave files 0600 and folders 0700"
-)
 def test_atomic_outputs_get_the_permissions_a_plain_write_would(tmp_path):
     old = os.umask(0o022)
     try:

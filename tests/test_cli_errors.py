@@ -296,14 +296,7 @@ def test_the_andar_script_exits_2_with_one_line_and_json(argv, needle, tmp_path)
         assert proc.stdout == ""
 
 
-_FOLDED = pytest.mark.xfail(strict=True, reason="reported: LEAD, _fail only folds \\n")
-
-
-@pytest.mark.parametrize(
-    "sep",
-    ["\n", *(pytest.param(c, marks=_FOLDED) for c in ["\r", "\x0b", "\x0c", "\x85", "\u2028"])],
-    ids=repr,
-)
+@pytest.mark.parametrize("sep", ["\n", "\r", "\x0b", "\x0c", "\x85", "\u2028"], ids=repr)
 def test_error_line_stays_one_line_whatever_the_argument_holds(sep, capsys):
     # argparse quotes nothing: an unrecognised argument is printed as typed
     code = main(["devices", "xoom", f"extra{sep}argument"])

@@ -85,13 +85,14 @@ CASES = [
 
 @pytest.fixture(scope="module")
 def renderers(gl_context):
-    """One renderer per (device, size), reused across cases (the fixture proves GL works)."""
+    """One renderer per (device, size), reused across cases, all on the checked session context
+    (so the ``gl`` fixture's error checks see every call)."""
     made: dict[tuple[str, tuple[int, int]], Renderer] = {}
 
     def get(device: str, size: tuple[int, int]) -> Renderer:
         key = (device, size)
         if key not in made:
-            made[key] = Renderer(device, size)
+            made[key] = Renderer(device, size, ctx=gl_context)
         return made[key]
 
     yield get
