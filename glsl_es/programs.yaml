@@ -22,6 +22,11 @@ programs:
     fragment: diffuse.frag
     variants:
       - defines: {}
+  shadow:  # soft contact shadow under an object (render option shadows: true)
+    vertex: shadow.vert
+    fragment: shadow.frag
+    variants:
+      - defines: {}
   reflect:  # cube-map reflection
     vertex: object.vert
     fragment: reflect.frag

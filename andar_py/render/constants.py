@@ -13,6 +13,9 @@ __all__ = [
     "LIGHT_DIR_EYE",
     "NEAR_PAD_MM",
     "RENDER_SIZE",
+    "SHADOW_GROWTH",
+    "SHADOW_LIFT_MM",
+    "SHADOW_STRENGTH",
 ]
 
 RENDER_SIZE = (640, 480)  # px, the paper's camera preview size
@@ -31,3 +34,7 @@ NEAR_PAD_MM = 1.0  # mm, extra room around an object's depth range for packed de
 # Fragment shaders get lengths in decimetres: mediump may be fp16 (max 65504), and a squared
 # eye distance in mm would overflow it. Must match FRAGMENT_UNITS_PER_MM in object.vert.
 FRAGMENT_UNITS_PER_MM = 0.01  # dm per mm
+# Contact shadows (scene option ``shadows: true``).
+SHADOW_STRENGTH = 0.55  # alpha at the centre of the shadow of an object resting on the marker
+SHADOW_GROWTH = 1.25  # the shadow's ellipse is this much wider than the object's footprint
+SHADOW_LIFT_MM = 0.2  # mm above the marker plane (no depth test against the frame anyway)

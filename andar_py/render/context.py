@@ -56,6 +56,7 @@ class RenderContext:
         self._cube_fbos: dict[int, Any] = {}
         self._offscreen: dict[tuple[str, tuple[int, int], bool], Offscreen] = {}
         self._quad: Any = None
+        self._shadow_quad: Any = None
 
     # ------------------------------------------------------------------ programs
     def program(self, name: str, defines: Mapping[str, int]) -> Any:
@@ -244,6 +245,23 @@ class RenderContext:
                 uniforms=u,
                 depth_test=True,
                 cull=cull,  # type: ignore[arg-type]
+                count=False,
+            )
+        )
+
+    def draw_shadow(self, program: Any, mvp: np.ndarray, strength: float) -> int:
+        """The unit square through ``mvp`` (4, 4), blended, depth-tested but not written."""
+        if self._shadow_quad is None:
+            pos = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], np.float32)
+            self._shadow_quad = self.device.geometry("shadow_quad", {"a_position": pos})
+        return int(
+            self.device.draw(
+                program,
+                self._shadow_quad,
+                uniforms={"u_mvp": np.asarray(mvp, dtype=np.float64), "u_strength": strength},
+                depth_test=False,
+                depth_write=False,
+                blend=True,
                 count=False,
             )
         )

@@ -9,6 +9,8 @@
 * back-face passes exist only for visible refractive objects; the packed-depth pass only
   where depth is packed (``depth: packed``, or ``auto`` on a profile without
   ``GL_OES_depth_texture``);
+* with ``shadows: true`` a contact shadow per visible object follows the background and
+  precedes every object;
 * on a tile-based profile every FBO pass comes before the first draw to the screen
   (binding an FBO after drawing to the screen costs a tile store and reload: the paper's
   "very slow"); on an immediate-mode profile each marker's FBO passes run just before its
@@ -38,6 +40,7 @@ from .passes import (
     RefractBackPass,
     RefractDepthPass,
     RefractPass,
+    ShadowPass,
     SsbbPass,
 )
 from .passes._object import ObjectDraw
@@ -166,6 +169,13 @@ def plan(
             continue
         groups.setdefault(obj.marker, []).append((draw, box))
 
+    shadows: list[Pass] = []
+    if scene.options.shadows:
+        for items in groups.values():
+            for draw, _box in items:
+                marker_mv = _modelview(tracking, draw.marker)
+                if marker_mv is not None:  # always: groups hold tracked markers only
+                    shadows.append(ShadowPass(draw.name, draw, marker_mv))
     per_marker: list[list[Pass]] = []
     for marker, items in groups.items():
         passes: list[Pass] = []
@@ -186,8 +196,14 @@ def plan(
     if _order_for(profile, order) is PassOrder.FBO_FIRST:
         offscreen = [p for p in flat if p.target is not PassTarget.SCREEN]
         onscreen = [p for p in flat if p.target is PassTarget.SCREEN]
-        return [*offscreen, BackgroundPass(), *onscreen]
-    return [BackgroundPass(), *flat]
+        return [*offscreen, BackgroundPass(), *shadows, *onscreen]
+    if not shadows:
+        return [BackgroundPass(), *flat]
+    # Shadows must precede every object on the screen (they do not write depth): keep each
+    # marker's FBO passes where they were, move its screen draws after the shadows.
+    offscreen = [p for p in flat if p.target is not PassTarget.SCREEN]
+    onscreen = [p for p in flat if p.target is PassTarget.SCREEN]
+    return [BackgroundPass(), *offscreen, *shadows, *onscreen]
 
 
 def pass_names(passes: Sequence[Pass]) -> list[str]:

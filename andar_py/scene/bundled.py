@@ -12,7 +12,7 @@ from .scene import Scene
 
 __all__ = ["BUNDLED_SCENES", "bundled_scene"]
 
-_RENDER = {"cube_face": 256, "front_triangles": 32}
+_RENDER = {"cube_face": 256, "front_triangles": 32, "shadows": True}
 
 #: Scene dictionaries by name (see :meth:`Scene.from_dict`).
 BUNDLED_SCENES: dict[str, dict[str, Any]] = {

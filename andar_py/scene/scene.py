@@ -12,6 +12,7 @@ A scene file::
       front_triangles: 16           # triangles the image border is cut into (front face)
       depth: auto                   # auto | texture | packed (refraction's back-face depth)
       thickness: view               # view (d_V) | blend (Wyman's d_V / d_N interpolation)
+      shadows: false                # soft contact shadows under objects on the marker plane
     objects:
       - name: ball
         marker: hiro
@@ -112,6 +113,7 @@ class RenderOptions:
     front_triangles: int = FRONT_TRIANGLES
     depth: DepthMode = DepthMode.AUTO
     thickness: ThicknessMode = ThicknessMode.VIEW
+    shadows: bool = False
 
 
 @dataclass(frozen=True)
@@ -285,6 +287,7 @@ def _read_options(r: _Reader) -> RenderOptions:
         front_triangles=_multiple_of_4(r, r.integer("front_triangles", FRONT_TRIANGLES, 4, 256)),
         depth=r.choice("depth", DepthMode, DepthMode.AUTO),
         thickness=r.choice("thickness", ThicknessMode, ThicknessMode.VIEW),
+        shadows=r.boolean("shadows", False),
     )
     r.done()
     return opts

@@ -182,3 +182,19 @@ def test_every_pass_input_is_produced_before_it_is_read():
 def test_material_table_covers_every_material_kind():
     assert set(PASSES_FOR_MATERIAL) == set(MaterialKind)
     assert set(DEPTH_PASSES) == {DepthMode.TEXTURE, DepthMode.PACKED}
+
+
+def test_shadows_follow_the_background_and_precede_every_object():
+    s = _scene(
+        ("a", "reflective", "hiro", -20), ("b", "diffuse", "hiro", 20), render={"shadows": True}
+    )
+    for device in ("xoom", "droid"):
+        names = _names(s, tracking(HIRO), device)
+        bg, sa, sb = (names.index(n) for n in ("background", "shadow[a]", "shadow[b]"))
+        first_object = min(names.index("reflect[a]"), names.index("diffuse[b]"))
+        assert bg < sa < sb < first_object, (device, names)
+
+
+def test_no_shadows_unless_asked():
+    names = _names(_scene(("a", "diffuse", "hiro", 0)), tracking(HIRO))
+    assert not [n for n in names if n.startswith("shadow")]

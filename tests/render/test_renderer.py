@@ -386,3 +386,15 @@ def test_the_default_paths_are_legal_on_the_papers_devices_in_strict_mode(render
         )
         assert out.stats["warnings"] == []
         assert len(out.passes) == (7 if device == "desktop" else 8)  # desktop: depth texture
+
+
+def test_a_contact_shadow_darkens_the_plane_under_the_object(renderer):
+    r = renderer()
+    trk, img = tracking(("hiro", *facing_pose(300, tilt=50))), gradient_image()
+    mat = {"type": "diffuse"}
+    plain = r.render(Scene.from_dict(sphere_scene(mat)), img, trk).image.astype(int)
+    shaded = r.render(Scene.from_dict(sphere_scene(mat, render={"shadows": True})), img, trk)
+    assert "shadow[ball]" in shaded.passes
+    delta = shaded.image.astype(int) - plain
+    assert delta.max() <= 1  # only ever darker
+    assert (delta.sum(axis=2) < -30).sum() > 30  # and visibly so, somewhere around the ball

@@ -9,6 +9,7 @@ from .diffuse import DiffusePass
 from .reflect import ReflectPass
 from .refract import RefractPass
 from .refract_back import RefractBackPass, RefractDepthPass
+from .shadow import ShadowPass
 from .ssbb import SsbbPass
 
 __all__ = [
@@ -21,5 +22,6 @@ __all__ = [
     "RefractBackPass",
     "RefractDepthPass",
     "RefractPass",
+    "ShadowPass",
     "SsbbPass",
 ]
