@@ -222,36 +222,20 @@ def tracking_result(r: Rig) -> Any:
     return TrackingResult(markers=(mp,), width=w, height=h, ms=0.0, camera=r.camera)
 
 
-_current: dict[tuple[str, int], Any] = {}
-
-
-def renderer(device: str, cube_face: int = 0) -> Any:
-    """The Renderer for ``device`` in emulate mode at the rig's size.
-
-    Only one renderer is alive at a time, made afresh whenever the device or the cube-face
-    size changes: renderers sharing the process's GL context have been seen to leave state
-    that spoils the next one's frames, and a renderer that drew a larger cube map first to
-    fill a later, smaller one wrongly. Timings are unaffected (warm-up calls come first).
-    """
-    key = (device, int(cube_face))
-    if key not in _current:
-        try:
-            from ..render import Renderer
-        except ImportError as exc:
-            raise StudyUnavailable(f"renderer: {exc}") from exc
-        for old in _current.values():
-            release = getattr(old, "close", None)
-            if callable(release):
-                release()
-        _current.clear()
-        _current[key] = Renderer(device=device, size=rig().size, mode="emulate")
-    return _current[key]
+@functools.lru_cache(maxsize=8)
+def renderer(device: str) -> Any:
+    """The Renderer for ``device`` in emulate mode at the rig's size (one per device, kept)."""
+    try:
+        from ..render import Renderer
+    except ImportError as exc:
+        raise StudyUnavailable(f"renderer: {exc}") from exc
+    return Renderer(device=device, size=rig().size, mode="emulate")
 
 
 def render_frame(scene: Any, *, device: str = REFERENCE_DEVICE, keep: bool = False) -> Any:
     """Render the rig's frame with ``scene`` on ``device``; ``keep`` reads intermediates back."""
     r = rig()
-    rend = renderer(device, int(getattr(scene.options, "cube_face", 0)))
+    rend = renderer(device)
     kwargs: dict[str, Any] = {"camera": r.camera}
     if keep:
         kwargs["keep_intermediates"] = True

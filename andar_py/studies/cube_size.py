@@ -47,6 +47,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     _, mask, _ = _rig.analytic()
     images: dict[int, np.ndarray] = {}
     timing: dict[int, tuple[float, dict[str, float | None]]] = {}
+    scenes: list[Any] = []
     reference = None
     for face in sizes:
         scene = _rig.sphere_scene({"type": "reflective"}, {"cube_face": face})
@@ -54,7 +55,8 @@ def run(cfg: StudyConfig) -> StudyResult:
         images[face] = np.asarray(frame.image, dtype=np.float64)
         if reference is None:
             reference = _rig.reference_reflection(_rig.fold_regions_of(frame, scene))
-        timing[face] = (_rig.render_ms(cfg, scene), _rig.modelled_ms(scene, _fits(face)))
+        timing[face] = (float("nan"), _rig.modelled_ms(scene, _fits(face)))  # timed below
+        scenes.append(scene)
         cfg.tick(f"cube_size: {face}")
     assert reference is not None  # sizes is never empty
     largest = images[max(sizes)]
@@ -70,6 +72,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         )
         for face in sizes
     ]
+    settings = _rig.with_render_times(cfg, settings, scenes)
     return StudyResult(
         name=NAME,
         knob="cube_face",
