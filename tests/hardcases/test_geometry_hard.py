@@ -155,11 +155,12 @@ def test_ssbb_of_a_box_entirely_behind_the_near_plane_is_none(aabb, R, x, y):
         assert ssbb_exact(aabb.corners(), _BOX_FACES, mv, PROJ, SIZE) is None
 
 
-@given(rotations(), reals(-0.4, 0.4), reals(-0.4, 0.4), reals(-0.4, 0.4))
+@given(rotations(), reals(-0.28, 0.28), reals(-0.28, 0.28), reals(-0.28, 0.28))
 def test_ssbb_of_a_box_around_the_camera_covers_the_whole_screen(R, fx, fy, fz):
     size = 1000.0
     aabb = Aabb(np.full(3, -size / 2), np.full(3, size / 2))
-    t = np.array([fx, fy, fz]) * size  # the eye is inside the box
+    # |t| <= 0.49 size: the eye is inside the box's inscribed sphere, whatever R is
+    t = np.array([fx, fy, fz]) * size
     mv = modelview_from_pose(R, t)
     full = np.array([-0.5, -0.5, SIZE[0] - 0.5, SIZE[1] - 0.5])
     for b in (
