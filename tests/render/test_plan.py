@@ -198,3 +198,8 @@ def test_shadows_follow_the_background_and_precede_every_object():
 def test_no_shadows_unless_asked():
     names = _names(_scene(("a", "diffuse", "hiro", 0)), tracking(HIRO))
     assert not [n for n in names if n.startswith("shadow")]
+
+
+def test_an_object_beyond_the_far_plane_gets_nothing():
+    far = ("hiro", *facing_pose(20000.0))  # 20 m away; the far plane is at 5 m
+    assert _names(_scene(("a", "reflective", "hiro", 0)), tracking(far)) == ["background"]

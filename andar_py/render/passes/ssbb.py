@@ -3,8 +3,8 @@
 Approximate (the paper, after Ropinski et al.): the extent of the object's AABB corners
 after the modelview and projection. Exact: the extent of the mesh's triangles. Both come
 from :mod:`andar_py.geometry`, which clips against the near plane first, so a box crossing
-the near plane gets the extent of its visible part and a box behind the camera gets None.
-The approximate box always contains the exact one.
+the near plane gets the extent of its visible part and a box behind the camera gets None;
+so does a box wholly beyond the far plane. The approximate box always contains the exact one.
 """
 
 from __future__ import annotations
@@ -39,11 +39,25 @@ def object_ssbb(
         Object → eye (marker modelview @ object transform), row-major.
     projection : (4, 4) float64
     """
+    if _beyond_far_plane(obj, modelview, projection):
+        return None
     if mode is SsbbMode.EXACT:
         box = ssbb_exact(obj.mesh.positions, obj.mesh.faces, modelview, projection, size)
     else:
         box = ssbb_approximate(obj.mesh.aabb, modelview, projection, size)
     return box
+
+
+def _beyond_far_plane(obj: SceneObject, modelview: np.ndarray, projection: np.ndarray) -> bool:
+    """True when every corner of the object's AABB is beyond the far plane (clip z > w).
+
+    The SSBB clips only against the near plane; an object wholly past the far plane would
+    otherwise keep a box (and passes) although the depth clip removes every fragment.
+    """
+    with np.errstate(under="ignore"):  # denormal inputs: underflow is harmless here
+        mvp = projection @ modelview
+        clip = obj.mesh.aabb.corners() @ mvp[:, :3].T + mvp[:, 3]
+    return bool(np.all(clip[:, 2] > clip[:, 3]))
 
 
 def union(boxes: list[Ssbb]) -> Ssbb:
