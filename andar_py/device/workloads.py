@@ -58,9 +58,11 @@ CALIBRATION_DEVICES: tuple[str, ...] = ("droid", "harmony", "xoom")
 
 CAMERA_SIZE = (640, 480)  # px, AndAR's preview / camera_para.dat size, uploaded as RGB8
 CUBE_FACE_PX = 256  # texels per cube-face side
-#: Fraction of the screen the object covers: an 80 mm object at about 300 mm from a camera of
-#: about 600 px focal length spans about 160 px of 640 (about 10 % of the area once round).
-OBJECT_COVERAGE = 0.10
+#: Fraction of the screen the object covers: the renderer's benchmark scene (a 30 mm sphere on
+#: the 80 mm Hiro marker of the bundled frame, ``andar_py.render.bench_trace``) shades 53,132 of
+#: the Xoom's 1,024,000 screen pixels with its reflection pass (5.2 %), measured with a
+#: samples-passed query; the hand-built trace uses the same share on every screen.
+OBJECT_COVERAGE = 0.052
 OBJECT_TRIANGLES = 2000  # triangles of the object mesh
 FRONT_FAN_TRIANGLES = 16  # the front face's border fan ("n" triangles, Ropinski)
 #: (cycles per fragment, texture lookups per fragment) used when the validator cannot run.
