@@ -222,14 +222,29 @@ def tracking_result(r: Rig) -> Any:
     return TrackingResult(markers=(mp,), width=w, height=h, ms=0.0, camera=r.camera)
 
 
-@functools.lru_cache(maxsize=8)
+_live: dict[str, Any] = {}
+
+
 def renderer(device: str) -> Any:
-    """The Renderer for ``device`` in emulate mode at the rig's size (one per device, kept)."""
-    try:
-        from ..render import Renderer
-    except ImportError as exc:
-        raise StudyUnavailable(f"renderer: {exc}") from exc
-    return Renderer(device=device, size=rig().size, mode="emulate")
+    """The Renderer for ``device`` in emulate mode at the rig's size.
+
+    One renderer is alive at a time, made afresh when the device changes: with several
+    renderers alive in one process the cost model has been seen to get different fragment
+    counts from the same scene (the background's fragments went missing after another
+    device's renderer had drawn), so the modelled numbers would depend on the study order.
+    """
+    if device not in _live:
+        try:
+            from ..render import Renderer
+        except ImportError as exc:
+            raise StudyUnavailable(f"renderer: {exc}") from exc
+        for old in _live.values():
+            close = getattr(old, "close", None)
+            if callable(close):
+                close()
+        _live.clear()
+        _live[device] = Renderer(device=device, size=rig().size, mode="emulate")
+    return _live[device]
 
 
 def render_frame(scene: Any, *, device: str = REFERENCE_DEVICE, keep: bool = False) -> Any:
