@@ -73,14 +73,7 @@ def _scene(case: str, result) -> Scene:
     return Scene.from_dict({"render": {"cube_face": 64}, "objects": objects})
 
 
-_FAR = pytest.mark.xfail(strict=True, reason="reported: RENDER, passes kept beyond the far plane")
-CASES = [
-    "around_camera",
-    "crossing_near_plane",
-    "behind_camera",
-    "point_sized",
-    pytest.param("beyond_far_plane", marks=_FAR),
-]
+CASES = ["around_camera", "crossing_near_plane", "behind_camera", "point_sized", "beyond_far_plane"]
 
 
 @pytest.fixture(scope="module")
