@@ -316,3 +316,52 @@ def test_atomic_outputs_get_the_permissions_a_plain_write_would(tmp_path):
         os.umask(old)
     assert (tmp_path / "f.bin").stat().st_mode & 0o777 == 0o644
     assert (tmp_path / "d").stat().st_mode & 0o777 == 0o755
+
+
+# --------------------------------------------------------------------------- static guard
+
+_WRITE_METHODS = {"write_text", "write_bytes", "imwrite", "tofile", "savez", "savetxt", "copyfile"}
+_WRITE_FUNCS = {("json", "dump"), ("np", "save"), ("numpy", "save"), ("os", "rename")}
+_SOURCE_ROOTS = ("andar_py", "android_bridge", "glsl_es")
+
+
+def _writes_in(path: Path) -> list[str]:
+    import ast
+
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        f = node.func
+        where = f"{path}:{node.lineno}"
+        if isinstance(f, ast.Attribute):
+            base = f.value.id if isinstance(f.value, ast.Name) else None
+            if f.attr in _WRITE_METHODS or (base, f.attr) in _WRITE_FUNCS:
+                found.append(f"{where} {f.attr}()")
+                continue
+        is_open = (isinstance(f, ast.Name) and f.id == "open") or (
+            isinstance(f, ast.Attribute) and f.attr == "open"
+        )
+        if is_open:
+            modes = [a for a in node.args[1:2]] + [
+                k.value for k in node.keywords if k.arg == "mode"
+            ]
+            if isinstance(f, ast.Attribute) and node.args:  # Path.open(mode)
+                modes = [node.args[0], *modes]
+            for m in modes:
+                if isinstance(m, ast.Constant) and isinstance(m.value, str):
+                    if set(m.value) & set("wax+"):
+                        found.append(f"{where} open(..., {m.value!r})")
+    return found
+
+
+def test_no_library_or_cli_code_writes_a_file_except_through_the_atomic_helpers():
+    repo = Path(__file__).resolve().parents[1]
+    offenders = []
+    for root in _SOURCE_ROOTS:
+        for path in sorted((repo / root).rglob("*.py")):
+            if path.name == "_io.py" and path.parent.name == "andar_py":
+                continue
+            offenders += _writes_in(path)
+    assert offenders == [], "writes that bypass andar_py._io:\n" + "\n".join(offenders)
