@@ -84,6 +84,7 @@ MAX_IMAGE_SIDE_PX = 1 << 16  # px, larger sizes are rejected as corrupt
 MAX_ABS_PARAM = 1e9  # px (or unitless factor), larger magnitudes are rejected as corrupt
 MIN_FOCAL_PX = 1e-3  # px, smaller focal lengths are rejected as corrupt
 MIN_DIST_SCALE = 1e-6  # ARToolKit's distortion scale s below this is rejected as corrupt
+MIN_MAT_SCALE = 1e-12  # mat[2][2] (homogeneous scale, 1.0 in real files) below this is corrupt
 _HEADER = struct.Struct(">ii12d")
 # (version → (file length in bytes, number of distortion factors)), paramFile.c arParamVersionInfo
 DAT_SIZES: Mapping[int, tuple[int, int]] = {
@@ -431,8 +432,15 @@ class CameraParams:
         model = DistortionModel.from_version(version)
         fac = tuple(float(v) for v in factors)
         _validate_factors(int(version), fac, where)
-        if m[1, 0] != 0.0 or m[2, 0] != 0.0 or m[2, 1] != 0.0 or m[2, 2] == 0.0:
+        if m[1, 0] != 0.0 or m[2, 0] != 0.0 or m[2, 1] != 0.0:
             raise FormatError(f"{where}: mat is not an upper-triangular K [I|0]: {m.tolist()!r}")
+        # mat is homogeneous (ARToolKit files hold 1.0 here); a vanishing scale would overflow
+        # every division by it, so it is rejected rather than divided by.
+        if not abs(m[2, 2]) >= MIN_MAT_SCALE:
+            raise FormatError(
+                f"{where}: mat[2][2] must be a non-zero scale (|s| >= {MIN_MAT_SCALE:g}), "
+                f"got {m[2, 2]!r}"
+            )
         if not (m[0, 0] / m[2, 2] > 0.0 and m[1, 1] / m[2, 2] > 0.0):
             raise FormatError(f"{where}: focal lengths in mat must be > 0: {m.tolist()!r}")
         cam = cls(width, height, m, np.zeros(5), model, fac, frame, source)
