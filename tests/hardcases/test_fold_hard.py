@@ -69,9 +69,13 @@ def check_maps(layout, size) -> None:
 def edge_ssbbs(draw, size):
     """SSBBs with at least one side on, or past, the image edge."""
     w, h = size
-    x0 = draw(st.sampled_from([-0.5, -50.0, -1e6])) if draw(st.booleans()) else draw(reals(-0.5, w))
+    x0 = (
+        draw(st.sampled_from([-0.5, -50.0, -1e6]))
+        if draw(st.booleans())
+        else draw(reals(-0.5, w - 0.5))
+    )
     x1 = draw(st.sampled_from([w - 0.5, w + 50.0, 1e6])) if draw(st.booleans()) else None
-    y0 = draw(st.sampled_from([-0.5, -3.0])) if draw(st.booleans()) else draw(reals(-0.5, h))
+    y0 = draw(st.sampled_from([-0.5, -3.0])) if draw(st.booleans()) else draw(reals(-0.5, h - 0.5))
     y1 = draw(st.sampled_from([h - 0.5, h + 3.0])) if draw(st.booleans()) else None
     x1 = x1 if x1 is not None else draw(reals(x0, max(x0, w - 0.5)))
     y1 = y1 if y1 is not None else draw(reals(y0, max(y0, h - 0.5)))
