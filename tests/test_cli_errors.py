@@ -303,3 +303,14 @@ def test_error_line_stays_one_line_whatever_the_argument_holds(sep, capsys):
     err = capsys.readouterr().err
     assert code == 2
     assert len(err.splitlines()) == 1, repr(err)
+
+
+@pytest.mark.xfail(
+    strict=True, reason="reported: LEAD, load_profile lets OSError/UnicodeDecodeError out"
+)
+@pytest.mark.parametrize("name", ["x" * 300, CAMERA], ids=["over-long-name", "binary-file"])
+def test_devices_with_an_unreadable_profile_name_exits_2_with_one_line(name, capsys):
+    code = main(["devices", "--json", name])
+    out, err = capsys.readouterr()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert json.loads(out)["error"]["type"] == "ProfileError"
