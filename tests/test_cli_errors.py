@@ -314,3 +314,73 @@ def test_devices_with_an_unreadable_profile_name_exits_2_with_one_line(name, cap
     out, err = capsys.readouterr()
     assert code == 2 and len(err.splitlines()) == 1
     assert json.loads(out)["error"]["type"] == "ProfileError"
+
+
+_LONG = "y" * 300  # longer than NAME_MAX (255): every probe of it is ENAMETOOLONG
+_TRACK = pytest.mark.xfail(strict=True, reason="reported: TRACK, ENAMETOOLONG escapes track")
+_LEAD = pytest.mark.xfail(strict=True, reason="reported: LEAD, ENAMETOOLONG escapes the command")
+
+
+@pytest.mark.parametrize(
+    "template, needle",
+    [
+        pytest.param(
+            ["track", f"{_LONG}.png", "--camera", CAMERA, "--marker", f"hiro={HIRO}"],
+            "yyyy",
+            marks=_TRACK,
+            id="track-over-long-frame",
+        ),
+        pytest.param(
+            ["track", "{img}", "--camera", f"{_LONG}.dat", "--marker", f"hiro={HIRO}"],
+            "yyyy",
+            id="track-over-long-camera",
+        ),
+        pytest.param(
+            ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={_LONG}.patt"],
+            "yyyy",
+            id="track-over-long-pattern",
+        ),
+        pytest.param(
+            ["render", f"{_LONG}.yaml", "--frame", "{img}", "--out", "{dir}/r.png"],
+            "yyyy",
+            id="render-over-long-scene",
+        ),
+        pytest.param(
+            ["render", "{scene}", "--frame", f"{_LONG}.png", "--out", "{dir}/r.png"],
+            "yyyy",
+            marks=_LEAD,
+            id="render-over-long-frame",
+        ),
+        pytest.param(
+            ["render", "{scene}", "--frame", "{img}", "--out", "{dir}/" + _LONG + ".png"],
+            "yyyy",
+            marks=_LEAD,
+            id="render-over-long-out",
+        ),
+        pytest.param(["validate", f"{_LONG}.frag"], "yyyy", marks=_LEAD, id="validate-over-long"),
+        pytest.param(["devices", _LONG], "yyyy", marks=_LEAD, id="devices-over-long"),
+        pytest.param(
+            ["bench", "devices", "--device", _LONG],
+            "yyyy",
+            marks=_LEAD,
+            id="bench-over-long-device",
+        ),
+        pytest.param(
+            ["bundle", "--device", "xoom", "--out", "{dir}/b", "--scene", f"{_LONG}.yaml"],
+            "yyyy",
+            id="bundle-over-long-scene",
+        ),
+    ],
+)
+def test_unreadable_names_exit_2_with_one_line(template, needle, files, capsys):
+    code, _out, err = _run(_argv(template, files), capsys)
+    assert code == 2, f"exit {code}; stderr {err!r}"
+    assert len(err.splitlines()) == 1 and needle in err, err
+
+
+@pytest.mark.xfail(strict=True, reason="reported: TRACK, OpenCV's ffmpeg warning on fd 2")
+def test_a_frame_that_is_no_image_gives_one_stderr_line_at_the_fd_level(capfd):
+    code = main(["track", CAMERA, "--camera", CAMERA, "--marker", f"hiro={HIRO}"])
+    err = capfd.readouterr().err
+    assert code == 2
+    assert len(err.splitlines()) == 1, err
