@@ -138,9 +138,6 @@ def test_non_finite_or_extreme_doubles_in_any_dat_field_raise_format_error_or_st
         assert isinstance(out, FormatError), f"accepted {value!r} in double slot {slot}"
 
 
-@pytest.mark.xfail(
-    strict=True, reason="reported: LEAD, subnormal mat[2][2] escapes as FloatingPointError"
-)
 @pytest.mark.parametrize("version", sorted(DAT_SIZES))
 @pytest.mark.parametrize("value", [5e-324, -5e-324])
 def test_a_subnormal_mat_scale_raises_format_error(version, value):
