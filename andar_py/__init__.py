@@ -26,6 +26,7 @@ from typing import Any
 from .errors import (
     AndarError,
     ConfigError,
+    FileAccessError,
     FormatError,
     ProfileError,
     ProfileViolation,
@@ -59,6 +60,7 @@ _LAZY = {
 __all__ = [
     "AndarError",
     "ConfigError",
+    "FileAccessError",
     "FormatError",
     "ProfileError",
     "ProfileViolation",

@@ -17,16 +17,42 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, BinaryIO
 
-from .errors import FormatError
+from .errors import FileAccessError, FormatError
 
 __all__ = [
     "atomic_dir",
     "atomic_open",
+    "is_dir",
+    "is_file",
     "write_bytes_atomic",
     "write_json_atomic",
     "write_png_atomic",
     "write_text_atomic",
 ]
+
+
+def is_file(path: str | os.PathLike[str]) -> bool:
+    """``Path(path).is_file()``, with unusable names (too long, NUL bytes) counting as absent.
+
+    Python's own probe raises for ``ENAMETOOLONG`` and embedded NULs; a user-supplied name
+    that cannot exist should end in the caller's "not found" error, not a traceback.
+    """
+    try:
+        return Path(path).is_file()
+    except (OSError, ValueError):
+        return False
+
+
+def is_dir(path: str | os.PathLike[str]) -> bool:
+    """``Path(path).is_dir()``, with unusable names counting as absent (see :func:`is_file`)."""
+    try:
+        return Path(path).is_dir()
+    except (OSError, ValueError):
+        return False
+
+
+def _cannot_write(dest: Path, exc: Exception) -> FileAccessError:
+    return FileAccessError(f"cannot write {str(dest)!r}: {getattr(exc, 'strerror', None) or exc}")
 
 
 def _umask() -> int:
@@ -45,8 +71,11 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
     ``mkstemp``'s private 0600.
     """
     dest = Path(path)
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
+    try:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
+    except (OSError, ValueError) as exc:
+        raise _cannot_write(dest, exc) from None
     try:
         with os.fdopen(fd, "wb") as fh:
             yield fh
@@ -54,9 +83,11 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
             os.fchmod(fh.fileno(), 0o666 & ~_umask())
             os.fsync(fh.fileno())
         os.replace(tmp, dest)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise _cannot_write(dest, exc) from exc
         raise
 
 
@@ -107,8 +138,11 @@ def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
     temporary folder. The folder gets a plain ``mkdir``'s permissions (0777 less the umask).
     """
     dest = Path(path)
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
+    try:
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
+    except (OSError, ValueError) as exc:
+        raise _cannot_write(dest, exc) from None
     try:
         yield tmp
     except BaseException:
@@ -121,10 +155,12 @@ def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
             old = dest.with_name(f".{dest.name}.old.{os.getpid()}")
             os.replace(dest, old)
         os.replace(tmp, dest)
-    except BaseException:
+    except BaseException as exc:
         if old is not None:
             os.replace(old, dest)
         shutil.rmtree(tmp, ignore_errors=True)
+        if isinstance(exc, OSError):
+            raise _cannot_write(dest, exc) from exc
         raise
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)

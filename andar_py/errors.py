@@ -9,6 +9,7 @@ CLI turns any ``AndarError`` into one line on stderr and exit status 2.
 
     AndarError
     ├── FormatError        a file or buffer is malformed (camera_para.dat, .patt, OBJ, YUV)
+    ├── FileAccessError    a file or folder cannot be read or written (the OS's reason)
     ├── ConfigError        a value or option is invalid (unknown estimator, bad size, ...)
     ├── TrackingError      a frame cannot be tracked (wrong shape / dtype)
     ├── ShaderError        a shader cannot be loaded, compiled or validated
@@ -23,6 +24,7 @@ from __future__ import annotations
 __all__ = [
     "AndarError",
     "ConfigError",
+    "FileAccessError",
     "FormatError",
     "ProfileError",
     "ProfileViolation",
@@ -39,6 +41,10 @@ class AndarError(Exception):
 
 class FormatError(AndarError):
     """A file or buffer does not have the expected format (names the file and what is wrong)."""
+
+
+class FileAccessError(AndarError):
+    """A file or folder cannot be read or written (names the path and the OS's reason)."""
 
 
 class ConfigError(AndarError, ValueError):

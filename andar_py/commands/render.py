@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .._io import is_file
 from ..errors import ConfigError, FormatError
 
 HELP = "track a frame, render a scene's reflective/refractive objects on it, write a PNG"
@@ -49,7 +50,7 @@ def load_frame(path: str | Path) -> np.ndarray:
     import cv2
 
     p = Path(path)
-    if not p.is_file():
+    if not is_file(p):
         raise FormatError(f"frame {str(p)!r}: no such file")
     img = cv2.imread(str(p), cv2.IMREAD_COLOR)
     if img is None:

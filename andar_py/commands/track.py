@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from .._io import is_dir, is_file
 from ..errors import AndarError, ConfigError, FormatError
 
 HELP = "find markers in images, folders, videos or raw NV21/YV12 buffers; print their poses"
@@ -119,7 +120,7 @@ def _yuv_decoder() -> Callable[[bytes, int, int, str], Any]:
 def _expand(frames: list[str]) -> Iterator[Path]:
     for f in frames:
         p = Path(f)
-        if p.is_dir():
+        if is_dir(p):
             files = sorted(
                 q for q in p.iterdir() if q.is_file() and q.suffix.lower() in IMAGE_SUFFIXES
             )
@@ -128,7 +129,7 @@ def _expand(frames: list[str]) -> Iterator[Path]:
                     f"folder {str(p)!r} holds no images ({', '.join(IMAGE_SUFFIXES)})"
                 )
             yield from files
-        elif p.is_file():
+        elif is_file(p):
             yield p
         else:
             raise ConfigError(f"frame {str(p)!r} does not exist")

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from .._io import is_dir, is_file
 from ..errors import ConfigError, ShaderError
 
 HELP = "validate shaders against GLSL ES 1.00 and device profiles (glslang + Appendix A)"
@@ -72,12 +73,12 @@ def _shader_files(paths: list[str]) -> list[Path]:
     files: list[Path] = []
     for raw in paths:
         p = Path(raw)
-        if p.is_dir():
+        if is_dir(p):
             found = sorted([*p.glob("*.vert"), *p.glob("*.frag")])
             if not found:
                 raise ShaderError(f"folder {raw!r} holds no .vert or .frag shaders")
             files.extend(found)
-        elif p.is_file():
+        elif is_file(p):
             files.append(p)
         else:
             raise ShaderError(f"shader {raw!r} does not exist")

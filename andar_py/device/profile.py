@@ -44,6 +44,7 @@ from typing import Any
 
 import yaml
 
+from .._io import is_file
 from ..errors import ProfileError
 
 __all__ = [
@@ -382,11 +383,11 @@ def load_profile(name_or_path: str | Path | DeviceProfile) -> DeviceProfile:
         )
     text = str(name_or_path)
     bundled = PROFILE_DIR / f"{text}.yaml"
-    if isinstance(name_or_path, str) and "/" not in text and bundled.is_file():
+    if isinstance(name_or_path, str) and "/" not in text and is_file(bundled):
         path = bundled
     else:
         path = Path(name_or_path)
-        if not path.is_file():
+        if not is_file(path):
             raise ProfileError(
                 f"unknown device profile {text!r}: not a bundled name "
                 f"({', '.join(profile_names())})"
@@ -404,6 +405,8 @@ def load_profile(name_or_path: str | Path | DeviceProfile) -> DeviceProfile:
 def _read_yaml(path: Path) -> dict[str, Any]:
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ProfileError(f"{path}: a device profile must be UTF-8 YAML text ({exc})") from None
     except OSError as exc:
         raise ProfileError(f"{path}: cannot read device profile ({exc})") from exc
     except yaml.YAMLError as exc:
@@ -435,9 +438,9 @@ def _read_merged(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
     if not isinstance(base, str):
         raise ProfileError(f"{path}: key 'base': expected a profile name, got {base!r}")
     base_path = PROFILE_DIR / f"{base}.yaml"
-    if not base_path.is_file():
+    if not is_file(base_path):
         base_path = (path.parent / base).resolve()
-        if not base_path.is_file():
+        if not is_file(base_path):
             raise ProfileError(f"{path}: key 'base': unknown profile {base!r}")
     return _merge(_read_merged(base_path, (*chain, path)), data)
 

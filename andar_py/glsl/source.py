@@ -41,6 +41,7 @@ import yaml
 
 from glsl_es import SHADER_DIR
 
+from .._io import is_file
 from ..errors import FormatError, ShaderError
 
 __all__ = [
@@ -205,20 +206,12 @@ def stage_of(path: str | os.PathLike[str]) -> Stage:
         ) from None
 
 
-def _is_file(path: Path) -> bool:
-    """``path.is_file()`` that treats unusable names (too long, NUL bytes) as absent."""
-    try:
-        return path.is_file()
-    except (OSError, ValueError):
-        return False
-
-
 def _resolve_shader(name_or_path: str | os.PathLike[str]) -> Path:
     raw = Path(name_or_path)
     # "reflect.frag" (a shipped name), a path, or "glsl_es/reflect.frag" from anywhere
     candidates = [raw] if raw.is_absolute() else [SHADER_DIR / raw, raw, SHADER_DIR.parent / raw]
     for cand in candidates:
-        if _is_file(cand):
+        if is_file(cand):
             return cand.resolve()
     raise ShaderError(
         f"shader {str(name_or_path)!r} not found (looked in {str(SHADER_DIR)!r} and as a path)"
@@ -259,7 +252,7 @@ class _Builder:
             raise ShaderError(f"{where}: #include {name!r} must be a relative name inside include/")
         for folder in (including.parent, *self.include_dirs):
             cand = folder / name
-            if _is_file(cand):
+            if is_file(cand):
                 return cand.resolve()
         looked = ", ".join(repr(str(d)) for d in (including.parent, *self.include_dirs))
         raise ShaderError(f"{where}: #include {name!r} not found (looked in {looked})")
@@ -468,7 +461,7 @@ def load_manifest(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
                 raise FormatError(
                     f"{where}: {key}.{stage_key} must be a {suffix} file name, got {file!r}"
                 )
-            if not _is_file(mpath.parent / file):
+            if not is_file(mpath.parent / file):
                 raise FormatError(f"{where}: {key}.{stage_key}: file {file!r} does not exist")
             entry[stage_key] = file
         variants = prog.get("variants", [{"defines": {}}])

@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from .._io import is_file
 from ..errors import AndarError, SceneError
 from .constants import (
     CUBE_FACE_PX,
@@ -334,7 +335,7 @@ def _read_mesh(spec: Any, key: str, source: str, base_dir: Path) -> Mesh:
         if r.has("obj"):
             rel = r.string("obj")
             path = (base_dir / rel) if not os.path.isabs(rel) else Path(rel)
-            if not path.is_file():
+            if not is_file(path):
                 r.fail(f"OBJ file {str(path)!r} not found", "obj")
             r.done()
             return load_obj(path)
@@ -440,11 +441,11 @@ class Scene:
             r = _Reader(mr.data[name], mr.key(str(name)), source)
             pat = r.string("pattern")
             ppath = base / pat if not os.path.isabs(pat) else Path(pat)
-            if not ppath.is_file():
+            if not is_file(ppath):
                 from ..data import data_path
 
                 bundled = data_path(pat)
-                if not bundled.is_file():
+                if not is_file(bundled):
                     r.fail(f"pattern file {str(ppath)!r} not found", "pattern")
                 ppath = bundled
             size = r.number("size_mm", DEFAULT_MARKER_SIZE_MM, lo=0.0, lo_open=True)
