@@ -110,6 +110,20 @@ def main(argv: Sequence[str] | None = None) -> int:
             _fail(f"andar {cmd}: error: {exc}", type(exc).__name__, str(exc), json_mode=json_mode)
         except SystemExit:
             return 2
+    except OSError as exc:
+        # Last line of defence: the library turns file errors into AndarErrors, but a
+        # reading or writing failure the OS reports must still be one line, not a traceback.
+        cmd = args_list[0] if args_list else "andar"
+        where = f"{exc.filename!r}: " if exc.filename else ""
+        try:
+            _fail(
+                f"andar {cmd}: error: {where}{exc.strerror or exc}",
+                "FileAccessError",
+                f"{where}{exc.strerror or exc}",
+                json_mode=json_mode,
+            )
+        except SystemExit:
+            return 2
     except KeyboardInterrupt:
         print("andar: interrupted", file=sys.stderr)
         return 130
