@@ -16,7 +16,10 @@ __all__ = [
 
 CUBE_FACE_PX = 256  # texels per cube-map face edge (the paper's Droid-friendly size)
 SSBB_SCALE = 1.15  # SSBB growth about its centre before the cube fold (unitless, > 1)
-FRONT_TRIANGLES = 16  # triangles the image border is cut into for the front face
+# Triangles the image border is cut into for the front face. 32, not 16: `andar bench
+# tradeoffs` puts 32 at 0.86 mean levels from the exact fold against 1.07 for 16 (front face
+# 3.7 vs 5.0) at no measurable cost here and none in the device cost model.
+FRONT_TRIANGLES = 32
 DEFAULT_ETA = 1.2  # index of refraction of refractive materials (the paper's value)
 DEFAULT_MARKER = "hiro"  # marker known to every scene: bundled patt.hiro
 DEFAULT_MARKER_SIZE_MM = 80.0  # mm, edge of the bundled Hiro marker's black square

@@ -9,9 +9,9 @@ A scene file::
       ssbb: approximate             # approximate (transformed AABB, as the paper) | exact
       ssbb_scale: 1.15              # SSBB growth before the cube fold (>= 1)
       projective: true              # projective (q) texturing of the side trapezoids
-      front_triangles: 16           # triangles the image border is cut into (front face)
+      front_triangles: 32           # triangles the image border is cut into (front face)
       depth: auto                   # auto | texture | packed (refraction's back-face depth)
-      thickness: view               # view (d_V) | blend (Wyman's d_V / d_N interpolation)
+      thickness: blend              # blend (Wyman's d_V / d_N interpolation) | view (d_V only)
       shadows: false                # soft contact shadows under objects on the marker plane
     objects:
       - name: ball
@@ -113,7 +113,10 @@ class RenderOptions:
     projective: bool = True
     front_triangles: int = FRONT_TRIANGLES
     depth: DepthMode = DepthMode.AUTO
-    thickness: ThicknessMode = ThicknessMode.VIEW
+    # Wyman's d_V/d_N blend by default: against the analytic sphere trace it halves the exit
+    # direction error of d_V alone (2.8 vs 6.2 degrees) for ~0.5 ms on the Xoom and no
+    # frame time on the CPU-bound Droid and Harmony (`andar bench tradeoffs`).
+    thickness: ThicknessMode = ThicknessMode.BLEND
     shadows: bool = False
 
 
@@ -287,7 +290,7 @@ def _read_options(r: _Reader) -> RenderOptions:
         projective=r.boolean("projective", True),
         front_triangles=_multiple_of_4(r, r.integer("front_triangles", FRONT_TRIANGLES, 4, 256)),
         depth=r.choice("depth", DepthMode, DepthMode.AUTO),
-        thickness=r.choice("thickness", ThicknessMode, ThicknessMode.VIEW),
+        thickness=r.choice("thickness", ThicknessMode, RenderOptions.thickness),
         shadows=r.boolean("shadows", False),
     )
     r.done()

@@ -315,8 +315,8 @@ def test_scene_object_with_an_empty_mesh_draws_nothing(renderer):
 
 @pytest.mark.parametrize(
     "render",
-    [{"thickness": "blend"}, {"projective": False}, {"ssbb": "exact"}, {"front_triangles": 4}],
-    ids=["thickness_blend", "affine_fold", "exact_ssbb", "four_front_sectors"],
+    [{"thickness": "view"}, {"projective": False}, {"ssbb": "exact"}, {"front_triangles": 4}],
+    ids=["thickness_view", "affine_fold", "exact_ssbb", "four_front_sectors"],
 )
 def test_every_render_option_renders_and_changes_the_picture(renderer, render):
     r = renderer()
