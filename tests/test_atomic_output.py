@@ -26,6 +26,7 @@ from andar_py.camera import CameraParams
 from andar_py.cli import main
 from andar_py.data import data_path
 from andar_py.device import TraceBuilder
+from andar_py.errors import AndarError
 from andar_py.tracking import Pattern
 
 
@@ -64,6 +65,8 @@ def run_failing(argv: list[str]) -> None:
         code = main(argv)
     except (OSError, cv2.error):
         return
+    except AndarError as exc:  # main turns these into exit 2; reaching here means it did not
+        raise AssertionError(f"AndarError escaped main: {exc}") from exc
     assert code != 0, "the command reported success although a write failed"
 
 
@@ -300,7 +303,8 @@ def test_library_save_keeps_the_previous_file_when_the_write_fails(
     writer(p, 0)
     before = snapshot(tmp_path)
     monkeypatch.setattr(aio.os, where, fail_on_call(1, getattr(os, where)))
-    with pytest.raises(OSError):
+    # the OSError itself, or the AndarError naming the file that the writer turns it into
+    with pytest.raises((OSError, AndarError), match=r"No space left|cannot write"):
         writer(p, 1)
     assert snapshot(tmp_path) == before
     assert leftovers(tmp_path) == []

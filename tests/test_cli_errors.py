@@ -305,9 +305,6 @@ def test_error_line_stays_one_line_whatever_the_argument_holds(sep, capsys):
     assert len(err.splitlines()) == 1, repr(err)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="reported: LEAD, load_profile lets OSError/UnicodeDecodeError out"
-)
 @pytest.mark.parametrize("name", ["x" * 300, CAMERA], ids=["over-long-name", "binary-file"])
 def test_devices_with_an_unreadable_profile_name_exits_2_with_one_line(name, capsys):
     code = main(["devices", "--json", name])
@@ -317,8 +314,6 @@ def test_devices_with_an_unreadable_profile_name_exits_2_with_one_line(name, cap
 
 
 _LONG = "y" * 300  # longer than NAME_MAX (255): every probe of it is ENAMETOOLONG
-_TRACK = pytest.mark.xfail(strict=True, reason="reported: TRACK, ENAMETOOLONG escapes track")
-_LEAD = pytest.mark.xfail(strict=True, reason="reported: LEAD, ENAMETOOLONG escapes the command")
 
 
 @pytest.mark.parametrize(
@@ -327,7 +322,6 @@ _LEAD = pytest.mark.xfail(strict=True, reason="reported: LEAD, ENAMETOOLONG esca
         pytest.param(
             ["track", f"{_LONG}.png", "--camera", CAMERA, "--marker", f"hiro={HIRO}"],
             "yyyy",
-            marks=_TRACK,
             id="track-over-long-frame",
         ),
         pytest.param(
@@ -348,21 +342,18 @@ _LEAD = pytest.mark.xfail(strict=True, reason="reported: LEAD, ENAMETOOLONG esca
         pytest.param(
             ["render", "{scene}", "--frame", f"{_LONG}.png", "--out", "{dir}/r.png"],
             "yyyy",
-            marks=_LEAD,
             id="render-over-long-frame",
         ),
         pytest.param(
             ["render", "{scene}", "--frame", "{img}", "--out", "{dir}/" + _LONG + ".png"],
             "yyyy",
-            marks=_LEAD,
             id="render-over-long-out",
         ),
-        pytest.param(["validate", f"{_LONG}.frag"], "yyyy", marks=_LEAD, id="validate-over-long"),
-        pytest.param(["devices", _LONG], "yyyy", marks=_LEAD, id="devices-over-long"),
+        pytest.param(["validate", f"{_LONG}.frag"], "yyyy", id="validate-over-long"),
+        pytest.param(["devices", _LONG], "yyyy", id="devices-over-long"),
         pytest.param(
             ["bench", "devices", "--device", _LONG],
             "yyyy",
-            marks=_LEAD,
             id="bench-over-long-device",
         ),
         pytest.param(

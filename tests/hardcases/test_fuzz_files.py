@@ -332,13 +332,11 @@ def test_random_text_as_a_profile_raises_profile_error(text):
     _load_profile_text(text)
 
 
-@pytest.mark.xfail(strict=True, reason="reported: LEAD, ENAMETOOLONG escapes load_profile")
 def test_load_profile_of_an_over_long_name_raises_profile_error():
     out = only_andar_errors(load_profile, "x" * 300, names=("xxxx",))
     assert isinstance(out, ProfileError)
 
 
-@pytest.mark.xfail(strict=True, reason="reported: LEAD, non-UTF-8 profile escapes load_profile")
 @given(st.binary(min_size=1, max_size=120).filter(lambda b: not _is_utf8(b)))
 def test_random_bytes_as_a_profile_raise_profile_error(blob):
     p = _path(".yaml")
