@@ -90,7 +90,7 @@ def unit(theta: float, phi: float) -> np.ndarray:
 )
 def test_numpy_mirrors_follow_the_shipped_include_text(include, lines):
     # When this fails the shader changed: update _mirror.py to the new formula, then re-check
-    # the mediump xfails below (they test the mirror, i.e. the formula as shipped).
+    # the mediump tests below (they test the mirror, i.e. the formula as shipped).
     text = (SHADER_DIR / "include" / include).read_text()
     for pattern in lines:
         assert re.search(pattern, text), f"{include} no longer has {pattern!r}"
