@@ -369,3 +369,33 @@ def test_no_library_or_cli_code_writes_a_file_except_through_the_atomic_helpers(
                 continue
             offenders += _writes_in(path)
     assert offenders == [], "writes that bypass andar_py._io:\n" + "\n".join(offenders)
+
+
+# --------------------------------------------------------------------------- not a folder
+
+
+_REPLACES = pytest.mark.xfail(
+    strict=True, reason="atomic_dir moves an existing regular file aside and puts a folder there"
+)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        pytest.param(["demo", "--device", "xoom", "--out", "{out}"], marks=_REPLACES, id="demo"),
+        pytest.param(
+            ["bundle", "--device", "xoom", "--out", "{out}"], marks=_REPLACES, id="bundle"
+        ),
+        pytest.param(["bench", "devices", "--out", "{out}"], id="bench"),
+    ],
+)
+def test_folder_outputs_never_replace_a_regular_file(argv, tmp_path, capsys):
+    # `--out notes.txt` by mistake must not turn the user's file into an output folder
+    target = tmp_path / "notes.txt"
+    target.write_text("my notes\n")
+    code = main([a.format(out=target) for a in argv])
+    err = capsys.readouterr().err
+    assert code == 2, f"exit {code}"
+    assert len(err.splitlines()) == 1 and "notes.txt" in err, err
+    assert target.is_file() and target.read_text() == "my notes\n"
+    assert leftovers(tmp_path) == []
