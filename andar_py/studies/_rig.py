@@ -93,6 +93,21 @@ def rig() -> Rig:
     return Rig(np.array(fr.image), cam, fr.rotation, fr.translation, mv, proj, centre)
 
 
+def defaults() -> Any:
+    """The library's default render options (:class:`andar_py.scene.RenderOptions`), read live
+    so the studies' notion of "the default" follows the library."""
+    try:
+        from ..scene import RenderOptions
+    except ImportError as exc:
+        raise StudyUnavailable(f"scene: {exc}") from exc
+    return RenderOptions()
+
+
+def face_px(cfg: StudyConfig) -> int:
+    """Cube-face size of the render studies: the library's default (128 under ``--quick``)."""
+    return 128 if cfg.quick else int(defaults().cube_face)
+
+
 def shader_precision(source: str, shader: str = "reflect.frag") -> Any:
     """The fragment precision ``shader`` runs at on ``source`` ("here" or a device name).
 

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from . import _rig
-from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._core import Setting, StudyConfig, StudyResult
 
 __all__ = ["NAME", "run"]
 
@@ -27,7 +27,7 @@ QUICK_SIZES = (64, 128, 256)
 
 def steps(cfg: StudyConfig) -> int:
     """Progress steps this study takes."""
-    return len(QUICK_SIZES if cfg.quick else SIZES)
+    return len({*(QUICK_SIZES if cfg.quick else SIZES), int(_rig.defaults().cube_face)})
 
 
 def _fits(face: int) -> Any:
@@ -39,11 +39,8 @@ def _fits(face: int) -> Any:
 
 def run(cfg: StudyConfig) -> StudyResult:
     """Run the cube-face size study (see the module docstring)."""
-    try:
-        from ..scene.constants import CUBE_FACE_PX
-    except ImportError as exc:
-        raise StudyUnavailable(f"cube_size: {exc}") from exc
-    sizes = QUICK_SIZES if cfg.quick else SIZES
+    default_face = int(_rig.defaults().cube_face)
+    sizes = tuple(sorted({*(QUICK_SIZES if cfg.quick else SIZES), default_face}))
     _, mask, _ = _rig.analytic()
     images: dict[int, np.ndarray] = {}
     timing: dict[int, tuple[float, dict[str, float | None]]] = {}
@@ -67,7 +64,7 @@ def run(cfg: StudyConfig) -> StudyResult:
             error_unit="levels",
             ms=timing[face][0],
             ms_model=timing[face][1],
-            default=face == CUBE_FACE_PX,
+            default=face == default_face,
             details={f"vs {max(sizes)}": _rig.image_error(images[face], largest, mask)},
         )
         for face in sizes

@@ -108,13 +108,37 @@ def run(cfg: StudyConfig) -> StudyResult:
     }
     packs_at = {src: _rig.shader_precision(src, "refract_back.frag") for src in sources}
 
-    def packed_default(prec: Precision) -> tuple[str, ...]:
-        return tuple(s for s in sources if not has_tex[s] and packs_at[s] is prec)
+    # What the library's depth option picks on each source (RenderOptions().depth).
+    mode = _rig.defaults().depth.value  # "auto" | "texture" | "packed"
+    uses_tex = {src: mode == "texture" or (mode == "auto" and has_tex[src]) for src in sources}
+    depth_bits = {
+        src: int(load_profile(_rig.REFERENCE_DEVICE if src == "here" else src).depth_bits)
+        for src in sources
+    }
 
-    tex_default = tuple(s for s in sources if has_tex[s])
+    def packed_default(prec: Precision) -> tuple[str, ...]:
+        return tuple(s for s in sources if not uses_tex[s] and packs_at[s] is prec)
+
+    def texture_default(bits: int) -> tuple[str, ...]:
+        return tuple(s for s in sources if uses_tex[s] and (depth_bits[s] <= 16) == (bits == 16))
+
     table: list[tuple[str, Callable[[np.ndarray], np.ndarray], str, Any, bool, tuple[str, ...]]] = [
-        ("texture-24", _texture(24, NEAR_MM, FAR_MM), "texture", nowhere, True, tex_default),
-        ("texture-16", _texture(16, NEAR_MM, FAR_MM), "texture", nowhere, False, ()),
+        (
+            "texture-24",
+            _texture(24, NEAR_MM, FAR_MM),
+            "texture",
+            nowhere,
+            True,
+            texture_default(24),
+        ),
+        (
+            "texture-16",
+            _texture(16, NEAR_MM, FAR_MM),
+            "texture",
+            nowhere,
+            False,
+            texture_default(16),
+        ),
         (
             "packed-fp32",
             _packed(f32, lo, hi),
@@ -140,7 +164,7 @@ def run(cfg: StudyConfig) -> StudyResult:
             packed_default(Precision.TEGRA2),
         ),
     ]
-    face = 128 if cfg.quick else 256
+    face = _rig.face_px(cfg)
     material = {"type": "refractive", "eta": ETA, "fresnel": False}
     timing: dict[str, tuple[float, ModelledMs, Any]] = {}
     mode_scenes: dict[str, Any] = {}

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from . import _rig
-from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._core import Setting, StudyConfig, StudyResult
 
 __all__ = ["NAME", "run"]
 
@@ -29,9 +29,12 @@ BACK_FACE = 5
 
 
 def _grid(quick: bool) -> list[tuple[bool, int]]:
+    opts = _rig.defaults()
+    proj, n = bool(opts.projective), int(opts.front_triangles)
     if quick:
-        return [(False, 16), (True, 4), (True, 16)]
-    return list(itertools.product((False, True), TRIANGLES))
+        return [(not proj, n), (proj, 4 if n != 4 else 8), (proj, n)]
+    grid = list(itertools.product((False, True), TRIANGLES))
+    return grid if (proj, n) in grid else [*grid, (proj, n)]
 
 
 def steps(cfg: StudyConfig) -> int:
@@ -43,11 +46,8 @@ def run(cfg: StudyConfig) -> StudyResult:
     """Run the fold study (see the module docstring)."""
     from .ref_fold import fold_cube
 
-    try:
-        from ..scene.constants import CUBE_FACE_PX, FRONT_TRIANGLES
-    except ImportError as exc:
-        raise StudyUnavailable(f"fold: {exc}") from exc
-    face_px = 128 if cfg.quick else CUBE_FACE_PX
+    opts = _rig.defaults()
+    face_px = _rig.face_px(cfg)
     material = {"type": "reflective"}
     reference: np.ndarray | None = None
     settings: list[Setting] = []
@@ -72,7 +72,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 error_unit="levels",
                 ms=float("nan"),  # timed below, round-robin
                 ms_model=_rig.modelled_ms(scene),
-                default=projective and n == FRONT_TRIANGLES,
+                default=projective == opts.projective and n == opts.front_triangles,
                 details={
                     "side faces": float(diff[list(SIDE_FACES)].mean()),
                     "front face": float(diff[FRONT_FACE].mean()),

@@ -51,7 +51,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     r = _rig.rig()
     fr = _rig.fragments()
     dirs, _, _ = _rig.analytic()
-    face = 128 if cfg.quick else 256
+    face = _rig.face_px(cfg)
     scene = _rig.sphere_scene({"type": "reflective"}, {"cube_face": face})
     frame = _rig.render_frame(scene)
     regions = _rig.fold_regions_of(frame, scene)

@@ -64,7 +64,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     r = _rig.rig()
     _, mask, _ = _rig.analytic()
     default = RenderOptions().ssbb.value
-    face = 128 if cfg.quick else 256
+    face = _rig.face_px(cfg)
     truth = true_extent()
     scale = RenderOptions().ssbb_scale
     s_true = fold_rect(truth, r.size, scale)

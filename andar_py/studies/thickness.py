@@ -70,7 +70,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         raise StudyUnavailable(f"thickness: {exc}") from exc
     default = RenderOptions().thickness.value
     _, mask, _ = _rig.analytic()
-    face = 128 if cfg.quick else 256
+    face = _rig.face_px(cfg)
     settings: list[Setting] = []
     scenes: list[Any] = []
     reference: Any = None

@@ -105,13 +105,24 @@ def _tracker_defaults() -> dict[str, Any]:
     }
 
 
-def _grid(quick: bool, defaults: dict[str, Any]) -> list[tuple[str, bool, int | str, int]]:
-    d = (
+def _default_resolution() -> int:
+    from ..tracking import Pattern
+
+    p = inspect.signature(Pattern.from_image).parameters.get("resolution")
+    return int(p.default) if p is not None and p.default is not inspect.Parameter.empty else 16
+
+
+def _default_key(defaults: dict[str, Any]) -> tuple[str, bool, int | str, int]:
+    return (
         str(defaults.get("estimator", "ippe+lm")),
         bool(defaults.get("subpixel", True)),
         defaults.get("threshold", 100),
-        16,
+        _default_resolution(),
     )
+
+
+def _grid(quick: bool, defaults: dict[str, Any]) -> list[tuple[str, bool, int | str, int]]:
+    d = _default_key(defaults)
     if not quick:
         return list(itertools.product(ESTIMATORS, (True, False), THRESHOLDS, RESOLUTIONS))
     # One factor at a time around the default.
@@ -130,7 +141,7 @@ def label(estimator: str, subpixel: bool, threshold: int | str, resolution: int)
 
 def steps(cfg: StudyConfig) -> int:
     """Progress steps this study takes."""
-    return 1 + len(_grid(cfg.quick, {}))
+    return 1 + len(_grid(cfg.quick, _tracker_defaults()))
 
 
 def run(cfg: StudyConfig) -> StudyResult:
@@ -152,12 +163,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         r: Pattern.from_image(np.ascontiguousarray(hiro[:, ::-1]), resolution=r)
         for r in RESOLUTIONS
     }
-    default_key = (
-        str(defaults.get("estimator", "ippe+lm")),
-        bool(defaults.get("subpixel", True)),
-        defaults.get("threshold", 100),
-        16,
-    )
+    default_key = _default_key(defaults)
     grid = _grid(cfg.quick, defaults)
     trackers = []
     for est, sub, thr, res in grid:

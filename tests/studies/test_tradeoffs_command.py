@@ -12,6 +12,7 @@ import pytest
 
 from andar_py import _io
 from andar_py.cli import main
+from andar_py.errors import FileAccessError
 from andar_py.studies import STUDY_NAMES, run_tradeoffs
 
 OUTPUTS = ("tradeoffs.md", "tradeoffs.json", "tradeoffs.png")
@@ -63,7 +64,7 @@ def test_a_failed_write_leaves_the_previous_files_and_no_partial_ones(
 
     monkeypatch.setattr(_io.os, "replace", failing_replace)
     args = SimpleNamespace(out=str(tmp_path), quick=True, json=False, studies=["precision"])
-    with pytest.raises(OSError, match="disk full"):
+    with pytest.raises(FileAccessError, match=r"cannot write .*tradeoffs\.json.*disk full"):
         run_tradeoffs(args)
     assert (tmp_path / "tradeoffs.json").read_text() == "previous"
     assert (tmp_path / "tradeoffs.md").read_text().startswith("# What accuracy costs in time")
