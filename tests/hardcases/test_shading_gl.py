@@ -451,3 +451,76 @@ def test_refract_front_cases_exercise_distinct_directions():
     tir = by["two_interfaces_55deg"][8]
     v55 = _unit(by["two_interfaces_55deg"][2])
     assert math.degrees(math.acos(np.clip(tir @ v55, -1, 1))) > 60.0  # exit TIR bounced back
+
+
+# --------------------------------------------------------------------------- glsl_es/reflect.frag
+
+
+def _reflect_cases():
+    """(name, eye position, eye normal, expected reflected direction) — float64 mirror."""
+    out = []
+    rng = np.random.default_rng(6)
+    for k in range(12):
+        e = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), -5.0])
+        n = rng.normal(size=3)
+        out.append((f"random{k}", e, n))
+    e = np.array([0.5, -0.3, -5.0])
+    view = _unit(e)
+    side = _unit(np.cross(view, [0.0, 1.0, 0.0]))
+    out += [
+        ("head_on", e, -view),
+        ("zero_normal", e, np.zeros(3)),  # safe_normalize falls back to -view
+        ("tiny_normal", e, np.array([1e-4, 0.0, 0.0])),
+        ("grazing", e, side + 1e-6 * -view),  # the normal is perpendicular to the eye ray
+        ("zero_eye_position", np.zeros(3), np.array([0.0, 0.0, 1.0])),  # view falls back to -z
+        ("back_facing_normal", e, view),
+    ]
+    cases = []
+    for name, e, n in out:
+        v = m.safe_normalize(e[None], [0.0, 0.0, -1.0])
+        nn = m.safe_normalize(n[None], -v)
+        cases.append((name, e, n, _unit(m.reflect(v, nn)[0])))
+    return cases
+
+
+def test_reflect_shader_reflects_about_the_safe_normal_for_degenerate_inputs(gl):
+    import moderngl
+
+    cases = _reflect_cases()
+    n = len(cases)
+    vert = load_source(SHADERS / "refract_probe.vert")
+    frag = load_source("reflect.frag")
+    prog = gl.program(vertex_shader=vert.text, fragment_shader=frag.text)
+    cube_px = 64
+    dirs = _cube_directions(cube_px).astype("f4")
+    env = gl.texture_cube((cube_px, cube_px), 4, dtype="f4")
+    for face in range(6):
+        rgba = np.concatenate([0.5 * dirs[face] + 0.5, np.ones((cube_px, cube_px, 1), "f4")], -1)
+        env.write(face, rgba.tobytes())
+    env.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    x = (np.arange(n) + 0.5) / n * 2 - 1
+    rows = [[x[k], 0.0, *c[1], *c[2]] for k, c in enumerate(cases)]
+    vbo = gl.buffer(np.array(rows, "f4").tobytes())
+    vao = gl.vertex_array(prog, [(vbo, "2f 3f 3f", "a_pixel", "a_eye_position", "a_eye_normal")])
+    tex = gl.texture((n, 1), 4, dtype="f4")
+    previous = None
+    fbo = gl.framebuffer(color_attachments=[tex])
+    try:
+        env.use(0)
+        prog["u_env"].value = 0
+        prog["u_env_from_eye"].value = tuple(np.eye(3).ravel())
+        prog["u_tint"].value = (1.0, 1.0, 1.0)
+        for name, value in (("u_highlight", 0.0), ("u_light_dir", (0.0, 0.0, 1.0))):
+            if name in prog:
+                prog[name].value = value
+        fbo.use()
+        fbo.clear(0.0, 0.0, 0.0, 0.0)
+        vao.render(mode=gl.POINTS)
+        got = np.frombuffer(fbo.read(components=4, dtype="f4"), "f4").reshape(n, 4)[:, :3]
+    finally:
+        _release(gl, previous, fbo, tex, vao, vbo, env, prog)
+    got = got.astype(np.float64) * 2 - 1
+    for (name, *_rest, want), g in zip(cases, got):
+        assert np.all(np.isfinite(g)) and np.linalg.norm(g) > 0.9, f"{name}: {g!r}"
+        ang = math.degrees(math.acos(np.clip(_unit(g) @ want, -1.0, 1.0)))
+        assert ang <= 3.0, f"{name}: reflected direction off by {ang:.2f} deg"
