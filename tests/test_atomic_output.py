@@ -26,7 +26,7 @@ from andar_py.camera import CameraParams
 from andar_py.cli import main
 from andar_py.data import data_path
 from andar_py.device import TraceBuilder
-from andar_py.errors import AndarError
+from andar_py.errors import AndarError, FileAccessError
 from andar_py.tracking import Pattern
 
 
@@ -303,8 +303,8 @@ def test_library_save_keeps_the_previous_file_when_the_write_fails(
     writer(p, 0)
     before = snapshot(tmp_path)
     monkeypatch.setattr(aio.os, where, fail_on_call(1, getattr(os, where)))
-    # the OSError itself, or the AndarError naming the file that the writer turns it into
-    with pytest.raises((OSError, AndarError), match=r"No space left|cannot write"):
+    # the writer turns the OSError into a FileAccessError naming the file and the reason
+    with pytest.raises(FileAccessError, match=r"cannot write .*No space left"):
         writer(p, 1)
     assert snapshot(tmp_path) == before
     assert leftovers(tmp_path) == []
