@@ -14,6 +14,8 @@ import math
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from andar_py.camera import CameraParams
 from andar_py.data import data_path
@@ -25,6 +27,7 @@ from andar_py.tracking.pose import (
     estimate_pose,
     rotation_angle_deg,
 )
+from andar_py.tracking.smoothing import OneEuroPoseFilter
 from andar_py.tracking.synth import render_marker_frame
 
 CAM = CameraParams.load(data_path("camera_para.dat"))
@@ -143,3 +146,50 @@ def test_frames_of_the_wrong_type_raise_an_andar_error(frame):
     tracker = Tracker(CAM, SPECS)
     with pytest.raises(AndarError, match=r"frame"):
         tracker.process(frame)
+
+
+# --------------------------------------------------------------------------- smoothing
+
+
+@st.composite
+def pose_streams(draw):
+    n = draw(st.integers(2, 25))
+    t = 0.0
+    out = []
+    for _ in range(n):
+        t += draw(st.sampled_from([1e-9, 1e-6, 1.0 / 120, 1.0 / 30, 0.5, 10.0]))
+        axis = [draw(st.floats(-1, 1)) for _ in range(3)]
+        axis = [round(a, 6) for a in axis]
+        if max(abs(a) for a in axis) < 1e-3:
+            axis = [0.0, 0.0, 1.0]
+        angle = draw(st.sampled_from([0.0, 1e-9, 0.01, 1.0, math.pi - 1e-9, math.pi]))
+        tr = [round(draw(st.floats(-1e7, 1e7)), 3) for _ in range(3)]
+        out.append((_rot(axis, math.degrees(angle)), np.array(tr), t))
+    return out
+
+
+@given(pose_streams())
+def test_pose_smoothing_stays_a_finite_rotation_inside_the_inputs_for_any_stream(stream):
+    # One Euro = exponential smoothing with 0 < alpha <= 1: the filtered translation can never
+    # leave the bounding box of what it was fed, however short dt is or however far it jumps
+    f = OneEuroPoseFilter()
+    seen = []
+    for R, t, ts in stream:
+        seen.append(t)
+        fr, ft = f("hiro", R, t, ts)
+        assert np.all(np.isfinite(fr)) and np.all(np.isfinite(ft))
+        np.testing.assert_allclose(fr @ fr.T, np.eye(3), atol=1e-9)
+        assert np.linalg.det(fr) == pytest.approx(1.0, abs=1e-9)
+        lo, hi = np.min(seen, axis=0), np.max(seen, axis=0)
+        span = np.maximum(hi - lo, 1.0)
+        assert np.all(ft >= lo - 1e-9 * span) and np.all(ft <= hi + 1e-9 * span)
+
+
+@pytest.mark.parametrize("t_s", [math.nan, -math.inf, 0.0])
+def test_pose_smoothing_restarts_on_a_timestamp_that_does_not_advance(t_s):
+    f = OneEuroPoseFilter()
+    R0, R1 = np.eye(3), _rot([0, 0, 1], 90.0)
+    f("hiro", R0, np.zeros(3), 0.0)
+    fr, ft = f("hiro", R1, np.array([5.0, 0.0, 0.0]), t_s)
+    np.testing.assert_allclose(fr, R1)  # a fresh start returns the input itself
+    np.testing.assert_allclose(ft, [5.0, 0.0, 0.0])
