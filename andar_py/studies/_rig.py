@@ -103,6 +103,16 @@ def defaults() -> Any:
     return RenderOptions()
 
 
+def default_thickness_n(n_fragments: int) -> np.ndarray | None:
+    """Wyman's d_N per fragment when the library's default thickness is the blend, else None.
+
+    For the sphere d_N (the distance through the object along -N) is the diameter everywhere.
+    """
+    if defaults().thickness.value != "blend":
+        return None
+    return np.full(n_fragments, 2.0 * SPHERE_RADIUS_MM)
+
+
 def face_px(cfg: StudyConfig) -> int:
     """Cube-face size of the render studies: the library's default (128 under ``--quick``)."""
     return 128 if cfg.quick else int(defaults().cube_face)

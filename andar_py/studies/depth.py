@@ -7,8 +7,9 @@ for the refraction. Storage is emulated from the formats' definitions
 projection's near/far; or the object-range linear depth packed into four bytes by the shader's
 encoding evaluated at the given precision. Error: RMS of the decoded back-surface distance over
 the sphere, mm. The table adds the refraction's exit-direction error with that stored depth
-(the shader's math on exact inputs, thickness d_V) and, where llvmpipe runs the mode (24-bit
-depth texture, packed at fp32), the render's image error against the exact trace (8-bit).
+(the shader's math on exact inputs, with the library's default thickness estimate) and, where
+llvmpipe runs the mode (24-bit depth texture, packed at fp32), the render's image error
+against the exact trace (8-bit).
 Time: the refractive frame with that depth mode here; modelled only on the devices that have
 the mode (no device in the set has GL_OES_depth_texture; FP20 is the Tegra 2's only fragment
 precision, fp16 the Droid's mediump).
@@ -182,7 +183,16 @@ def run(cfg: StudyConfig) -> StudyResult:
         stored = decode(true_dist)
         err_mm = float(np.sqrt(np.mean((stored - true_dist) ** 2)))
         out, _ = refract_model(
-            Arith(None), fr.position, fr.normal, fr.pixels, back, decode, r.projection, r.size, ETA
+            Arith(None),
+            fr.position,
+            fr.normal,
+            fr.pixels,
+            back,
+            decode,
+            r.projection,
+            r.size,
+            ETA,
+            thickness_n=_rig.default_thickness_n(len(fr.pixels)),
         )
         details: dict[str, float | str] = {
             "direction deg": float(np.nanmean(_rig.angle_deg(out, exact))),

@@ -83,7 +83,16 @@ def run(cfg: StudyConfig) -> StudyResult:
         err, broken = _errors(got, exact)
         colour = fold_lookup(r.image, regions, np.nan_to_num(got))
         refr, _ = refract_model(
-            arith, fr.position, fr.normal, fr.pixels, back, lambda x: x, r.projection, r.size, ETA
+            arith,
+            fr.position,
+            fr.normal,
+            fr.pixels,
+            back,
+            lambda x: x,
+            r.projection,
+            r.size,
+            ETA,
+            thickness_n=_rig.default_thickness_n(len(fr.pixels)),
         )
         rerr, _ = _errors(refr, exact_t)
         ms_model = per_device.restricted({d: avail[prec](load_profile(d)) for d in per_device})
