@@ -193,3 +193,39 @@ def test_pose_smoothing_restarts_on_a_timestamp_that_does_not_advance(t_s):
     fr, ft = f("hiro", R1, np.array([5.0, 0.0, 0.0]), t_s)
     np.testing.assert_allclose(fr, R1)  # a fresh start returns the input itself
     np.testing.assert_allclose(ft, [5.0, 0.0, 0.0])
+
+
+# --------------------------------------------------------------------------- pattern training
+
+
+@given(
+    st.integers(1, 300),
+    st.integers(1, 300),
+    st.sampled_from([None, 1, 3, 4]),
+    st.integers(0, 255),
+    st.sampled_from([16, 32, 64]),
+    st.floats(0.01, 0.49),
+)
+def test_pattern_from_any_image_is_a_valid_template_or_a_config_error(
+    h, w, channels, fill, resolution, border
+):
+    shape = (h, w) if channels is None else (h, w, channels)
+    img = np.full(shape, fill, np.uint8)
+    img[: h // 2] = 255 - fill  # not flat: half light, half dark
+    try:
+        pat = Pattern.from_image(img, resolution=resolution, border_fraction=border)
+    except AndarError as exc:
+        assert "image" in str(exc) or "resolution" in str(exc) or "border" in str(exc), str(exc)
+        return
+    assert pat.resolution == resolution
+    assert pat.data.dtype == np.uint8 and pat.data.shape == (4, 3, resolution, resolution)
+
+
+@pytest.mark.parametrize("fill", [0, 128, 255])
+def test_a_flat_template_matches_without_dividing_by_zero(fill):
+    # a uniform interior has zero variance: the normalised correlation must not be 0/0
+    pat = Pattern.from_image(np.full((64, 64), fill, np.uint8))
+    tracker = Tracker(CAM, [MarkerSpec("flat", pat, 80.0)])
+    res = tracker.process(_frame(0).image)
+    for m in res.markers:
+        assert math.isfinite(m.confidence) and np.all(np.isfinite(m.rotation))
