@@ -119,6 +119,21 @@ CASES = [
         "axb",
     ),
     (
+        "track-nv21-wrong-length",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--nv21", "640x480"],
+        "640x480",
+    ),
+    (
+        "track-nv21-odd-size",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--nv21", "641x480"],
+        "641",
+    ),
+    (
+        "track-nv21-zero-size",
+        ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--nv21", "0x0"],
+        "0x0",
+    ),
+    (
         "track-bad-yuv-format",
         ["track", "{img}", "--camera", CAMERA, "--marker", f"hiro={HIRO}", "--yuv-format", "rgb"],
         "rgb",
