@@ -219,3 +219,37 @@ def test_projection_with_extreme_but_valid_clip_planes_is_finite_and_maps_them_t
         # depth precision: the relative error of (f+n)/(n-f) grows like f/n · eps
         tol = 1e-9 + 4 * np.finfo(float).eps * ratio
         assert abs(clip[2] / clip[3] - ndc) <= tol
+
+
+@given(
+    st.sampled_from(["bundled", "fov"]),
+    extreme_sizes | st.sampled_from([(640, 480), (320, 240), (1920, 1080)]),
+    st.sampled_from([".yaml", ".json", ".dat"]),
+)
+def test_save_and_load_round_trip_the_mapping_at_extreme_sizes(kind, size, suffix):
+    import tempfile
+    from pathlib import Path
+
+    base = BUNDLED if kind == "bundled" else CameraParams.from_fov(640, 480, 60.0)
+    cam = base.resized(*size)
+    with tempfile.TemporaryDirectory() as d:
+        p = Path(d) / f"cam{suffix}"
+        try:
+            cam.save(p)
+        except ConfigError as exc:
+            # a v1 model resized to another aspect cannot be written as a .dat exactly
+            assert suffix == ".dat" and "cannot" in str(exc), str(exc)
+            return
+        back = CameraParams.load(p)
+    assert back.size == cam.size
+    pts = _image_corners_and_edges(*size)
+    if suffix in (".yaml", ".json"):
+        # the text forms keep the native model: the mapping is reproduced exactly
+        np.testing.assert_allclose(back.K, cam.K, rtol=1e-15, atol=0)
+        np.testing.assert_allclose(
+            back.ideal_to_observed(pts), cam.ideal_to_observed(pts), atol=1e-9
+        )
+    else:
+        # .dat (v1 for v1 models, else v4): the pinhole part is exact
+        np.testing.assert_allclose(back.K, cam.K, rtol=1e-12)
+        assert np.all(np.isfinite(back.ideal_to_observed(pts)))
