@@ -84,7 +84,12 @@ def gl_context():
 
 @pytest.fixture
 def gl(gl_context):
-    """The session GL context, checked for GL errors before and after each test."""
+    """The session GL context, made current and checked for GL errors before and after each test.
+
+    Tests that create their own contexts (a ``Renderer`` without ``ctx=``) leave those current;
+    GL calls on the session context must not go to them.
+    """
+    gl_context.__enter__()
     err = gl_context.error
     assert err == "GL_NO_ERROR", f"GL error left by an earlier test: {err}"
     yield gl_context

@@ -382,6 +382,7 @@ class DeviceContext:
                     "llvmpipe: 'apt-get install libegl-mesa0 libgl1-mesa-dri' (Debian/Ubuntu)"
                 ) from exc
         self.ctx: Any = ctx
+        self.make_current()  # a shared ctx may not be the current one (see make_current)
         color = ctx.renderbuffer(self.size, 4)
         depth = ctx.depth_renderbuffer(self.size)
         if self.profile.depth_bits != 24:
@@ -435,6 +436,7 @@ class DeviceContext:
         The currently bound framebuffer stays bound; a bind event for it is recorded first so
         the trace is self-contained.
         """
+        self.make_current()
         self._resolve_pending()
         self._builder = TraceBuilder({**self._meta(), **meta})
         self._programs_bound = None
@@ -459,8 +461,19 @@ class DeviceContext:
             raise ProfileViolation(rule, call, self.profile.name, detail)
         self._builder.warn(rule, call, detail)
 
+    def make_current(self) -> None:
+        """Make this object's GL context the calling thread's current one.
+
+        GL calls go to whichever context is current, and creating a second standalone
+        context (a second :class:`DeviceContext` or ``Renderer``) makes that one current:
+        without this, the first would draw into the second's objects. :meth:`begin_frame`
+        and :meth:`release` call it, so a frame's calls always reach their own context.
+        """
+        self.ctx.__enter__()
+
     def release(self) -> None:
         """Release every GL object made here (and the context if this object created it)."""
+        self.make_current()
         try:
             # moderngl re-binds the "current" framebuffer after creating others: make it the
             # context's default one, not one of ours that is about to be deleted.
