@@ -395,6 +395,7 @@ class DeviceContext:
             ctx.framebuffer([color], depth),
         )
         self._bound: Framebuffer = self.screen
+        self._use(self.screen)  # GL's own binding must match: a standalone ctx has no window
         self._owned: list[Any] = [color, depth, self.screen.gl]
 
     # ------------------------------------------------------------------------------------
@@ -470,6 +471,10 @@ class DeviceContext:
         and :meth:`release` call it, so a frame's calls always reach their own context.
         """
         self.ctx.__enter__()
+        # Another DeviceContext on the same moderngl context may have bound its own target.
+        bound = getattr(self, "_bound", None)
+        if bound is not None:
+            self._use(bound)
 
     def release(self) -> None:
         """Release every GL object made here (and the context if this object created it)."""

@@ -1,4 +1,4 @@
-"""Deferred samples-passed queries (``draw(..., count=False)``) give the same trace as eager."""
+"""DeviceContext state: deferred fragment counts, the bound target and the current context."""
 
 from __future__ import annotations
 
@@ -37,3 +37,16 @@ def test_reading_the_trace_midframe_resolves_the_pending_counts(make_dc):
     dc.draw(prog, quad(dc), mode="triangle_strip", depth_test=False, count=False)
     assert [d.fragments for d in dc.trace.draws] == [64 * 48]
     assert [d.fragments for d in dc.end_frame().draws] == [64 * 48]
+
+
+def test_a_draw_before_any_bind_lands_on_the_screen_stand_in_without_gl_errors(gl):
+    from andar_py.device.gles import DeviceContext
+
+    dc = DeviceContext("xoom", size=(64, 48), ctx=gl)
+    try:
+        prog = program(dc, "quad.vert", "solid.frag", label="solid")
+        n = dc.draw(prog, quad(dc), mode="triangle_strip", depth_test=False)
+        assert n == 64 * 48
+        assert gl.error == "GL_NO_ERROR"
+    finally:
+        dc.release()
