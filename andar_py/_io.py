@@ -130,14 +130,37 @@ def write_png_atomic(path: str | os.PathLike[str], image: Any) -> Path:
 
 
 @contextlib.contextmanager
-def atomic_dir(path: str | os.PathLike[str]) -> Iterator[Path]:
+def atomic_dir(path: str | os.PathLike[str], *, marker: str | None = None) -> Iterator[Path]:
     """Yield a temporary folder beside ``path``; on success it replaces ``path`` whole.
 
     An existing ``path`` is moved aside and deleted only after the new folder is in
     place, so a failure at any point leaves either the old folder or the new one, and no
     temporary folder. The folder gets a plain ``mkdir``'s permissions (0777 less the umask).
+
+    Parameters
+    ----------
+    path : path-like
+        The output folder.
+    marker : str, optional
+        A file every output of this kind holds (e.g. ``"manifest.json"``). An existing
+        non-empty ``path`` without it is not a previous output and is refused, so that
+        ``--out ~/Documents`` by mistake cannot replace a user's folder.
+
+    Raises
+    ------
+    FileAccessError
+        ``path`` exists and is not a folder, is a folder that is not a previous output,
+        or cannot be written.
     """
     dest = Path(path)
+    if dest.exists() and not dest.is_dir():
+        raise FileAccessError(f"cannot write {str(dest)!r}: exists and is not a folder")
+    if marker is not None and dest.is_dir() and any(dest.iterdir()):
+        if not (dest / marker).is_file():
+            raise FileAccessError(
+                f"refusing to replace {str(dest)!r}: a non-empty folder that is not a previous "
+                f"output (it has no {marker!r}); choose an empty or new folder"
+            )
     try:
         dest.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))

@@ -398,7 +398,7 @@ def build_bundle(
             raise ConfigError(f"marker {m.name!r} given twice")
         entries[m.name] = m
     dest = Path(out)
-    with atomic_dir(dest) as tmp:
+    with atomic_dir(dest, marker="manifest.json") as tmp:
         w = _Writer(tmp)
         n_prog, n_var, n_skip = _shader_files(
             w, profile, Path(programs) if programs is not None else None

@@ -43,7 +43,10 @@ def run(args: argparse.Namespace) -> int:
     camera = default_camera()
     out_dir = Path(args.out)
     summary: dict[str, dict] = {}
-    with Renderer(args.device, (w, h), args.mode) as renderer, atomic_dir(out_dir) as tmp:
+    with (
+        Renderer(args.device, (w, h), args.mode) as renderer,
+        atomic_dir(out_dir, marker="summary.json") as tmp,
+    ):
         write_png_atomic(tmp / "frame.png", frame)
         for name in BUNDLED_SCENES:
             out, tracking = track_and_render(
