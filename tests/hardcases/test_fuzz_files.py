@@ -160,6 +160,15 @@ def test_random_bytes_as_an_obj_file_raise_format_error(blob):
     _load_obj(blob)
 
 
+@pytest.mark.xfail(strict=True, reason="OBJ coordinates past float32 overflow the vertex cast")
+@pytest.mark.parametrize("value", ["1e39", "3.5e38", "-1e300"])
+def test_obj_coordinates_past_float32_raise_format_error(value):
+    p = _path(".obj")
+    p.write_text(f"v {value} 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n")
+    with pytest.raises(FormatError, match=re.escape(p.name)):
+        load_obj(p)
+
+
 def test_degenerate_obj_triangles_get_finite_normals():
     # zero-area faces: the smooth normal of a vertex touched only by them has no direction
     out = _load_obj("v 0 0 0\nv 0 0 0\nv 0 0 0\nv 1 0 0\nf 1 2 3\nf 1 2 4\n")
@@ -267,6 +276,26 @@ def test_random_bytes_as_a_scene_file_raise_scene_error(blob):
     p.write_bytes(blob)
     out = only_andar_errors(Scene.load, p, names=(str(p),))
     _expect(out, Scene, SceneError)
+
+
+@pytest.mark.xfail(
+    strict=True, reason="primitive sizes are unbounded: float32 vertices overflow to inf"
+)
+@pytest.mark.parametrize(
+    "mesh",
+    [
+        {"primitive": "sphere", "radius": 3.5e38},
+        {"primitive": "torus", "major_radius": 3.5e38},
+        {"primitive": "sphere", "radius": 1e30},
+    ],
+    ids=["sphere-past-float32", "torus-past-float32", "sphere-squares-past-float32"],
+)
+def test_primitive_sizes_no_float32_vertex_can_hold_raise_scene_error(mesh):
+    # found by the thorough profile; 1e30 mm fits float32 but its square (every length and
+    # normalisation on the GPU) does not
+    doc = {"objects": [{"name": "a", "mesh": mesh, "material": {"type": "diffuse"}}]}
+    with pytest.raises(SceneError, match=r"objects\[0\]\.mesh"):
+        Scene.from_dict(doc, source="big.yaml")
 
 
 @pytest.mark.parametrize(
