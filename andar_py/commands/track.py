@@ -16,6 +16,7 @@ entry point of the ``andar.raw_frame_decoders`` group, which ``android_bridge`` 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 from collections.abc import Callable, Iterator
 from importlib.metadata import entry_points
@@ -100,6 +101,21 @@ def parse_size(text: str) -> tuple[int, int]:
     return w, h
 
 
+@contextlib.contextmanager
+def _opencv_log_level(cv2: Any, level: str) -> Iterator[None]:
+    """Set OpenCV's own log level (e.g. ``"LOG_LEVEL_ERROR"``) for the block, then restore it."""
+    logging = getattr(getattr(cv2, "utils", None), "logging", None)
+    if logging is None:  # an OpenCV build without the logging module
+        yield
+        return
+    old = logging.getLogLevel()
+    logging.setLogLevel(getattr(logging, level))
+    try:
+        yield
+    finally:
+        logging.setLogLevel(old)
+
+
 def _yuv_decoder() -> Callable[[bytes, int, int, str], Any]:
     eps = [ep for ep in entry_points(group="andar.raw_frame_decoders") if ep.name == "yuv"]
     if not eps:
@@ -166,10 +182,13 @@ def _read_frames(
             continue
         img = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
         if img is None:
-            cap = cv2.VideoCapture(str(p))
-            ok = False
-            if cap.isOpened():
-                ok, frame = cap.read()
+            # Probing a file that is no video makes OpenCV's FFmpeg backend log a warning
+            # on stderr; the error below says it better, in one line.
+            with _opencv_log_level(cv2, "LOG_LEVEL_ERROR"):
+                cap = cv2.VideoCapture(str(p))
+                ok = False
+                if cap.isOpened():
+                    ok, frame = cap.read()
             if not ok:
                 cap.release()
                 raise FormatError(f"cannot read {str(p)!r} as an image or a video")
