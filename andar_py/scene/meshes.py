@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError, FormatError
-from .constants import MAX_OBJ_BYTES, MAX_OBJ_FACES, MAX_OBJ_VERTICES
+from .constants import MAX_COORDINATE, MAX_OBJ_BYTES, MAX_OBJ_FACES, MAX_OBJ_VERTICES
 
 __all__ = [
     "Mesh",
@@ -211,6 +211,11 @@ def load_obj(path: str | os.PathLike[str]) -> Mesh:
             raise FormatError(f"{where(lineno)}: not a number in {parts!r}") from None
         if not all(np.isfinite(vals)):
             raise FormatError(f"{where(lineno)}: non-finite value in {parts!r}")
+        if any(abs(v) > MAX_COORDINATE for v in vals):
+            raise FormatError(
+                f"{where(lineno)}: value beyond +-{MAX_COORDINATE:g} in {parts!r} "
+                "(no float32 vertex buffer holds it usefully)"
+            )
         return vals
 
     def resolve(tok: str, count: int, lineno: int, what: str) -> int:
@@ -294,8 +299,10 @@ def load_obj(path: str | os.PathLike[str]) -> Mesh:
 
 def _positive(name: str, value: float) -> float:
     v = float(value)
-    if not np.isfinite(v) or v < 0:
-        raise ConfigError(f"{name} must be a finite number >= 0, got {value!r}")
+    if not np.isfinite(v) or v < 0 or v > MAX_COORDINATE:
+        raise ConfigError(
+            f"{name} must be a finite number in [0, {MAX_COORDINATE:g}] mm, got {value!r}"
+        )
     return v
 
 

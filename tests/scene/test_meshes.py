@@ -45,7 +45,9 @@ def test_primitive_by_name_and_unknown_name():
 
 
 def test_primitive_parameters_are_checked():
-    with pytest.raises(ConfigError, match="radius must be a finite number >= 0, got -1"):
+    with pytest.raises(
+        ConfigError, match=r"radius must be a finite number in \[0, 1e\+07\] mm, got -1"
+    ):
         sphere(-1)
     with pytest.raises(ConfigError, match="segments must be an integer"):
         sphere(10, segments=2)
