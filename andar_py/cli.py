@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 from collections.abc import Sequence
 from importlib.metadata import entry_points
@@ -110,6 +111,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             _fail(f"andar {cmd}: error: {exc}", type(exc).__name__, str(exc), json_mode=json_mode)
         except SystemExit:
             return 2
+    except BrokenPipeError:
+        # The reader went away (``andar track --json ... | head``): stop quietly, as a
+        # process killed by SIGPIPE would, without a traceback when Python flushes stdout.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + 13
     except OSError as exc:
         # Last line of defence: the library turns file errors into AndarErrors, but a
         # reading or writing failure the OS reports must still be one line, not a traceback.
