@@ -374,18 +374,11 @@ def test_no_library_or_cli_code_writes_a_file_except_through_the_atomic_helpers(
 # --------------------------------------------------------------------------- not a folder
 
 
-_REPLACES = pytest.mark.xfail(
-    strict=True, reason="atomic_dir moves an existing regular file aside and puts a folder there"
-)
-
-
 @pytest.mark.parametrize(
     "argv",
     [
-        pytest.param(["demo", "--device", "xoom", "--out", "{out}"], marks=_REPLACES, id="demo"),
-        pytest.param(
-            ["bundle", "--device", "xoom", "--out", "{out}"], marks=_REPLACES, id="bundle"
-        ),
+        pytest.param(["demo", "--device", "xoom", "--out", "{out}"], id="demo"),
+        pytest.param(["bundle", "--device", "xoom", "--out", "{out}"], id="bundle"),
         pytest.param(["bench", "devices", "--out", "{out}"], id="bench"),
     ],
 )

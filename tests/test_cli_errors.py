@@ -384,10 +384,6 @@ def test_unreadable_names_exit_2_with_one_line(template, needle, files, capsys):
     assert len(err.splitlines()) == 1 and needle in err, err
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="probing a non-video file with cv2.VideoCapture prints an ffmpeg warning on stderr",
-)
 def test_a_frame_that_is_no_image_gives_one_stderr_line_at_the_fd_level(capfd):
     code = main(["track", CAMERA, "--camera", CAMERA, "--marker", f"hiro={HIRO}"])
     err = capfd.readouterr().err

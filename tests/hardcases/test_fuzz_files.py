@@ -160,7 +160,6 @@ def test_random_bytes_as_an_obj_file_raise_format_error(blob):
     _load_obj(blob)
 
 
-@pytest.mark.xfail(strict=True, reason="OBJ coordinates past float32 overflow the vertex cast")
 @pytest.mark.parametrize("value", ["1e39", "3.5e38", "-1e300"])
 def test_obj_coordinates_past_float32_raise_format_error(value):
     p = _path(".obj")
@@ -278,9 +277,6 @@ def test_random_bytes_as_a_scene_file_raise_scene_error(blob):
     _expect(out, Scene, SceneError)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="primitive sizes are unbounded: float32 vertices overflow to inf"
-)
 @pytest.mark.parametrize(
     "mesh",
     [
