@@ -125,15 +125,10 @@ def _aruco(detector, cam, frames):
     return out
 
 
-def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
-    cam, _poses_used, dictionary, ours, theirs = setup
-    tracker = Tracker(cam, [MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")), SIZE_MM)])
-    params = cv2.aruco.DetectorParameters()
-    params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
-    detector = cv2.aruco.ArucoDetector(dictionary, params)
-    # Warm both; then, frame by frame and alternating between the two pipelines, time each
-    # frame ROUNDS times and keep its fastest run: this shared machine's load spikes hit single
-    # runs, and alternating exposes both pipelines to the same background load.
+def _paired_ms(tracker, detector, cam, ours, theirs) -> tuple[float, float]:
+    """Mean ms per frame of each pipeline: warm both; then, frame by frame and alternating
+    between the two, time each frame ROUNDS times and keep its fastest run (this shared
+    machine's load spikes hit single runs; alternating exposes both to the same load)."""
     _ours(tracker, ours[:2])
     _aruco(detector, cam, theirs[:2])
     best_ours = np.full(len(ours), np.inf)
@@ -146,10 +141,28 @@ def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
             t0 = time.perf_counter()
             _aruco(detector, cam, theirs[i : i + 1])
             best_theirs[i] = min(best_theirs[i], time.perf_counter() - t0)
-    res_ours = benchmark.pedantic(_ours, args=(tracker, ours), rounds=1, iterations=1)
-    res_theirs = _aruco(detector, cam, theirs)
-    ms_ours = float(best_ours.mean()) * 1e3
-    ms_theirs = float(best_theirs.mean()) * 1e3
+    return float(best_ours.mean()) * 1e3, float(best_theirs.mean()) * 1e3
+
+
+def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
+    cam, _poses_used, dictionary, ours, theirs = setup
+    tracker = Tracker(cam, [MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")), SIZE_MM)])
+    params = cv2.aruco.DetectorParameters()
+    params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+    detector = cv2.aruco.ArucoDetector(dictionary, params)
+    # The headline ratio is one thread each (cv2.setNumThreads(1)): AndAR tracks in one
+    # thread, and the Droid has one core. OpenCV's ArUco detector also parallelises its
+    # adaptive thresholds over the thread pool, which andar_py's pipeline does not; that
+    # ratio is reported beside it (all_threads), measured in the same run.
+    threads = cv2.getNumThreads()
+    try:
+        cv2.setNumThreads(1)
+        ms_ours, ms_theirs = _paired_ms(tracker, detector, cam, ours, theirs)
+        res_ours = benchmark.pedantic(_ours, args=(tracker, ours), rounds=1, iterations=1)
+        res_theirs = _aruco(detector, cam, theirs)
+    finally:
+        cv2.setNumThreads(threads)
+    ms_ours_mt, ms_theirs_mt = _paired_ms(tracker, detector, cam, ours, theirs)
 
     err_ours = [_errors(m.rotation, m.translation, f) for m, f in zip(res_ours, ours) if m]
     err_theirs = [_errors(p[0], p[1], f) for p, f in zip(res_theirs, theirs) if p]
@@ -162,6 +175,11 @@ def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
         "ms_per_frame_ours": round(ms_ours, 3),
         "ms_per_frame_aruco_ippe": round(ms_theirs, 3),
         "time_ratio_ours_over_aruco": round(ms_ours / ms_theirs, 3),
+        "threads": 1,
+        "ms_per_frame_ours_all_threads": round(ms_ours_mt, 3),
+        "ms_per_frame_aruco_ippe_all_threads": round(ms_theirs_mt, 3),
+        "time_ratio_ours_over_aruco_all_threads": round(ms_ours_mt / ms_theirs_mt, 3),
+        "opencv_threads": threads,
         "detection_ours": det_ours,
         "detection_aruco": det_theirs,
         "median_rotation_error_deg_ours": round(float(rot_ours), 4),
