@@ -31,7 +31,7 @@ Storage = Literal["uniform", "attribute", "varying_out", "varying_in", "other"]
 _LOC = re.compile(r"^(-?\d+|[^:\s]+):(\d+|\?)( ?)( *)(.*)$")
 _SYMBOL = re.compile(r"^'([^']+)' \((.*)\)$")
 _OP = re.compile(r"^(.*?) \((.*)\)$")
-_ARRAY = re.compile(r"^(\d+)-element array of (.*)$")
+_ARRAY_LEN = re.compile(r"(\d+)-element")
 _VEC = re.compile(r"^(\d)-component vector of (float|int|bool)\b")
 _MAT = re.compile(r"^(\d)X(\d) matrix of float\b")
 _PRECISIONS = ("lowp", "mediump", "highp")
@@ -156,8 +156,8 @@ def parse_type(text: str) -> tuple[GlslType, tuple[str, ...]]:
             qualifiers.append(w)
         elif w in _PRECISIONS:
             precision = w
-        elif re.fullmatch(r"\d+-element", w):
-            array = int(w.split("-")[0])
+        elif m := _ARRAY_LEN.fullmatch(w):
+            array = int(m.group(1))
             # skip "array of"
             while i < len(words) and words[i] != "of":
                 i += 1
