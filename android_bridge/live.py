@@ -31,6 +31,7 @@ from typing import Any, Generic, TypeVar
 
 import numpy as np
 
+from andar_py._io import is_file
 from andar_py.camera import FAR_MM, NEAR_MM, CameraParams
 from andar_py.errors import ConfigError
 from andar_py.geometry import gl_column_major
@@ -265,16 +266,35 @@ def _specs(markers: Any) -> tuple[MarkerSpec, ...]:
     if isinstance(markers, Mapping):
         out = []
         for name, value in markers.items():
-            size = DEFAULT_MARKER_SIZE_MM
+            size: Any = DEFAULT_MARKER_SIZE_MM
             if isinstance(value, tuple):
                 if len(value) != 2:
                     raise ConfigError(
                         f"marker {name!r}: expected pattern or (pattern, size_mm), got {value!r}"
                     )
                 value, size = value
-            pattern = value if isinstance(value, Pattern) else Pattern.load(_pattern_path(value))
-            out.append(MarkerSpec(str(name), pattern, float(size)))
+            try:
+                size = float(size)
+            except (TypeError, ValueError):
+                raise ConfigError(
+                    f"marker {name!r}: size_mm must be a number, got {size!r}"
+                ) from None
+            if isinstance(value, Pattern):
+                pattern = value
+            elif isinstance(value, str | os.PathLike):
+                pattern = Pattern.load(_pattern_path(value))
+            else:
+                raise ConfigError(
+                    f"marker {name!r}: pattern must be a Pattern or a pattern file path, "
+                    f"got {type(value).__name__!r}"
+                )
+            out.append(MarkerSpec(str(name), pattern, size))
         return tuple(out)
+    if isinstance(markers, str | bytes) or not isinstance(markers, Iterable):
+        raise ConfigError(
+            f"markers must be a mapping {{name: pattern}} or MarkerSpec objects, "
+            f"got {type(markers).__name__!r}"
+        )
     specs = tuple(markers)
     for s in specs:
         if not isinstance(s, MarkerSpec):
@@ -285,11 +305,11 @@ def _specs(markers: Any) -> tuple[MarkerSpec, ...]:
 def _pattern_path(value: str | os.PathLike[str]) -> Path:
     """A pattern path; a bare name that is not a file here may name a bundled pattern."""
     path = Path(value)
-    if not path.exists() and not path.is_absolute() and len(path.parts) == 1:
+    if not os.path.exists(path) and not path.is_absolute() and len(path.parts) == 1:
         from andar_py.data import data_path
 
         bundled = data_path(path.name)
-        if bundled.is_file():
+        if is_file(bundled):
             return bundled
     return path
 
@@ -306,6 +326,11 @@ def _camera(camera: Any) -> CameraParams:
     raise ConfigError(
         f"camera must be a CameraParams or a camera file path, got {type(camera).__name__!r}"
     )
+
+
+def _matrices(result: TrackingResult) -> dict[str, np.ndarray]:
+    """``{name: (16,) float32}`` column-major modelviews of the markers in ``result``."""
+    return {m.name: gl_column_major(m.modelview) for m in result.markers}
 
 
 def _copy_if_mutable(item: tuple[Any, ...]) -> tuple[Any, ...]:
@@ -429,7 +454,10 @@ class Bridge:
         self, buffer: Buffer, width: int, height: int, fmt: str | YuvFormat = YuvFormat.NV21
     ) -> TrackingResult:
         """Track the grey (Y) plane of a raw buffer; serialised (continuous mode keeps state)."""
-        gray = parse(buffer, width, height, fmt).gray()
+        return self._track_gray(parse(buffer, width, height, fmt).gray())
+
+    def _track_gray(self, gray: np.ndarray) -> TrackingResult:
+        height, width = gray.shape
         with self._lock:
             return self.tracker_for(width, height).process(gray)
 
@@ -437,8 +465,7 @@ class Bridge:
         self, buffer: Buffer, width: int, height: int, fmt: str | YuvFormat = YuvFormat.NV21
     ) -> dict[str, np.ndarray]:
         """``{name: (16,) float32}`` column-major modelviews of the markers seen in a buffer."""
-        result = self.track(buffer, width, height, fmt)
-        return {m.name: gl_column_major(m.modelview) for m in result.markers}
+        return _matrices(self.track(buffer, width, height, fmt))
 
     def process_nv21(self, buffer: Buffer, width: int, height: int) -> dict[str, np.ndarray]:
         """:meth:`process` for an NV21 ``Camera.onPreviewFrame`` buffer."""
@@ -448,10 +475,7 @@ class Bridge:
         self, planes: Sequence[Plane | tuple[Any, ...]], width: int, height: int
     ) -> dict[str, np.ndarray]:
         """:meth:`process` for a camera2 ``YUV_420_888`` image given as its three planes."""
-        gray = from_planes(planes, width, height).gray()
-        with self._lock:
-            result = self.tracker_for(width, height).process(gray)
-        return {m.name: gl_column_major(m.modelview) for m in result.markers}
+        return _matrices(self._track_gray(from_planes(planes, width, height).gray()))
 
     def reset(self) -> None:
         """Forget previous poses (continuous mode starts afresh on the next frame)."""

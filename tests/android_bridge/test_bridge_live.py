@@ -260,6 +260,24 @@ def test_bad_bridge_options_raise_config_error() -> None:
         Bridge(camera=42)  # type: ignore[arg-type]
 
 
+@pytest.mark.parametrize(
+    ("markers", "message"),
+    [
+        ({"hiro": ("patt.hiro", "big")}, r"marker 'hiro': size_mm must be a number, got 'big'"),
+        ({"hiro": 5}, r"marker 'hiro': pattern must be a Pattern or a pattern file path"),
+        (5, r"markers must be a mapping .* got 'int'"),
+    ],
+)
+def test_bad_markers_raise_config_error_naming_the_marker(markers: object, message: str) -> None:
+    with pytest.raises(ConfigError, match=message):
+        Bridge(markers=markers)  # type: ignore[arg-type]
+
+
+def test_an_unusable_pattern_name_is_a_format_error_not_an_os_error() -> None:
+    with pytest.raises(frames.FormatError, match=r"cannot read pattern file"):
+        Bridge(markers={"hiro": "p" * 5000})
+
+
 def test_a_bare_pattern_name_means_the_bundled_pattern() -> None:
     bridge = Bridge(markers={"kanji": ("patt.kanji", 60.0)})
     (spec,) = bridge.specs
