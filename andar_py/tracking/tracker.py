@@ -35,6 +35,7 @@ import cv2
 import numpy as np
 
 from ..errors import ConfigError, TrackingError
+from ..geometry import gl_column_major, modelview_from_pose
 from . import candidates as _cand
 from .patterns import (
     BORDER_FRACTION,
@@ -46,6 +47,7 @@ from .patterns import (
     interior_grid,
     normalize_samples,
 )
+from .pose import ESTIMATORS, estimate_pose
 from .smoothing import OneEuroPoseFilter
 
 if TYPE_CHECKING:
@@ -69,7 +71,6 @@ ALIGN_MAX_SHIFT = 0.25  # aligned interior corners may move at most this × the 
 _ALIGN_MARGIN = 0.1  # unit-square margin around the interior in the alignment image
 _ALIGN_PX = 80  # px, side of the alignment image
 _ALIGN_UP = 4  # template upsampling for the alignment
-_FALLBACK_ESTIMATORS = ("artoolkit", "ippe", "ippe+lm")
 
 
 # ---------------------------------------------------------------------- value objects
@@ -145,8 +146,6 @@ class MarkerPose:
 
     def to_json(self) -> dict[str, Any]:
         """The marker's entry in ``andar track --json`` (modelview column-major, 16 floats)."""
-        from ..geometry import gl_column_major
-
         return {
             "name": self.name,
             "confidence": float(self.confidence),
@@ -215,14 +214,6 @@ def _lens_for(camera: CameraParams) -> _cand.Lens:
     return _cand.Lens(camera)
 
 
-def _estimators() -> tuple[str, ...]:
-    try:
-        from .pose import ESTIMATORS
-    except ImportError:  # pragma: no cover - pose module absent in a trimmed tree
-        return _FALLBACK_ESTIMATORS
-    return tuple(ESTIMATORS)
-
-
 def as_gray_frame(frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
     """Validate a frame; return ``(gray (H, W) uint8, bgr (H, W, 3) uint8 or None)``.
 
@@ -250,21 +241,6 @@ def as_gray_frame(frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
         raise TrackingError(f"frame is too small to track: shape {frame.shape!r}")
     bgr = np.ascontiguousarray(frame[..., :3])
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY), bgr
-
-
-def _fallback_pose(
-    corners: np.ndarray, lens: _cand.Lens, camera: CameraParams, size_mm: float
-) -> tuple[np.ndarray, np.ndarray, float] | None:  # pragma: no cover - used only without pose.py
-    h = 0.5 * size_mm
-    obj = np.array([[-h, h, 0], [h, h, 0], [h, -h, 0], [-h, -h, 0]], dtype=np.float64)
-    ideal = lens.to_ideal(corners)
-    ok, rvec, tvec = cv2.solvePnP(obj, ideal, camera.K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE)
-    if not ok:
-        return None
-    rot, _ = cv2.Rodrigues(rvec)
-    proj, _ = cv2.projectPoints(obj, rvec, tvec, camera.K, None)
-    err = float(np.sqrt(np.mean(np.sum((proj.reshape(4, 2) - ideal) ** 2, axis=1))))
-    return rot, tvec.reshape(3), err
 
 
 # ---------------------------------------------------------------------- the tracker
@@ -332,9 +308,10 @@ class Tracker:
         dup = {n for n in names if names.count(n) > 1}
         if dup:
             raise ConfigError(f"marker names must be unique, repeated: {sorted(dup)!r}")
-        known = _estimators()
-        if estimator not in known:
-            raise ConfigError(f"unknown estimator {estimator!r}; expected one of {list(known)!r}")
+        if estimator not in ESTIMATORS:
+            raise ConfigError(
+                f"unknown estimator {estimator!r}; expected one of {list(ESTIMATORS)!r}"
+            )
         self.estimator = estimator
         self.continuous = bool(continuous)
         self.threshold = _cand.parse_threshold(threshold)
@@ -628,10 +605,6 @@ class Tracker:
         spec: MarkerSpec,
         previous: tuple[np.ndarray, np.ndarray] | None,
     ) -> tuple[np.ndarray, np.ndarray, float] | None:
-        try:
-            from .pose import estimate_pose
-        except ImportError:  # pragma: no cover - only while pose.py is absent
-            return _fallback_pose(corners, self._lens, self.camera, spec.size_mm)
         prev = previous if self.continuous else None
         try:
             est = estimate_pose(
@@ -646,6 +619,4 @@ class Tracker:
 
 
 def _modelview(rot: np.ndarray, tr: np.ndarray) -> np.ndarray:
-    from ..geometry import modelview_from_pose
-
     return np.asarray(modelview_from_pose(rot, tr), dtype=np.float64)
