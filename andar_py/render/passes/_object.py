@@ -62,10 +62,7 @@ def depth_range(draw: ObjectDraw, near: float, pad: float = NEAR_PAD_MM) -> tupl
     object's own depth, not the frustum's. ``near`` and ``pad`` are mm; the result is in
     the fragment stage's decimetres (:data:`~andar_py.render.constants.FRAGMENT_UNITS_PER_MM`).
     """
-    lo, hi = draw.obj.mesh.bounds
-    corners = np.array(
-        [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-    )
+    corners = draw.obj.mesh.aabb.corners()
     eye = corners @ draw.modelview[:3, :3].T + draw.modelview[:3, 3]
     dist = -eye[:, 2]
     nearest = max(float(dist.min()) - pad, near)

@@ -35,10 +35,7 @@ def shadow_quad(draw: ObjectDraw) -> tuple[np.ndarray, float]:
     strength : float
         ``SHADOW_STRENGTH`` scaled down with the object's height above the plane.
     """
-    lo, hi = draw.obj.mesh.bounds
-    corners = np.array(
-        [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-    )
+    corners = draw.obj.mesh.aabb.corners()
     t = draw.obj.transform
     marker_pts = corners @ t[:3, :3].T + t[:3, 3]
     mn, mx = marker_pts.min(axis=0), marker_pts.max(axis=0)
