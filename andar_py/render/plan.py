@@ -159,6 +159,7 @@ def plan(
     depth = resolve_depth_mode(scene.options.depth, profile)
     # Visible objects per marker, in scene order.
     groups: dict[str, list[tuple[ObjectDraw, Any]]] = {}
+    marker_mv: dict[str, np.ndarray] = {}
     for obj in scene.objects:
         mv = _modelview(tracking, obj.marker)
         if mv is None:
@@ -168,14 +169,12 @@ def plan(
         if box is None:
             continue
         groups.setdefault(obj.marker, []).append((draw, box))
+        marker_mv[obj.marker] = mv
 
     shadows: list[Pass] = []
     if scene.options.shadows:
-        for items in groups.values():
-            for draw, _box in items:
-                marker_mv = _modelview(tracking, draw.marker)
-                if marker_mv is not None:  # always: groups hold tracked markers only
-                    shadows.append(ShadowPass(draw.name, draw, marker_mv))
+        for marker, items in groups.items():
+            shadows += [ShadowPass(d.name, d, marker_mv[marker]) for d, _box in items]
     per_marker: list[list[Pass]] = []
     for marker, items in groups.items():
         passes: list[Pass] = []
