@@ -169,6 +169,8 @@ class Renderer:
         frame = check_frame(frame)
         cam = self._camera(camera, tracking, scene)
         proj = cam.gl_projection(NEAR_MM, FAR_MM, viewport_exact=True)
+        if not np.all(np.isfinite(proj)):
+            raise RenderError("render: non-finite projection")
         passes = plan(scene, tracking, cam, self.profile, self.size, projection=proj, order=order)
         dev = self.device
         dev.begin_frame(
@@ -203,6 +205,4 @@ class Renderer:
             "warnings": [f"{w.rule}: {w.call}" for w in trace.warnings],
             **state.stats,
         }
-        if not np.all(np.isfinite(proj)):
-            raise RenderError("render: non-finite projection")
         return Frame(image, trace, stats, dict(state.intermediates))
