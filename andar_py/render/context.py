@@ -33,6 +33,11 @@ class Offscreen:
     depth_is_texture: bool
 
 
+# Two triangles covering [-1, 1]^2: NDC for the full-screen quad, the unit square the
+# shadow's mvp maps onto the marker plane.
+_UNIT_SQUARE = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], np.float32)
+
+
 def _label_for(name: str, defines: Mapping[str, int]) -> str:
     return name + "".join(f"+{k}" for k in sorted(defines))
 
@@ -103,8 +108,7 @@ class RenderContext:
 
     def _fullscreen_quad(self) -> Any:
         if self._quad is None:
-            pos = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], np.float32)
-            self._quad = self.device.geometry("quad", {"a_position": pos})
+            self._quad = self.device.geometry("quad", {"a_position": _UNIT_SQUARE})
         return self._quad
 
     # ------------------------------------------------------------------ textures
@@ -190,13 +194,14 @@ class RenderContext:
             self.device.attach_cube_face(fb, cube, face)
             self.device.bind_framebuffer(fb)
 
-    def clear(self, *, color: tuple[float, float, float, float], depth: float = 1.0) -> None:
-        self.device.clear(color, depth=depth is not None)
+    def clear(self, *, color: tuple[float, float, float, float]) -> None:
+        """Clear the bound target's colour to ``color`` and its depth to 1."""
+        self.device.clear(color, depth=True)
 
     # ------------------------------------------------------------------ draws
     # Draws pass count=False: the fragment count (a samples-passed query) is resolved when
     # the frame's trace is built, so llvmpipe is not made to finish after every draw.
-    def draw_quad(self, program: Any, textures: Mapping[str, Any], *, label: str = "") -> int:
+    def draw_quad(self, program: Any, textures: Mapping[str, Any]) -> int:
         """A full-screen quad without depth test."""
         return int(
             self.device.draw(
@@ -208,9 +213,7 @@ class RenderContext:
             )
         )
 
-    def draw_triangles(
-        self, program: Any, rows: np.ndarray, textures: Mapping[str, Any], *, label: str = ""
-    ) -> int:
+    def draw_triangles(self, program: Any, rows: np.ndarray, textures: Mapping[str, Any]) -> int:
         """Triangles from rows ``x_ndc, y_ndc, s q, t q, q`` (K, 5) float32, no depth test."""
         geom = self._dynamic_geometry(
             f"fold{len(rows)}", {"a_position": rows[:, :2], "a_texcoord": rows[:, 2:5]}
@@ -226,7 +229,6 @@ class RenderContext:
         uniforms: Mapping[str, Any],
         textures: Mapping[str, Any],
         *,
-        label: str = "",
         cull: str = "back",
         with_thickness: bool = False,
     ) -> int:
@@ -252,8 +254,7 @@ class RenderContext:
     def draw_shadow(self, program: Any, mvp: np.ndarray, strength: float) -> int:
         """The unit square through ``mvp`` (4, 4), blended, depth-tested but not written."""
         if self._shadow_quad is None:
-            pos = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], np.float32)
-            self._shadow_quad = self.device.geometry("shadow_quad", {"a_position": pos})
+            self._shadow_quad = self.device.geometry("shadow_quad", {"a_position": _UNIT_SQUARE})
         return int(
             self.device.draw(
                 program,

@@ -41,6 +41,6 @@ class BackgroundPass(Pass):
     def run(self, state: FrameState) -> None:
         gpu = state.gpu
         gpu.bind_screen()
-        gpu.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+        gpu.clear(color=(0.0, 0.0, 0.0, 1.0))
         prog = gpu.program("background", state.camera_defines)
-        gpu.draw_quad(prog, state.resources["camera"], label=self.name)
+        gpu.draw_quad(prog, state.resources["camera"])

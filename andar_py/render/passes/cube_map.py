@@ -59,9 +59,7 @@ class CubeMapPass(Pass):
         prog = gpu.program("cube_fold", state.camera_defines)
         for face in range(6):
             gpu.bind_cube_face(cube, face)
-            gpu.draw_triangles(
-                prog, layout.vertices[face], state.resources["camera"], label=self.name
-            )
+            gpu.draw_triangles(prog, layout.vertices[face], state.resources["camera"])
         state.resources[f"cube[{self.subject}]"] = cube
         state.resources[f"fold[{self.subject}]"] = layout
         state.resources[f"env_from_eye[{self.subject}]"] = env_from_eye(

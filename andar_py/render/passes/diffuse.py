@@ -43,4 +43,4 @@ class DiffusePass(Pass):
             u_ambient=mat.ambient,  # type: ignore[union-attr]
         )
         gpu.bind_screen()
-        gpu.draw_mesh(gpu.program("diffuse", {}), self.draw.obj.mesh, uniforms, {}, label=self.name)
+        gpu.draw_mesh(gpu.program("diffuse", {}), self.draw.obj.mesh, uniforms, {})

@@ -56,6 +56,4 @@ class ReflectPass(Pass):
         )
         textures = {"u_env": state.resources[f"cube[{marker}]"]}
         gpu.bind_screen()
-        gpu.draw_mesh(
-            gpu.program("reflect", defines), self.draw.obj.mesh, uniforms, textures, label=self.name
-        )
+        gpu.draw_mesh(gpu.program("reflect", defines), self.draw.obj.mesh, uniforms, textures)

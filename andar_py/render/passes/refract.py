@@ -94,6 +94,5 @@ class RefractPass(Pass):
             self.draw.obj.mesh,
             uniforms,
             textures,
-            label=self.name,
             with_thickness=thickness is ThicknessMode.BLEND,
         )

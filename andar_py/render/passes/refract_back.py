@@ -50,14 +50,13 @@ class RefractBackPass(Pass):
             f"back[{self.subject}]", state.size, depth_texture=with_depth_texture
         )
         gpu.bind_offscreen(target)
-        gpu.clear(color=(0.0, 0.0, 0.0, 0.0), depth=1.0)
+        gpu.clear(color=(0.0, 0.0, 0.0, 0.0))
         uniforms = transform_uniforms(self.draw, state.projection)
         gpu.draw_mesh(
             gpu.program("refract_back", {}),
             self.draw.obj.mesh,
             uniforms,
             {},
-            label=self.name,
             cull="front",
         )
         state.resources[f"back_normal[{self.subject}]"] = target.color
@@ -88,7 +87,7 @@ class RefractDepthPass(Pass):
         gpu = state.gpu
         target = gpu.offscreen(f"depth[{self.subject}]", state.size, depth_texture=False)
         gpu.bind_offscreen(target)
-        gpu.clear(color=(0.0, 0.0, 0.0, 0.0), depth=1.0)
+        gpu.clear(color=(0.0, 0.0, 0.0, 0.0))
         rng = depth_range(self.draw, state.clip[0])
         uniforms = transform_uniforms(self.draw, state.projection)
         uniforms["u_depth_range"] = rng
@@ -97,7 +96,6 @@ class RefractDepthPass(Pass):
             self.draw.obj.mesh,
             uniforms,
             {},
-            label=self.name,
             cull="front",
         )
         state.resources[f"back_depth[{self.subject}]"] = target.color
