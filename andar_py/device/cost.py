@@ -53,7 +53,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -265,11 +265,11 @@ def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
     frame_us = _rate(p, "driver.frame_overhead_us", zero_ok=True)
     flush_us = _rate(p, "driver.tile_flush_us", zero_ok=True)
     stall_us = _rate(p, "driver.readback_stall_us", zero_ok=True)
-    _rate(p, "display.refresh_hz")
+    refresh = _rate(p, "display.refresh_hz")
     tiler = p.tiler
 
     b = dict.fromkeys(BREAKDOWN_KEYS, 0.0)
-    n_draws = n_calls = switches = after_screen = 0
+    n_draws = n_calls = switches = after_screen = readbacks = 0
     fragments = 0.0
     up_bytes = rb_bytes = 0.0
     # framebuffer state
@@ -341,6 +341,7 @@ def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
             b["upload"] += _f(ev.bytes) / upload_bps * 1e3 * dbg
         elif isinstance(ev, Readback):
             n_calls += 1
+            readbacks += 1
             rb_bytes += _f(ev.bytes)
             b["readback"] += _f(ev.bytes) / bw * 1e3 + stall_us / 1e3
         elif isinstance(ev, (ProgramBind, TextureBind, Create)):
@@ -365,13 +366,8 @@ def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
     b = {k: min(v, _MAX_MS) for k, v in b.items()}
     gpu = min(math.fsum(v for k, v in b.items() if k in _GPU_KEYS), _MAX_MS)
     cpu = min(math.fsum(v for k, v in b.items() if k not in _GPU_KEYS), _MAX_MS)
-    b["cpu_gpu_overlap"] = (
-        0.0
-        if rb_bytes > 0 or any(isinstance(e, Readback) for e in trace.events)
-        else -min(cpu, gpu)
-    )
+    b["cpu_gpu_overlap"] = 0.0 if readbacks else -min(cpu, gpu)
     ms = min(max(cpu + gpu + b["cpu_gpu_overlap"], 0.0), _MAX_MS)
-    refresh = p.display.refresh_hz
     fps = refresh if ms <= 0 else min(refresh, 1e3 / ms)
     fps = max(fps, 1e3 / _MAX_MS)
     if cores < 2:
@@ -564,6 +560,3 @@ def fit_parameter(
         else:
             hi = mid
     return 0.5 * (lo + hi)
-
-
-TraceFactory = Callable[[DeviceProfile], FrameTrace]
