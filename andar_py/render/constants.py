@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 __all__ = [
-    "AMBIENT_DEFAULT",
     "FOLD_MARGIN_FRACTION",
     "FOLD_MARGIN_MIN_PX",
     "FOLD_MIN_HALF_PX",
@@ -29,7 +28,6 @@ FOLD_MIN_HALF_PX = 2.0  # px, smallest half-size of the back-face rectangle (SSB
 FOLD_SIDE_FRACTION = 0.5
 FRONT_RINGS = 6  # rings each front-face sector is cut into (continuity between sectors)
 LIGHT_DIR_EYE = (-0.35, 0.55, 0.76)  # unit-ish, toward the light, eye space (upper left, front)
-AMBIENT_DEFAULT = 0.25  # fraction of albedo
 NEAR_PAD_MM = 1.0  # mm, extra room around an object's depth range for packed depth
 # Fragment shaders get lengths in decimetres: mediump may be fp16 (max 65504), and a squared
 # eye distance in mm would overflow it. Must match FRAGMENT_UNITS_PER_MM in object.vert.
