@@ -104,6 +104,33 @@ def test_unreadable_image_is_a_format_error(tmp_path: Path, capsys) -> None:
     assert main([*_args(str(bad)), "--json"]) == 2
     out = json.loads(capsys.readouterr().out)
     assert out["error"]["type"] == "FormatError"
+    assert "cannot read" in out["error"]["message"] and "bad.png" in out["error"]["message"]
+
+
+def test_unreadable_and_empty_videos_are_format_errors_naming_the_file(
+    tmp_path: Path, capsys
+) -> None:
+    broken = tmp_path / "broken.mp4"
+    broken.write_bytes(b"not a video")
+    assert main(_args(str(broken))) == 2
+    assert "cannot open video" in capsys.readouterr().err
+    empty = tmp_path / "empty.avi"
+    cv2.VideoWriter(str(empty), cv2.VideoWriter_fourcc(*"MJPG"), 5, (64, 48)).release()
+    assert main(_args(str(empty))) == 2
+    err = capsys.readouterr().err
+    assert "empty.avi" in err and "no readable frames" in err
+
+
+def test_a_video_without_a_video_suffix_is_still_read(tmp_path: Path, capsys) -> None:
+    avi = tmp_path / "clip.avi"
+    vw = cv2.VideoWriter(str(avi), cv2.VideoWriter_fourcc(*"MJPG"), 5, (64, 48))
+    for _ in range(2):
+        vw.write(np.zeros((48, 64, 3), np.uint8))
+    vw.release()
+    path = avi.rename(tmp_path / "clip.bin")
+    assert main([*_args(str(path)), "--json"]) == 0
+    objs = [json.loads(x) for x in capsys.readouterr().out.strip().splitlines()]
+    assert [o["frame"].rsplit("#", 1)[1] for o in objs] == ["0", "1"]
 
 
 def test_raw_buffers_go_through_the_registered_decoder(tmp_path: Path, capsys) -> None:

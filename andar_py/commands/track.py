@@ -151,6 +151,34 @@ def _expand(frames: list[str]) -> Iterator[Path]:
             raise ConfigError(f"frame {str(p)!r} does not exist")
 
 
+def _video_frames(cv2: Any, p: Path, *, named_video: bool) -> Iterator[tuple[str, Any]]:
+    """Frames ``p#0``, ``p#1``, ... of a video; FormatError when it yields none.
+
+    ``named_video``: ``p`` has a video suffix (else it is a file OpenCV could not read as an
+    image, probed as a video).
+    """
+    # Probing a file that is no video makes OpenCV's FFmpeg backend log a warning on stderr;
+    # the error below says it better, in one line.
+    with _opencv_log_level(cv2, "LOG_LEVEL_ERROR"):
+        cap = cv2.VideoCapture(str(p))
+    try:
+        if not cap.isOpened() and named_video:
+            raise FormatError(f"cannot open video {str(p)!r}")
+        i = 0
+        while True:
+            ok, frame = cap.read()
+            if not ok:
+                break
+            yield f"{p}#{i}", frame
+            i += 1
+    finally:
+        cap.release()
+    if i == 0:
+        if named_video:
+            raise FormatError(f"video {str(p)!r} has no readable frames")
+        raise FormatError(f"cannot read {str(p)!r} as an image or a video")
+
+
 def _read_frames(
     paths: list[str], raw: tuple[int, int] | None, fmt: str
 ) -> Iterator[tuple[str, Any]]:
@@ -159,45 +187,15 @@ def _read_frames(
     decode = _yuv_decoder() if raw is not None else None
     for p in _expand(paths):
         if decode is not None and raw is not None:
-            data = p.read_bytes()
-            gray = decode(data, raw[0], raw[1], fmt)
+            gray = decode(p.read_bytes(), raw[0], raw[1], fmt)
             yield str(p), np.asarray(gray)
             continue
         if p.suffix.lower() in VIDEO_SUFFIXES:
-            cap = cv2.VideoCapture(str(p))
-            if not cap.isOpened():
-                raise FormatError(f"cannot open video {str(p)!r}")
-            try:
-                i = 0
-                while True:
-                    ok, frame = cap.read()
-                    if not ok:
-                        break
-                    yield f"{p}#{i}", frame
-                    i += 1
-                if i == 0:
-                    raise FormatError(f"video {str(p)!r} has no readable frames")
-            finally:
-                cap.release()
+            yield from _video_frames(cv2, p, named_video=True)
             continue
         img = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
         if img is None:
-            # Probing a file that is no video makes OpenCV's FFmpeg backend log a warning
-            # on stderr; the error below says it better, in one line.
-            with _opencv_log_level(cv2, "LOG_LEVEL_ERROR"):
-                cap = cv2.VideoCapture(str(p))
-                ok = False
-                if cap.isOpened():
-                    ok, frame = cap.read()
-            if not ok:
-                cap.release()
-                raise FormatError(f"cannot read {str(p)!r} as an image or a video")
-            i = 0
-            while ok:
-                yield f"{p}#{i}", frame
-                i += 1
-                ok, frame = cap.read()
-            cap.release()
+            yield from _video_frames(cv2, p, named_video=False)
             continue
         if img.dtype != np.uint8:
             img = cv2.convertScaleAbs(img, alpha=255.0 / max(1.0, float(img.max())))
