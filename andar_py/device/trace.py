@@ -231,14 +231,33 @@ def _event_from_json(d: Any, where: str) -> Event:
         raise FormatError(f"{where}: unknown event kind {kind!r}; known: {sorted(_BY_KIND)}")
     kwargs: dict[str, Any] = {}
     for f in fields(cls):
-        if f.name not in d:
-            continue
-        v = d[f.name]
-        kwargs[f.name] = tuple(v) if isinstance(v, list) else v
+        if f.name in d:
+            kwargs[f.name] = _field_from_json(f.name, str(f.type), d[f.name], f"{where}: {kind!r}")
     try:
         return cls(**kwargs)
     except TypeError as exc:
         raise FormatError(f"{where}: bad {kind!r} event {d!r} ({exc})") from exc
+
+
+def _field_from_json(name: str, annotation: str, v: Any, where: str) -> Any:
+    """One event field read from JSON, checked against its annotation (FormatError if not)."""
+    if annotation == "int":
+        return _count(name, v, where)
+    if annotation == "float":
+        return _rate(name, v, where)
+    if annotation == "str" and not isinstance(v, str):
+        raise FormatError(f"{where}: field {name!r} must be a string, got {v!r}")
+    if annotation == "bool" and not isinstance(v, bool):
+        raise FormatError(f"{where}: field {name!r} must be true or false, got {v!r}")
+    if annotation == "tuple[int, int]":
+        if not isinstance(v, list) or len(v) != 2:
+            raise FormatError(f"{where}: field {name!r} must be [w, h], got {v!r}")
+        return (_count(name, v[0], where), _count(name, v[1], where))
+    if annotation == "tuple[str, ...]" and not (
+        isinstance(v, list) and all(isinstance(x, str) for x in v)
+    ):
+        raise FormatError(f"{where}: field {name!r} must be a list of strings, got {v!r}")
+    return tuple(v) if isinstance(v, list) else v
 
 
 @dataclass(frozen=True)
@@ -340,30 +359,33 @@ class FrameTrace:
         p = Path(path)
         try:
             text = p.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise FormatError(f"{p}: a trace must be UTF-8 JSON text ({exc})") from None
         except OSError as exc:
             raise FormatError(f"{p}: cannot read trace ({exc})") from exc
         return cls.loads(text, source=str(p))
 
 
-def _count(name: str, value: Any) -> int:
-    if isinstance(value, numbers.Integral) and not isinstance(value, bool):
-        if value < 0:
-            raise FormatError(f"trace event field {name!r} must be >= 0, got {value!r}")
-        return int(value)
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise FormatError(f"trace event field {name!r} must be a finite count, got {value!r}")
+def _count(name: str, value: Any, where: str = "") -> int:
+    at = f"{where}: " if where else ""
+    integral = isinstance(value, numbers.Integral) and not isinstance(value, bool)
+    if not integral and (
+        isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value)
+    ):
+        raise FormatError(f"{at}trace event field {name!r} must be a finite count, got {value!r}")
     if value < 0:
-        raise FormatError(f"trace event field {name!r} must be >= 0, got {value!r}")
-    return int(float(value))
+        raise FormatError(f"{at}trace event field {name!r} must be >= 0, got {value!r}")
+    return int(value) if integral else int(float(value))
 
 
-def _rate(name: str, value: Any) -> float:
+def _rate(name: str, value: Any, where: str = "") -> float:
+    at = f"{where}: " if where else ""
     if isinstance(value, numbers.Integral) and not isinstance(value, bool):
         value = min(int(value), 10**300)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise FormatError(f"trace event field {name!r} must be a finite number, got {value!r}")
+        raise FormatError(f"{at}trace event field {name!r} must be a finite number, got {value!r}")
     if value < 0:
-        raise FormatError(f"trace event field {name!r} must be >= 0, got {value!r}")
+        raise FormatError(f"{at}trace event field {name!r} must be >= 0, got {value!r}")
     return float(value)
 
 

@@ -99,6 +99,35 @@ def test_bad_json_names_the_event():
         FrameTrace.from_json({"events": [{"kind": "draw", "program": "p"}]})
 
 
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("fragments", "x", "'fragments' must be a finite count, got 'x'"),
+        ("vertices", -3, "'vertices' must be >= 0, got -3"),
+        ("cycles_per_fragment", None, "'cycles_per_fragment' must be a finite number"),
+        ("target", 3, "'target' must be a string, got 3"),
+        ("depth_test", 1, "'depth_test' must be true or false, got 1"),
+        ("textures", [1], "'textures' must be a list of strings"),
+    ],
+)
+def test_bad_event_field_is_a_format_error_naming_event_and_field(field, value, message):
+    event = _trace().to_json()["events"][4]  # the background draw
+    assert event["kind"] == "draw"
+    event[field] = value
+    with pytest.raises(FormatError, match=r"t\.json: events\[0\]: 'draw': .*" + message):
+        FrameTrace.from_json({"events": [event]}, source="t.json")
+
+
+def test_bad_size_and_undecodable_file_are_format_errors(tmp_path):
+    bind = {"kind": "bind_framebuffer", "target": "screen", "size": 5}
+    with pytest.raises(FormatError, match=r"'size' must be \[w, h\], got 5"):
+        FrameTrace.from_json({"events": [bind]})
+    path = tmp_path / "trace.json"
+    path.write_bytes(b"\xff\xfe")
+    with pytest.raises(FormatError, match=r"trace\.json: a trace must be UTF-8"):
+        FrameTrace.load(path)
+
+
 def test_builder_rejects_negative_and_non_finite_counts():
     b = TraceBuilder()
     with pytest.raises(FormatError, match="'fragments' must be >= 0, got -1"):
