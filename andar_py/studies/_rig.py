@@ -20,7 +20,9 @@ from typing import Any
 import numpy as np
 
 from ._core import DEVICES, ModelledMs, Setting, StudyConfig, StudyUnavailable
+from ._shader_model import Arith, BackMaps, back_maps, refract_model
 from .ref_optics import normalize
+from .ref_precision import Precision
 
 __all__ = [
     "Rig",
@@ -103,14 +105,27 @@ def defaults() -> Any:
     return RenderOptions()
 
 
-def default_thickness_n(n_fragments: int) -> np.ndarray | None:
-    """Wyman's d_N per fragment when the library's default thickness is the blend, else None.
+def thickness_n(mode: str, n_fragments: int) -> np.ndarray | None:
+    """Wyman's d_N per fragment, (N,) float64 mm, for thickness ``mode`` ``"blend"``, else None.
 
     For the sphere d_N (the distance through the object along -N) is the diameter everywhere.
     """
-    if defaults().thickness.value != "blend":
+    if mode != "blend":
         return None
     return np.full(n_fragments, 2.0 * SPHERE_RADIUS_MM)
+
+
+def default_thickness_n(n_fragments: int) -> np.ndarray | None:
+    """:func:`thickness_n` for the library's default thickness mode."""
+    return thickness_n(defaults().thickness.value, n_fragments)
+
+
+#: Whether a device profile's fragment shaders can run at each emulated precision.
+PRECISION_OFFERED: Mapping[Precision, Callable[[Any], bool]] = {
+    Precision.HIGHP: lambda p: bool(p.fragment_highp),
+    Precision.MEDIUMP: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 16,
+    Precision.TEGRA2: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 20,
+}
 
 
 def face_px(cfg: StudyConfig) -> int:
@@ -391,6 +406,42 @@ def reference_refraction(regions: Any, eta: float) -> tuple[np.ndarray, Any]:
     out = np.zeros((*mask.shape, 3))
     out[mask] = fold_lookup(r.image, regions, env_dirs(r, regions.inner, tr.direction[mask]))
     return out, tr
+
+
+@functools.lru_cache(maxsize=1)
+def back() -> BackMaps:
+    """Ray-cast back-face maps of the analytic sphere for the rig's eye rays (cached)."""
+    r = rig()
+    dirs, _, _ = analytic()
+    return back_maps(dirs, r.centre, r.radius)
+
+
+def model_refraction(
+    arith: Arith,
+    eta: float,
+    *,
+    thickness_n: np.ndarray | None,
+    decode_distance: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`._shader_model.refract_model` on the rig's exact fragments and back maps.
+
+    ``decode_distance`` defaults to the identity (the back distance stored exactly).
+    Returns the exit directions (N, 3) float64 and the exit-TIR flags (N,) bool.
+    """
+    r = rig()
+    fr = fragments()
+    return refract_model(
+        arith,
+        fr.position,
+        fr.normal,
+        fr.pixels,
+        back(),
+        decode_distance if decode_distance is not None else (lambda x: x),
+        r.projection,
+        r.size,
+        eta,
+        thickness_n=thickness_n,
+    )
 
 
 def angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ import numpy as np
 
 from . import _rig
 from ._core import DEVICES, ModelledMs, Setting, StudyConfig, StudyResult, StudyUnavailable
-from ._shader_model import Arith, back_maps, refract_model
+from ._shader_model import Arith
 from .ref_optics import trace_sphere
 from .ref_precision import (
     FORMATS,
@@ -87,17 +87,17 @@ def run(cfg: StudyConfig) -> StudyResult:
     del RenderOptions  # imported to fail early when the scene package is missing
     r = _rig.rig()
     fr = _rig.fragments()
-    dirs, mask, _ = _rig.analytic()
-    back = back_maps(dirs, r.centre, r.radius)
+    _, mask, _ = _rig.analytic()
+    back = _rig.back()
     lo, hi = _range(r, NEAR_MM)
     exact = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, ETA).direction[:, 0]
     true_dist = back.distance[fr.pixels[:, 1], fr.pixels[:, 0]]
     from ..device import load_profile
 
     f32, f16, f20 = FORMATS[Precision.HIGHP], FORMATS[Precision.MEDIUMP], FORMATS[Precision.TEGRA2]
-    highp = lambda p: bool(p.fragment_highp)  # noqa: E731
-    mediump16 = lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 16  # noqa: E731
-    fp20 = lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 20  # noqa: E731
+    highp = _rig.PRECISION_OFFERED[Precision.HIGHP]
+    mediump16 = _rig.PRECISION_OFFERED[Precision.MEDIUMP]
+    fp20 = _rig.PRECISION_OFFERED[Precision.TEGRA2]
     nowhere = lambda p: bool(p.has_extension("GL_OES_depth_texture"))  # noqa: E731
     # value, decode, GPU depth mode timed, availability, emulated on llvmpipe, default on
     sources = ("here", *DEVICES)
@@ -182,17 +182,11 @@ def run(cfg: StudyConfig) -> StudyResult:
             reference, _ = _rig.reference_refraction(_rig.fold_regions_of(frame, scene), ETA)
         stored = decode(true_dist)
         err_mm = float(np.sqrt(np.mean((stored - true_dist) ** 2)))
-        out, _ = refract_model(
+        out, _ = _rig.model_refraction(
             Arith(None),
-            fr.position,
-            fr.normal,
-            fr.pixels,
-            back,
-            decode,
-            r.projection,
-            r.size,
             ETA,
             thickness_n=_rig.default_thickness_n(len(fr.pixels)),
+            decode_distance=decode,
         )
         details: dict[str, float | str] = {
             "direction deg": float(np.nanmean(_rig.angle_deg(out, exact))),

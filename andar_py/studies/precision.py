@@ -23,7 +23,7 @@ import numpy as np
 
 from . import _rig
 from ._core import DEVICES, Setting, StudyConfig, StudyResult
-from ._shader_model import Arith, back_maps, reflect_model, refract_model
+from ._shader_model import Arith, reflect_model
 from .ref_fold import fold_lookup
 from .ref_optics import reflect, trace_sphere
 from .ref_precision import FORMATS, Precision
@@ -50,7 +50,6 @@ def run(cfg: StudyConfig) -> StudyResult:
     """Run the precision study (see the module docstring)."""
     r = _rig.rig()
     fr = _rig.fragments()
-    dirs, _, _ = _rig.analytic()
     face = _rig.face_px(cfg)
     scene = _rig.sphere_scene({"type": "reflective"}, {"cube_face": face})
     frame = _rig.render_frame(scene)
@@ -61,13 +60,8 @@ def run(cfg: StudyConfig) -> StudyResult:
     ms = _rig.render_ms(cfg, scene)
     per_device = _rig.modelled_ms(scene)
     cfg.tick("precision: render")
-    back = back_maps(dirs, r.centre, r.radius)
     exact_t = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, ETA).direction[:, 0]
-    avail = {
-        Precision.HIGHP: lambda p: bool(p.fragment_highp),
-        Precision.MEDIUMP: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 16,
-        Precision.TEGRA2: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 20,
-    }
+    avail = _rig.PRECISION_OFFERED
     sources = ("here", *DEVICES)
     runs_at = {src: _rig.shader_precision(src, "reflect.frag") for src in sources}
     default_for = {
@@ -82,17 +76,8 @@ def run(cfg: StudyConfig) -> StudyResult:
         got = reflect_model(arith, fr.position, fr.normal, rot)
         err, broken = _errors(got, exact)
         colour = fold_lookup(r.image, regions, np.nan_to_num(got))
-        refr, _ = refract_model(
-            arith,
-            fr.position,
-            fr.normal,
-            fr.pixels,
-            back,
-            lambda x: x,
-            r.projection,
-            r.size,
-            ETA,
-            thickness_n=_rig.default_thickness_n(len(fr.pixels)),
+        refr, _ = _rig.model_refraction(
+            arith, ETA, thickness_n=_rig.default_thickness_n(len(fr.pixels))
         )
         rerr, _ = _errors(refr, exact_t)
         ms_model = per_device.restricted({d: avail[prec](load_profile(d)) for d in per_device})

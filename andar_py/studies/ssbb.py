@@ -56,17 +56,17 @@ def run(cfg: StudyConfig) -> StudyResult:
     try:
         from ..geometry import ssbb_approximate, ssbb_exact  # noqa: F401  (fail early)
         from ..render.fold import fold_layout, fold_rect
-        from ..scene import RenderOptions
     except ImportError as exc:
         raise StudyUnavailable(f"ssbb: {exc}") from exc
     from .ref_fold import FoldRegions
 
     r = _rig.rig()
     _, mask, _ = _rig.analytic()
-    default = RenderOptions().ssbb.value
+    options = _rig.defaults()
+    default = options.ssbb.value
     face = _rig.face_px(cfg)
     truth = true_extent()
-    scale = RenderOptions().ssbb_scale
+    scale = options.ssbb_scale
     s_true = fold_rect(truth, r.size, scale)
     reference = _rig.reference_reflection(
         FoldRegions.from_layout(fold_layout(truth, r.size, scale=scale))

@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 
 from . import _rig
-from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
-from ._shader_model import Arith, back_maps, refract_model
+from ._core import Setting, StudyConfig, StudyResult
+from ._shader_model import Arith
 from .ref_optics import Path, trace_sphere
 
 __all__ = ["NAME", "run"]
@@ -37,20 +37,9 @@ def model_errors(mode: str, eta: float = ETA) -> dict[str, float]:
     """Exit-direction error (deg) and exit-TIR share (%) of the float64 shader model."""
     r = _rig.rig()
     fr = _rig.fragments()
-    dirs, _, _ = _rig.analytic()
-    back = back_maps(dirs, r.centre, r.radius)
     exact = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, eta)
-    out, tir = refract_model(
-        Arith(None),
-        fr.position,
-        fr.normal,
-        fr.pixels,
-        back,
-        lambda x: x,
-        r.projection,
-        r.size,
-        eta,
-        thickness_n=np.full(len(fr.pixels), 2.0 * r.radius) if mode == "blend" else None,
+    out, tir = _rig.model_refraction(
+        Arith(None), eta, thickness_n=_rig.thickness_n(mode, len(fr.pixels))
     )
     err = _rig.angle_deg(out, exact.direction[:, 0])
     paths = exact.path[:, 0]
@@ -64,11 +53,7 @@ def model_errors(mode: str, eta: float = ETA) -> dict[str, float]:
 
 def run(cfg: StudyConfig) -> StudyResult:
     """Run the thickness study (see the module docstring)."""
-    try:
-        from ..scene import RenderOptions
-    except ImportError as exc:
-        raise StudyUnavailable(f"thickness: {exc}") from exc
-    default = RenderOptions().thickness.value
+    default = _rig.defaults().thickness.value
     _, mask, _ = _rig.analytic()
     face = _rig.face_px(cfg)
     settings: list[Setting] = []
