@@ -74,6 +74,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConfigError
+from ..scene.constants import SSBB_SCALE
 from .constants import (
     FOLD_MARGIN_FRACTION,
     FOLD_MARGIN_MIN_PX,
@@ -266,15 +267,16 @@ def _face_square(face: int) -> np.ndarray:
 
 
 def _tex(points: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """Camera texture coordinates of image pixels ``points`` (..., 2): pixel centres."""
     w, h = size
-    return np.stack([(points[:, 0] + 0.5) / w, (points[:, 1] + 0.5) / h], axis=-1)
+    return np.stack([(points[..., 0] + 0.5) / w, (points[..., 1] + 0.5) / h], axis=-1)
 
 
 def fold_layout(
     ssbb: tuple[float, float, float, float],
     size: tuple[int, int],
     *,
-    scale: float = 1.15,
+    scale: float = SSBB_SCALE,
     projective: bool = True,
     front_triangles: int = 16,
     side_fraction: float = FOLD_SIDE_FRACTION,
@@ -367,8 +369,7 @@ def _front_fan(inner: Rect, side: Rect, size: tuple[int, int], n: int) -> np.nda
     def rows(xy: np.ndarray, im: np.ndarray) -> np.ndarray:
         # +Z face: s_c = +X, t_c = -Y (ES 2.0 Table 3.21), |m_a| = 1.
         ndc = np.stack([xy[..., 0], -xy[..., 1]], axis=-1)
-        tex = np.stack([(im[..., 0] + 0.5) / size[0], (im[..., 1] + 0.5) / size[1]], axis=-1)
-        return np.concatenate([ndc, tex, np.ones((*xy.shape[:-1], 1))], axis=-1)
+        return np.concatenate([ndc, _tex(im, size), np.ones((*xy.shape[:-1], 1))], axis=-1)
 
     grid = rows(face_xy, img)  # (n + 1, R + 1, 5)
     apex = rows(np.zeros((n, 2)), apex_img)  # (n, 5)
