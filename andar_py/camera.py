@@ -47,6 +47,7 @@ native model.
 
 from __future__ import annotations
 
+import contextlib
 import enum
 import json
 import math
@@ -116,12 +117,11 @@ class DistortionModel(enum.Enum):
 
     @classmethod
     def from_version(cls, version: int) -> DistortionModel:
-        try:
-            return cls(f"artoolkit-v{int(version)}")
-        except ValueError:
-            raise ConfigError(
-                f"unknown ARToolKit distortion version {version!r} (expected 1..5)"
-            ) from None
+        # int() would also take "1" or 1.5 (as v1) and raise TypeError for None or a list.
+        if isinstance(version, (int, np.integer)) and not isinstance(version, bool):
+            with contextlib.suppress(ValueError):
+                return cls(f"artoolkit-v{int(version)}")
+        raise ConfigError(f"unknown ARToolKit distortion version {version!r} (expected 1..5)")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -1003,7 +1003,13 @@ class CameraParams:
                 frame = _numeric_array(art.get("frame", _IDENTITY_FRAME), source, "artoolkit.frame")
                 if frame.shape != (4,):
                     raise FormatError(f"{source!r}: key 'artoolkit.frame' must hold 4 numbers")
-                model = DistortionModel.from_version(art["version"])
+                version = art["version"]
+                if isinstance(version, bool) or not isinstance(version, int):
+                    raise FormatError(
+                        f"{source!r}: key 'artoolkit.version' must be an integer 1..5, "
+                        f"got {version!r}"
+                    )
+                model = DistortionModel.from_version(version)
                 cam = cls(w, h, K, dist, model, tuple(fac), tuple(frame), source)  # type: ignore[arg-type]
                 return cam
             return cls(w, h, K, dist, source=source)

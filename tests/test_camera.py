@@ -268,6 +268,42 @@ BAD_TEXT = [
         },
         r"unknown ARToolKit distortion version 7",
     ),
+    (
+        {
+            "width": 640,
+            "height": 480,
+            "K": np.eye(3).tolist(),
+            "artoolkit": {"version": [1], "factors": [320.0, 240.0, 1.0, 1.0]},
+        },
+        r"'artoolkit.version' must be an integer 1..5, got \[1\]",
+    ),
+    (
+        {
+            "width": 640,
+            "height": 480,
+            "K": np.eye(3).tolist(),
+            "artoolkit": {"version": None, "factors": [320.0, 240.0, 1.0, 1.0]},
+        },
+        r"'artoolkit.version' must be an integer 1..5, got None",
+    ),
+    (
+        {
+            "width": 640,
+            "height": 480,
+            "K": np.eye(3).tolist(),
+            "artoolkit": {"version": 1.5, "factors": [320.0, 240.0, 1.0, 1.0]},
+        },
+        r"'artoolkit.version' must be an integer 1..5, got 1\.5",
+    ),
+    (
+        {
+            "width": 640,
+            "height": 480,
+            "K": np.eye(3).tolist(),
+            "artoolkit": {"version": "1", "factors": [320.0, 240.0, 1.0, 1.0]},
+        },
+        r"'artoolkit.version' must be an integer 1..5, got '1'",
+    ),
     ([1, 2, 3], r"expected a mapping"),
 ]
 
