@@ -1417,10 +1417,9 @@ class DeviceContext:
                 report = None
             if report is not None:
                 problems = [
-                    (str(d.rule), f"{d.message} ({getattr(d.file, 'name', d.file)}:{d.line})")
+                    (str(d.rule), f"{d.message} ({d.file}:{d.line})")
                     for d in report.diagnostics
-                    if str(getattr(d, "severity", "error")) in ("error", "Severity.ERROR")
-                    or getattr(getattr(d, "severity", None), "value", None) == "error"
+                    if d.severity == "error"
                 ]
                 return (
                     float(report.cycles_per_fragment),
