@@ -309,8 +309,10 @@ def test_scene_object_with_an_empty_mesh_draws_nothing(renderer):
     scene = Scene.from_dict(sphere_scene({"type": "diffuse"}))
     obj = scene.objects[0]
     scene = Scene((SceneObject(obj.name, obj.marker, empty, obj.material, obj.transform),))
-    out = renderer().render(scene, gradient_image(), tracking(HIRO))
+    img = gradient_image()
+    out = renderer().render(scene, img, tracking(HIRO))
     assert out.image.shape == (SIZE[1], SIZE[0], 3)
+    assert np.abs(out.image.astype(int) - img.astype(int)).max() <= 2  # the frame alone
 
 
 @pytest.mark.parametrize(
