@@ -21,8 +21,7 @@ import numpy as np
 import pytest
 
 from andar_py.render import Renderer
-from andar_py.render.bench import _frame_and_tracking as frame_and_tracking
-from andar_py.render.bench import bench_scene
+from andar_py.render.bench import bench_frame, bench_scene
 
 SIZE = (640, 480)
 ROUNDS = 21
@@ -33,7 +32,7 @@ DRAW_PASS = {"diffuse": "diffuse", "reflection": "reflect", "refraction": "refra
 
 @pytest.fixture(scope="module")
 def rig():
-    frame, tracking = frame_and_tracking()
+    frame, tracking = bench_frame()
     renderer = Renderer("xoom", SIZE, "emulate")
     scenes = {e: bench_scene(e) for e in EFFECTS}
 

@@ -47,7 +47,8 @@ def bench_scene(effect: str) -> Any:
 
 
 @lru_cache(maxsize=1)
-def _frame_and_tracking() -> tuple[Any, Any]:
+def bench_frame() -> tuple[Any, Any]:
+    """The bundled Hiro frame, (H, W, 3) uint8 BGR, and its ground-truth TrackingResult."""
     from ..geometry import modelview_from_pose
     from ..tracking import MarkerPose, TrackingResult
     from ..tracking.synth import default_camera, default_frame
@@ -84,6 +85,6 @@ def bench_trace(effect: str, profile: Any, *, order: str = "fbo_first", ctx: Any
 
     p = load_profile(profile)
     scene = bench_scene(effect)
-    frame, tracking = _frame_and_tracking()
+    frame, tracking = bench_frame()
     with Renderer(p, p.display.size, "emulate", ctx=ctx) as r:
         return r.render(scene, frame, tracking, order=order).trace
