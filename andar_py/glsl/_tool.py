@@ -88,13 +88,13 @@ def find_glslang() -> Glslang:
     return _find(os.environ.get("PATH"), sys.executable)
 
 
-def run_glslang(args: list[str], *, cwd: Path) -> tuple[int, str]:
-    """Run glslangValidator with ``args`` in ``cwd``; return (exit status, stdout + stderr)."""
+def _run(args: list[str], cwd: Path | None) -> subprocess.CompletedProcess[str]:
+    """Run glslangValidator with ``args``; a missing binary or a hang is a ShaderError."""
     tool = find_glslang()
     env = dict(os.environ)
     env.update(tool.env)
     try:
-        proc = subprocess.run(
+        return subprocess.run(
             [str(tool.executable), *args],
             cwd=cwd,
             env=env,
@@ -111,6 +111,11 @@ def run_glslang(args: list[str], *, cwd: Path) -> tuple[int, str]:
         ) from None
     except subprocess.TimeoutExpired:
         raise ShaderError(f"{TOOL_NAME} timed out after {RUN_TIMEOUT_S:g} s on {args!r}") from None
+
+
+def run_glslang(args: list[str], *, cwd: Path) -> tuple[int, str]:
+    """Run glslangValidator with ``args`` in ``cwd``; return (exit status, stdout + stderr)."""
+    proc = _run(args, cwd)
     if proc.returncode == 1 and "usage" in (proc.stdout + proc.stderr).lower()[:200]:
         raise ShaderError(f"{TOOL_NAME} rejected its arguments {args!r}: {proc.stderr.strip()!r}")
     return proc.returncode, proc.stdout + proc.stderr
@@ -119,17 +124,7 @@ def run_glslang(args: list[str], *, cwd: Path) -> tuple[int, str]:
 @functools.lru_cache(maxsize=1)
 def default_config() -> tuple[tuple[str, int], ...]:
     """glslang's full built-in resource table (``glslangValidator -c``) as (name, value) pairs."""
-    tool = find_glslang()
-    env = dict(os.environ)
-    env.update(tool.env)
-    proc = subprocess.run(
-        [str(tool.executable), "-c"],
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=RUN_TIMEOUT_S,
-        check=False,
-    )
+    proc = _run(["-c"], None)
     pairs: list[tuple[str, int]] = []
     for line in proc.stdout.splitlines():
         parts = line.split()
