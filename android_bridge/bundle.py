@@ -51,6 +51,8 @@ from andar_py.glsl.source import MANIFEST_PATH, ShaderSource, load_manifest, loa
 from andar_py.glsl.validate import ProgramReport, analyze_program
 from andar_py.tracking import Pattern
 
+from .live import DEFAULT_MARKER_SIZE_MM, marker_value
+
 __all__ = [
     "BUNDLE_FORMAT",
     "BUNDLE_FORMAT_VERSION",
@@ -64,7 +66,6 @@ __all__ = [
 
 BUNDLE_FORMAT = "andar-bundle"
 BUNDLE_FORMAT_VERSION = 1
-DEFAULT_MARKER_SIZE_MM = 80.0  # mm, AndAR's samples
 MANIFEST_NAME = "manifest.json"
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*\Z")
 
@@ -305,10 +306,13 @@ def _markers_from(
     if isinstance(markers, Mapping):
         out = []
         for name, value in markers.items():
-            size = DEFAULT_MARKER_SIZE_MM
-            if isinstance(value, tuple):
-                value, size = value
-            out.append(MarkerEntry(str(name), Path(value), float(size)))
+            path, size = marker_value(name, value)
+            if not isinstance(path, str | os.PathLike):
+                raise ConfigError(
+                    f"marker {name!r}: pattern must be a pattern file path, "
+                    f"got {type(path).__name__!r}"
+                )
+            out.append(MarkerEntry(str(name), Path(path), size))
         return out
     return [m if isinstance(m, MarkerEntry) else parse_marker_arg(m) for m in markers]
 
@@ -473,12 +477,21 @@ def verify_bundle(path: str | os.PathLike[str]) -> dict[str, Any]:
         raise FormatError(f"bundle {str(root)!r}: cannot read {MANIFEST_NAME}: {exc}") from None
     except json.JSONDecodeError as exc:
         raise FormatError(f"bundle {str(mpath)!r}: invalid JSON: {exc.msg}") from None
+    except UnicodeDecodeError as exc:
+        raise FormatError(f"bundle {str(mpath)!r}: not UTF-8 text: {exc.reason}") from None
     if not isinstance(manifest, dict) or manifest.get("format") != BUNDLE_FORMAT:
         raise FormatError(f"{str(mpath)!r} is not an {BUNDLE_FORMAT!r} manifest")
+    entries = manifest.get("files", [])
+    if not isinstance(entries, list):
+        raise FormatError(f"{str(mpath)!r}: 'files' must be a list, got {entries!r}")
     problems: list[str] = []
     listed: set[str] = set()
-    for f in manifest.get("files", []):
-        rel = f.get("path", "")
+    for i, f in enumerate(entries):
+        if not isinstance(f, dict) or not isinstance(f.get("path"), str):
+            raise FormatError(
+                f"{str(mpath)!r}: files[{i}] must be {{'path': str, 'sha256', 'size'}}, got {f!r}"
+            )
+        rel = f["path"]
         listed.add(rel)
         p = root / rel
         try:

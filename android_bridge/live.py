@@ -47,6 +47,7 @@ __all__ = [
     "LiveStats",
     "configure",
     "default_bridge",
+    "marker_value",
     "process_nv21",
     "projection",
 ]
@@ -266,19 +267,7 @@ def _specs(markers: Any) -> tuple[MarkerSpec, ...]:
     if isinstance(markers, Mapping):
         out = []
         for name, value in markers.items():
-            size: Any = DEFAULT_MARKER_SIZE_MM
-            if isinstance(value, tuple):
-                if len(value) != 2:
-                    raise ConfigError(
-                        f"marker {name!r}: expected pattern or (pattern, size_mm), got {value!r}"
-                    )
-                value, size = value
-            try:
-                size = float(size)
-            except (TypeError, ValueError):
-                raise ConfigError(
-                    f"marker {name!r}: size_mm must be a number, got {size!r}"
-                ) from None
+            value, size = marker_value(name, value)
             if isinstance(value, Pattern):
                 pattern = value
             elif isinstance(value, str | os.PathLike):
@@ -300,6 +289,23 @@ def _specs(markers: Any) -> tuple[MarkerSpec, ...]:
         if not isinstance(s, MarkerSpec):
             raise ConfigError(f"markers must be MarkerSpec objects, got {type(s).__name__!r}")
     return specs
+
+
+def marker_value(name: Any, value: Any) -> tuple[Any, float]:
+    """``(pattern, size_mm)`` of one ``{name: pattern | (pattern, size_mm)}`` entry.
+
+    The size defaults to :data:`DEFAULT_MARKER_SIZE_MM`; ConfigError names the marker when the
+    tuple is not a pair or the size is not a number.
+    """
+    if not isinstance(value, tuple):
+        return value, DEFAULT_MARKER_SIZE_MM
+    if len(value) != 2:
+        raise ConfigError(f"marker {name!r}: expected pattern or (pattern, size_mm), got {value!r}")
+    pattern, size = value
+    try:
+        return pattern, float(size)
+    except (TypeError, ValueError):
+        raise ConfigError(f"marker {name!r}: size_mm must be a number, got {size!r}") from None
 
 
 def _pattern_path(value: str | os.PathLike[str]) -> Path:

@@ -229,3 +229,33 @@ def test_marker_arguments_parse_like_andar_track(text, name, path, size) -> None
 def test_bad_marker_arguments_raise_config_error(text: str, pattern: str) -> None:
     with pytest.raises(ConfigError, match=pattern):
         parse_marker_arg(text)
+
+
+@pytest.mark.parametrize(
+    ("markers", "pattern"),
+    [
+        ({"hiro": ("patt.hiro", "big")}, r"marker 'hiro': size_mm must be a number, got 'big'"),
+        ({"hiro": ("p", 80, 1)}, r"marker 'hiro': expected pattern or \(pattern, size_mm\)"),
+        ({"hiro": 5}, r"marker 'hiro': pattern must be a pattern file path, got 'int'"),
+    ],
+)
+def test_bad_marker_mappings_raise_config_error(
+    tmp_path: Path, markers: dict, pattern: str
+) -> None:
+    with pytest.raises(ConfigError, match=pattern):
+        build_bundle(tmp_path / "b", "xoom", markers=markers)
+    assert not (tmp_path / "b").exists()
+
+
+@pytest.mark.parametrize(
+    ("manifest", "pattern"),
+    [
+        (b"\xff\xfe", r"manifest\.json': not UTF-8 text"),
+        (b'{"format": "andar-bundle", "files": 5}', r"'files' must be a list, got 5"),
+        (b'{"format": "andar-bundle", "files": [{"path": 5}]}', r"files\[0\] must be"),
+    ],
+)
+def test_verify_names_a_malformed_manifest(tmp_path: Path, manifest: bytes, pattern: str) -> None:
+    (tmp_path / "manifest.json").write_bytes(manifest)
+    with pytest.raises(FormatError, match=pattern):
+        verify_bundle(tmp_path)
