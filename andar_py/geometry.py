@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from .camera import _as_points
 from .errors import ConfigError
 
 __all__ = [
@@ -53,17 +54,6 @@ def _matrix(m: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
     arr = np.asarray(m, dtype=np.float64)
     if arr.shape != shape:
         raise ConfigError(f"{name} must have shape {shape!r}, got {np.shape(m)!r}")
-    if not np.all(np.isfinite(arr)):
-        raise ConfigError(f"{name} contains non-finite values")
-    return arr
-
-
-def _points3(pts: Any, name: str) -> np.ndarray:
-    arr = np.asarray(pts, dtype=np.float64)
-    if arr.ndim == 1 and arr.shape[0] == 3:
-        arr = arr[None, :]
-    if arr.ndim != 2 or arr.shape[1] != 3:
-        raise ConfigError(f"{name} must have shape (N, 3), got {np.shape(pts)!r}")
     if not np.all(np.isfinite(arr)):
         raise ConfigError(f"{name} contains non-finite values")
     return arr
@@ -184,7 +174,7 @@ def project_to_image(mvp: Any, points: Any, size: Any) -> np.ndarray:
         Image pixels (top-left origin, y down, pixel centres at integers).
     """
     M = _matrix(mvp, "mvp", (4, 4))
-    X = _points3(points, "points")
+    X = _as_points(points, "points", dim=3)
     with np.errstate(under="ignore"):
         clip = X @ M[:, :3].T + M[:, 3]
     return window_from_clip(clip, size)[:, :2]
@@ -232,7 +222,7 @@ class Aabb:
     @classmethod
     def from_points(cls, points: Any) -> Aabb:
         """The tightest box around (N, 3) points (N ≥ 1)."""
-        X = _points3(points, "points")
+        X = _as_points(points, "points", dim=3)
         if len(X) == 0:
             raise ConfigError("Aabb.from_points needs at least one point")
         return cls(X.min(axis=0), X.max(axis=0))
@@ -395,7 +385,7 @@ def ssbb_exact(
         The extent of the near-clipped, projected triangles intersected with the image;
         None when every triangle lies behind the near plane or the extent misses the image.
     """
-    V = _points3(vertices, "vertices")
+    V = _as_points(vertices, "vertices", dim=3)
     F = np.asarray(faces)
     if F.ndim != 2 or F.shape[1] != 3 or (F.size and not np.issubdtype(F.dtype, np.integer)):
         raise ConfigError(f"faces must be (M, 3) integers, got shape {F.shape!r} dtype {F.dtype}")
