@@ -434,6 +434,8 @@ def load_manifest(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
     mpath = Path(path) if path is not None else MANIFEST_PATH
     try:
         raw = yaml.safe_load(mpath.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise FormatError(f"shader manifest {str(mpath)!r}: not UTF-8 text ({exc})") from None
     except OSError as exc:
         raise FormatError(f"shader manifest {str(mpath)!r}: cannot read: {exc.strerror}") from None
     except yaml.YAMLError as exc:

@@ -181,3 +181,10 @@ def test_bad_variant_defines_in_manifest_name_the_key(tmp_path: Path, corpus: Pa
     )
     with pytest.raises(FormatError, match=r"programs\.p\.variants\[0\]\.requires"):
         load_manifest(manifest)
+
+
+def test_undecodable_manifest_is_a_format_error(tmp_path: Path):
+    manifest = tmp_path / "programs.yaml"
+    manifest.write_bytes(b"programs:\n  p: \xff\xfe\n")
+    with pytest.raises(FormatError, match=r"programs\.yaml': not UTF-8 text"):
+        load_manifest(manifest)
