@@ -101,13 +101,6 @@ class Mesh:
             self._cache["dn"] = thickness_along_normals(self)
         return self._cache["dn"]
 
-    def interleaved(self, *, with_thickness: bool = False) -> np.ndarray:
-        """Vertex buffer rows ``position(3) normal(3) [d_N(1)]``, (N, 6|7) float32, C order."""
-        cols = [self.positions, self.normals]
-        if with_thickness:
-            cols.append(self.thickness_n()[:, None])
-        return np.ascontiguousarray(np.hstack(cols), dtype=np.float32)
-
 
 def _vertex_normals(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Area-weighted smooth normals, (N, 3) float32; zero where no triangle has area."""
