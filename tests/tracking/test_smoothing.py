@@ -9,6 +9,7 @@ from _support import pose_at, rotation_error_deg
 
 from andar_py.data import data_path
 from andar_py.errors import ConfigError
+from andar_py.geometry import modelview_from_pose
 from andar_py.tracking import MarkerSpec, OneEuroPoseFilter, Pattern, Tracker
 from andar_py.tracking.synth import default_camera, hiro_image, render_marker_frame
 
@@ -51,16 +52,29 @@ def test_filter_rejects_bad_parameters() -> None:
 
 def test_tracker_with_smoothing_reports_filtered_poses() -> None:
     cam = default_camera()
-    t = Tracker(
-        cam,
-        [MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")))],
-        smoothing=OneEuroPoseFilter(),
-    )
+    specs = [MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")))]
+    t = Tracker(cam, specs, smoothing=OneEuroPoseFilter())
+    raw = Tracker(cam, specs)
     rot, tr = pose_at(25, 10, 400)
-    for k in range(3):
-        f = render_marker_frame(cam, hiro_image(), rot, tr, noise_sigma=3, seed=k)
-        m = t.process(f.image, timestamp_s=k / 30).get("hiro")
-        assert m is not None
+    frames = [
+        render_marker_frame(cam, hiro_image(), rot, tr, noise_sigma=3, seed=k).image
+        for k in range(3)
+    ]
+    for k, image in enumerate(frames):
+        m = t.process(image, timestamp_s=k / 30).get("hiro")
+        r = raw.process(image).get("hiro")
+        assert m is not None and r is not None
         assert rotation_error_deg(m.rotation, rot) < 1.0
-        assert np.all(np.isfinite(m.modelview))
-    t.reset()
+        # Corners and error_px are the frame's; the pose and its modelview are filtered.
+        np.testing.assert_array_equal(m.corners, r.corners)
+        assert m.error_px == r.error_px
+        np.testing.assert_allclose(m.modelview, modelview_from_pose(m.rotation, m.translation))
+        if k == 0:  # a marker's first pose passes through
+            np.testing.assert_allclose(m.translation, r.translation)
+        else:
+            assert not np.allclose(m.translation, r.translation, rtol=0, atol=1e-9)
+    t.reset()  # forgets the history: the next pose passes through again
+    m = t.process(frames[2], timestamp_s=3 / 30).get("hiro")
+    r = raw.process(frames[2]).get("hiro")
+    assert m is not None and r is not None
+    np.testing.assert_allclose(m.translation, r.translation)
