@@ -31,6 +31,7 @@ import enum
 import hashlib
 import os
 import re
+import shutil
 import tempfile
 import threading
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -302,12 +303,7 @@ def resolve_profile(device: Any) -> Any:
         raise ConfigError(f"device must be a profile name or DeviceProfile, got {device!r}")
     from ..device.profile import load_profile
 
-    try:
-        return load_profile(device if isinstance(device, str) else Path(device))
-    except ProfileError:
-        raise
-    except Exception as exc:  # pragma: no cover - defensive: a broken profile module
-        raise ProfileError(f"cannot load device profile {device!r}: {exc}") from exc
+    return load_profile(device if isinstance(device, str) else Path(device))
 
 
 def _limit(profile: Any, key: str) -> int:
@@ -886,23 +882,17 @@ def _run_glslang(
     conf = _conf_path(profile)
     folder = Path(tempfile.mkdtemp(prefix="run-", dir=_scratch()))
     names: dict[str, str] = {}
-    for stage in ("vertex", "fragment"):
-        if stage not in sources:
-            continue
-        src = sources[stage]
-        name = f"{stage[0]}_{src.path.name}"
-        write_text_atomic(folder / name, texts[stage])
-        names[stage] = name
-    rc, out = run_glslang(["-l", "-i", str(conf), *names.values()], cwd=folder)
-    for name in names.values():
-        try:
-            (folder / name).unlink()
-        except OSError:
-            pass
     try:
-        folder.rmdir()
-    except OSError:
-        pass
+        for stage in ("vertex", "fragment"):
+            if stage not in sources:
+                continue
+            src = sources[stage]
+            name = f"{stage[0]}_{src.path.name}"
+            write_text_atomic(folder / name, texts[stage])
+            names[stage] = name
+        rc, out = run_glslang(["-l", "-i", str(conf), *names.values()], cwd=folder)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
     return _parse_output(out, names, rc)
 
 
@@ -1117,7 +1107,7 @@ def _stage_result(
 ) -> ValidationReport:
     stage = src.stage
     own = {str(p) for p in src.files}
-    diags = tuple(d for d in report.diagnostics if d.file in own or (d.file == str(src.path)))
+    diags = tuple(d for d in report.diagnostics if d.file in own)  # files[0] is src.path
     return ValidationReport(
         file=str(src.path),
         stage=stage,
