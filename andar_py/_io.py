@@ -129,6 +129,13 @@ def write_png_atomic(path: str | os.PathLike[str], image: Any) -> Path:
     return write_bytes_atomic(path, buf.tobytes())
 
 
+def _non_empty(folder: Path) -> bool:
+    try:
+        return any(folder.iterdir())
+    except OSError as exc:
+        raise _cannot_write(folder, exc) from None
+
+
 @contextlib.contextmanager
 def atomic_dir(path: str | os.PathLike[str], *, marker: str | None = None) -> Iterator[Path]:
     """Yield a temporary folder beside ``path``; on success it replaces ``path`` whole.
@@ -153,10 +160,10 @@ def atomic_dir(path: str | os.PathLike[str], *, marker: str | None = None) -> It
         or cannot be written.
     """
     dest = Path(path)
-    if dest.exists() and not dest.is_dir():
+    if os.path.lexists(dest) and not is_dir(dest):
         raise FileAccessError(f"cannot write {str(dest)!r}: exists and is not a folder")
-    if marker is not None and dest.is_dir() and any(dest.iterdir()):
-        if not (dest / marker).is_file():
+    if marker is not None and is_dir(dest) and _non_empty(dest):
+        if not is_file(dest / marker):
             raise FileAccessError(
                 f"refusing to replace {str(dest)!r}: a non-empty folder that is not a previous "
                 f"output (it has no {marker!r}); choose an empty or new folder"

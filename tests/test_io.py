@@ -46,3 +46,18 @@ def test_a_regular_file_is_never_replaced_by_a_folder(tmp_path):
         _make_output(notes)
     assert notes.read_text() == "mine\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
+def test_an_unusable_output_name_is_a_file_access_error(tmp_path):
+    with pytest.raises(FileAccessError, match=r"cannot write .*File name too long"):
+        _make_output(tmp_path / ("a" * 300))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_dangling_link_is_refused_before_anything_is_built(tmp_path):
+    link = tmp_path / "out"
+    link.symlink_to(tmp_path / "nowhere")
+    with pytest.raises(FileAccessError, match=r"'.*out'.*not a folder"):
+        with atomic_dir(link, marker="manifest.json"):
+            pytest.fail("the body must not run")
+    assert link.is_symlink()
