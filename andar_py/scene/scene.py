@@ -45,7 +45,7 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 import yaml
@@ -184,7 +184,7 @@ class _Reader:
     def key(self, k: str) -> str:
         return f"{self.path}.{k}" if self.path else k
 
-    def fail(self, msg: str, key: str | None = None) -> None:
+    def fail(self, msg: str, key: str | None = None) -> NoReturn:
         where = self.key(key) if key is not None else (self.path or "<top>")
         raise SceneError(f"{self.source}: {where}: {msg}")
 
@@ -258,7 +258,6 @@ class _Reader:
         ):
             return (float(v[0]), float(v[1]), float(v[2]))
         self.fail(f"expected [r, g, b] in 0..1 or '#rrggbb', got {v!r}", k)
-        raise AssertionError  # unreachable
 
     def child(self, k: str) -> _Reader:
         return _Reader(self.get(k, {}), self.key(k), self.source)
@@ -485,12 +484,24 @@ class Scene:
         return cls(tuple(objects), markers, options, source)
 
     def with_options(self, **changes: Any) -> Scene:
-        """A copy with some render options replaced (e.g. ``depth=DepthMode.PACKED``)."""
+        """A copy with some render options replaced (e.g. ``depth=DepthMode.PACKED``).
+
+        Enum options take the member or its YAML string (``depth="packed"``).
+
+        Raises
+        ------
+        SceneError
+            An unknown option or a value the scene file would not accept for it.
+        """
         known = {f.name for f in fields(RenderOptions)}
         bad = sorted(set(changes) - known)
         if bad:
             raise SceneError(f"{self.source}: render.{bad[0]}: unknown render option")
-        opts = RenderOptions(**{**{f: getattr(self.options, f) for f in known}, **changes})
+        # Checked as the YAML ``render:`` mapping is, so a wrong value is a SceneError naming
+        # the option, not a silently ignored string or a KeyError at render time.
+        merged = {**{f: getattr(self.options, f) for f in known}, **changes}
+        raw = {k: v.value if isinstance(v, enum.Enum) else v for k, v in merged.items()}
+        opts = _read_options(_Reader(raw, "render", self.source))
         return Scene(self.objects, self.markers, opts, self.source)
 
     @property

@@ -162,6 +162,17 @@ def test_with_options_replaces_only_what_is_named():
         s.with_options(bogus=1)
 
 
+def test_with_options_checks_values_as_the_scene_file_does():
+    s = Scene.from_dict({})
+    assert s.with_options(depth="packed").options.depth is DepthMode.PACKED
+    with pytest.raises(SceneError, match=r"<dict>: render\.depth: expected one of .* got 'glass'"):
+        s.with_options(depth="glass")
+    with pytest.raises(SceneError, match=r"render\.cube_face: expected a power of two, got 100"):
+        s.with_options(cube_face=100)
+    with pytest.raises(SceneError, match=r"render\.ssbb: expected one of .* got 'exactly'"):
+        s.with_options(ssbb="exactly")
+
+
 @pytest.mark.parametrize("name", sorted(BUNDLED_SCENES))
 def test_bundled_scenes_load(name):
     s = bundled_scene(name)
