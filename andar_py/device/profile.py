@@ -544,7 +544,7 @@ def _parse(data: dict[str, Any], path: Path) -> DeviceProfile:
         ) from None
 
     limits_node = r.section("limits")
-    unknown = sorted(set(limits_node) - set(LIMIT_KEYS))
+    unknown = sorted(set(limits_node) - set(LIMIT_KEYS), key=str)
     if unknown:
         raise r.fail("limits", f"unknown limit keys {unknown!r}; known: {list(LIMIT_KEYS)}")
     limits = {k: r.integer(f"limits.{k}") for k in LIMIT_KEYS}

@@ -210,6 +210,9 @@ def test_unknown_limit_key_is_rejected(tmp_path):
         ProfileError, match=r"key 'limits': unknown limit keys \['MAX_TEXTUR_SIZE'\]"
     ):
         load_profile(_write(tmp_path, d))
+    d["limits"][7] = {"value": 1, "source": "typo"}  # keys of two types still sort
+    with pytest.raises(ProfileError, match=r"unknown limit keys \[7, 'MAX_TEXTUR_SIZE'\]"):
+        load_profile(_write(tmp_path, d))
 
 
 def test_unknown_format_name_is_rejected(tmp_path):
