@@ -48,9 +48,10 @@ def test_nv21_to_gray_costs_no_copy(benchmark, nv21) -> None:
     data, _ = nv21
     gray = benchmark(frames.nv21_to_gray, data, W, H)
     assert gray.shape == (H, W) and gray.dtype == np.uint8
-    assert np.shares_memory(gray, np.frombuffer(data, np.uint8))
+    shared = np.shares_memory(gray, np.frombuffer(data, np.uint8))
+    benchmark.extra_info["copied_bytes"] = 0 if shared else gray.nbytes
+    assert shared
     np.testing.assert_array_equal(gray.reshape(-1), np.frombuffer(data, np.uint8)[: W * H])
-    benchmark.extra_info["copied_bytes"] = 0
 
 
 def test_nv21_to_bgr_within_target_of_opencv_on_the_same_buffer(benchmark, nv21) -> None:

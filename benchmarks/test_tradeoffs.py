@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from andar_py.studies import _rig, median_ms
-from andar_py.studies._shader_model import Arith, back_maps, reflect_model, refract_model
+from andar_py.studies._shader_model import Arith, reflect_model
 from andar_py.studies.precision import _errors as errors_deg
 from andar_py.studies.ref_fold import fold_cube
 from andar_py.studies.ref_optics import reflect, trace_sphere
@@ -198,11 +198,7 @@ def test_fragment_precision_emulation(benchmark: Any, precision: Precision) -> N
     bound = {Precision.HIGHP: 1e-3, Precision.TEGRA2: 0.05, Precision.MEDIUMP: 0.5}[precision]
     assert np.all(np.isfinite(err)) and float(np.max(err)) < bound  # degrees
     benchmark.extra_info["max_error_deg"] = float(np.max(err))
-    dirs, _, _ = _rig.analytic()
-    back = back_maps(dirs, r.centre, r.radius)
-    refr, _ = refract_model(
-        arith, fr.position, fr.normal, fr.pixels, back, lambda x: x, r.projection, r.size, 1.2
-    )
+    refr, _ = _rig.model_refraction(arith, 1.2, thickness_n=None)
     exact_t = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, 1.2).direction[:, 0]
     # A zero / NaN exit direction (fp16 overflow) counts as 180 degrees, as in the study.
     benchmark.extra_info["refraction_mean_deg"] = float(np.mean(errors_deg(refr, exact_t)[0]))
