@@ -28,6 +28,7 @@ screen-clockwise order (y down); which corner comes first is decided by pattern 
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -283,9 +284,25 @@ def _has_distortion(camera: CameraParams | None) -> bool:
     return bool(np.any(np.asarray(getattr(camera, "dist", np.zeros(5))) != 0.0))
 
 
+@functools.lru_cache(maxsize=8)
+def _cached_lens(camera: CameraParams) -> Lens:
+    return Lens(camera)
+
+
 def as_lens(camera: CameraParams | Lens | None) -> Lens:
-    """Wrap a camera (or None) as a :class:`Lens`; a Lens is returned as is."""
-    return camera if isinstance(camera, Lens) else Lens(camera)
+    """Wrap a camera (or None) as a :class:`Lens`; a Lens is returned as is.
+
+    The Lens of a camera is cached (its undistortion table costs one Newton solve per pixel),
+    so the tracker, the renderer and repeated :func:`find_candidates` calls share one.
+    """
+    if isinstance(camera, Lens):
+        return camera
+    if camera is None:
+        return Lens(None)
+    try:
+        return _cached_lens(camera)
+    except TypeError:  # an unhashable camera-like object
+        return Lens(camera)
 
 
 # ---------------------------------------------------------------------- quads

@@ -67,7 +67,7 @@ class PoseMethod(str, enum.Enum):
 
 
 ESTIMATORS: tuple[str, ...] = tuple(m.value for m in PoseMethod)
-DEFAULT_ESTIMATOR = PoseMethod.IPPE_LM.value
+DEFAULT_ESTIMATOR = PoseMethod.IPPE_LM.value  # meets the accuracy targets in benchmarks/
 
 # ARToolKit constants (config.h / arGetTransMat.c)
 AR_GET_TRANS_MAT_MAX_LOOP_COUNT = 5

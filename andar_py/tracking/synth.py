@@ -26,7 +26,7 @@ import cv2
 import numpy as np
 
 from ..errors import ConfigError
-from .candidates import Lens
+from .candidates import as_lens
 
 if TYPE_CHECKING:
     from ..camera import CameraParams
@@ -157,7 +157,7 @@ def _observed_grid(
     if not getattr(camera, "has_distortion", True):
         return gx, gy
     if (w, h) == (int(camera.width), int(camera.height)):
-        return _lens(camera).ideal_grid(gx, gy)
+        return as_lens(camera).ideal_grid(gx, gy)
     cx = np.arange(-_LUT_STEP, w + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
     cy = np.arange(-_LUT_STEP, h + 2 * _LUT_STEP, _LUT_STEP, dtype=np.float64)
     px, py = np.meshgrid(cx, cy)
@@ -167,11 +167,6 @@ def _observed_grid(
     my = ((gy + _LUT_STEP) / _LUT_STEP).astype(np.float32)
     m = cv2.remap(coarse, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
     return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
-
-
-@functools.lru_cache(maxsize=4)
-def _lens(camera: CameraParams) -> Lens:
-    return Lens(camera)
 
 
 def _as_bgr(image: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:

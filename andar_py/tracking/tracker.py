@@ -24,7 +24,6 @@ BR, BL as printed).
 
 from __future__ import annotations
 
-import functools
 import math
 import time
 from collections.abc import Iterable, Sequence
@@ -47,7 +46,7 @@ from .patterns import (
     interior_grid,
     normalize_samples,
 )
-from .pose import ESTIMATORS, estimate_pose
+from .pose import DEFAULT_ESTIMATOR, ESTIMATORS, estimate_pose
 from .smoothing import OneEuroPoseFilter
 
 if TYPE_CHECKING:
@@ -62,7 +61,6 @@ __all__ = [
     "TrackingResult",
 ]
 
-DEFAULT_ESTIMATOR = "ippe+lm"  # see Tracker: meets the accuracy targets in benchmarks/
 MIN_CONFIDENCE = 0.5  # ARToolKit's cut-off (AR_CONFIDENCE_CUTOFF_DEFAULT)
 SAMPLE_SUPERSAMPLE = 2  # samples per template cell per axis when reading a candidate
 ALIGN_BELOW = 0.75  # a best match under this confidence gets its interior aligned (see _align)
@@ -209,11 +207,6 @@ class TrackingResult:
 
 
 # ---------------------------------------------------------------------- utilities
-@functools.lru_cache(maxsize=8)
-def _lens_for(camera: CameraParams) -> _cand.Lens:
-    return _cand.Lens(camera)
-
-
 def as_gray_frame(frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
     """Validate a frame; return ``(gray (H, W) uint8, bgr (H, W, 3) uint8 or None)``.
 
@@ -336,7 +329,7 @@ class Tracker:
         if not (math.isfinite(ma) and ma >= 16.0):
             raise ConfigError(f"min_area must be >= 16 px², got {min_area!r}")
         self.min_area = ma
-        self._lens = _lens_for(camera)
+        self._lens = _cand.as_lens(camera)
         if self._lens.distorted:
             self._lens.table()  # built here, once per camera, not inside the first frame's time
         # Templates grouped by resolution: (rows = spec × orientation) matrices.
