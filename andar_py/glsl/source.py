@@ -453,7 +453,7 @@ def load_manifest(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
             raise FormatError(f"{where}: program name {name!r} must be an identifier")
         if not isinstance(prog, dict):
             raise FormatError(f"{where}: {key} must be a mapping, got {prog!r}")
-        unknown = sorted(set(prog) - _PROGRAM_KEYS)
+        unknown = sorted(set(prog) - _PROGRAM_KEYS, key=str)
         if unknown:
             raise FormatError(f"{where}: {key}: unknown key {unknown[0]!r}")
         entry: dict[str, Any] = {}
@@ -481,7 +481,7 @@ def _check_variant(variant: Any, key: str, where: str) -> dict[str, Any]:
         variant = {}
     if not isinstance(variant, dict):
         raise FormatError(f"{where}: {key} must be a mapping, got {variant!r}")
-    unknown = sorted(set(variant) - _VARIANT_KEYS)
+    unknown = sorted(set(variant) - _VARIANT_KEYS, key=str)
     if unknown:
         raise FormatError(f"{where}: {key}: unknown key {unknown[0]!r}")
     defines = variant.get("defines") or {}

@@ -155,6 +155,7 @@ def test_shipped_manifest_parses_with_every_key():
             "programs:\n  p:\n    vertex: a.vert\n    bogus: 1\n",
             r"programs\.p: unknown key 'bogus'",
         ),
+        ("programs:\n  p: {1: x, bogus: y}\n", r"programs\.p: unknown key 1"),
         ("programs: [\n", "not valid YAML"),
     ],
 )
