@@ -417,9 +417,10 @@ def from_planes(planes: Sequence[Plane | tuple[Any, ...]], width: int, height: i
         row, or a buffer shorter than its strides need (the message names both sizes).
     """
     w, h = _check_size(width, height)
-    if isinstance(planes, str | bytes) or len(planes) != 3:
-        n = len(planes) if not isinstance(planes, str | bytes) else type(planes).__name__
-        raise FormatError(f"YUV_420_888 needs 3 planes (Y, U, V), got {n!r}")
+    n = None if isinstance(planes, str | bytes) or not hasattr(planes, "__len__") else len(planes)
+    if n != 3:
+        got = type(planes).__name__ if n is None else n
+        raise FormatError(f"YUV_420_888 needs 3 planes (Y, U, V), got {got!r}")
     y = _plane_from(planes[0], "Y", h, w)
     if y.strides[1] != 1:
         raise FormatError(

@@ -327,6 +327,8 @@ def test_y_plane_pixel_stride_must_be_one() -> None:
 def test_plane_count_must_be_three() -> None:
     with pytest.raises(FormatError, match=r"needs 3 planes \(Y, U, V\), got 2"):
         frames.from_planes([(bytes(W * H), W, 1), (bytes(W * H), W, 2)], W, H)
+    with pytest.raises(FormatError, match=r"needs 3 planes \(Y, U, V\), got 'int'"):
+        frames.from_planes(3, W, H)  # type: ignore[arg-type]
 
 
 # ------------------------------------------------------------------------------- GPU path
