@@ -21,21 +21,15 @@ __all__ = [
     "DEPTH_COMPONENT",
     "GL_COLOR_ATTACHMENT0",
     "GL_FRAMEBUFFER",
-    "GL_FRAMEBUFFER_COMPLETE",
-    "GL_TEXTURE_2D",
     "GL_TEXTURE_CUBE_MAP_POSITIVE_X",
     "attach_cube_face",
-    "attach_texture_2d",
-    "framebuffer_status",
     "renderbuffer_depth_bits",
     "set_depth_storage",
 ]
 
 GL_FRAMEBUFFER = 0x8D40
 GL_COLOR_ATTACHMENT0 = 0x8CE0
-GL_TEXTURE_2D = 0x0DE1
 GL_TEXTURE_CUBE_MAP_POSITIVE_X = 0x8515  # +X, -X, +Y, -Y, +Z, -Z follow in that order
-GL_FRAMEBUFFER_COMPLETE = 0x8CD5
 GL_RENDERBUFFER = 0x8D41
 GL_RENDERBUFFER_DEPTH_SIZE = 0x8D54
 #: Sized depth formats by bits (moderngl always allocates DEPTH_COMPONENT24).
@@ -61,8 +55,6 @@ def _gl() -> Any:
             ctypes.c_int,
         ]
         lib.glFramebufferTexture2D.restype = None
-        lib.glCheckFramebufferStatus.argtypes = [ctypes.c_uint]
-        lib.glCheckFramebufferStatus.restype = ctypes.c_uint
         lib.glBindRenderbuffer.argtypes = [ctypes.c_uint, ctypes.c_uint]
         lib.glBindRenderbuffer.restype = None
         lib.glRenderbufferStorage.argtypes = [
@@ -93,18 +85,6 @@ def attach_cube_face(cube_glo: int, face: int, level: int = 0) -> None:
     _gl().glFramebufferTexture2D(
         GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_CUBE_MAP_POSITIVE_X + face, cube_glo, level
     )
-
-
-def attach_texture_2d(tex_glo: int, level: int = 0) -> None:
-    """Attach 2D texture ``tex_glo`` to colour 0 of the bound framebuffer (undoes a face)."""
-    _gl().glFramebufferTexture2D(
-        GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex_glo, level
-    )
-
-
-def framebuffer_status() -> int:
-    """``glCheckFramebufferStatus(GL_FRAMEBUFFER)`` of the bound framebuffer."""
-    return int(_gl().glCheckFramebufferStatus(GL_FRAMEBUFFER))
 
 
 def set_depth_storage(rb_glo: int, bits: int, size: tuple[int, int]) -> None:
