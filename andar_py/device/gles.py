@@ -126,6 +126,7 @@ _MODES = {
     "triangle_fan": ("TRIANGLE_FAN", lambda v: max(v - 2, 0)),
 }
 _DEPTH_FUNCS = {"<", "<=", ">", ">=", "==", "!=", "always", "never"}
+_SAMPLER_GL_TYPES = (0x8B5E, 0x8B60)  # GL_SAMPLER_2D, GL_SAMPLER_CUBE
 
 
 class Mode(str, enum.Enum):
@@ -1399,7 +1400,7 @@ class DeviceContext:
             name
             for name in prog_gl
             if isinstance(prog_gl[name], self._mgl.Uniform)
-            and getattr(prog_gl[name], "gl_type", 0) in (0x8B5E, 0x8B60)  # 2D, cube samplers
+            and getattr(prog_gl[name], "gl_type", 0) in _SAMPLER_GL_TYPES
         )
         self._builder.create("program", label)
         return Program(
@@ -1876,7 +1877,7 @@ def _fallback_analysis(
             attrs += {16: 4, 9: 3}.get(m.dimension, 1) * max(m.array_length, 1)
         elif isinstance(m, mgl.Uniform):
             n = {16: 4, 9: 3}.get(m.dimension, 1) * max(m.array_length, 1)
-            is_sampler = getattr(m, "gl_type", 0) in (0x8B5E, 0x8B60)
+            is_sampler = getattr(m, "gl_type", 0) in _SAMPLER_GL_TYPES
             for stage, t in (("vertex", v_act), ("fragment", f_act)):
                 if re.search(rf"\b{re.escape(name.split('[')[0])}\b", t):
                     if is_sampler:
