@@ -27,6 +27,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from .candidates import as_lens
+from .pose import marker_points
 
 if TYPE_CHECKING:
     from ..camera import CameraParams
@@ -76,9 +77,8 @@ class SynthFrame:
 
 
 def marker_corners_3d(size_mm: float) -> np.ndarray:
-    """Marker-frame corners TL, TR, BR, BL, (4, 3) float64 mm (z = 0)."""
-    h = 0.5 * float(size_mm)
-    return np.array([[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]])
+    """Marker-frame corners TL, TR, BR, BL, (4, 3) float64 mm (z = 0): the pose model's."""
+    return marker_points(size_mm)
 
 
 def look_at(
