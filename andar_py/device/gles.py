@@ -425,7 +425,7 @@ class DeviceContext:
                 if isinstance(event, Draw):
                     self._builder.events[index] = replace(event, fragments=int(query.samples))
             finally:
-                query.release() if hasattr(query, "release") else None
+                _release_query(query)
 
     @property
     def strict(self) -> bool:
@@ -1688,7 +1688,7 @@ class DeviceContext:
             finally:
                 fb.gl.depth_mask = old_dm
                 if count or not measured:
-                    query.release() if hasattr(query, "release") else None
+                    _release_query(query)
                     query = None
         for s in snapshots:
             s.release()
@@ -1742,6 +1742,13 @@ def _luminance_swizzle(tex_gl: Any, components: int) -> None:
         tex_gl.swizzle = "RRR1"
     elif components == 2:
         tex_gl.swizzle = "RRRG"
+
+
+def _release_query(query: Any) -> None:
+    """Release a samples-passed query where moderngl's Query has ``release`` (5.13 has not)."""
+    release = getattr(query, "release", None)
+    if release is not None:
+        release()
 
 
 def _no_mip(min_filter: str) -> str:
