@@ -206,12 +206,17 @@ def test_tracking_against_aruco_ippe(benchmark, setup) -> None:
         ms = float(best.mean()) * 1e3
         errs = np.array([_errors(m.rotation, m.translation, f) for m, f in zip(res, ours) if m])
         key = f"{estimator}{'' if subpixel else '_no_subpixel'}"
-        info[f"variant_{key}"] = {
+        variant = {
             "ms_per_frame": round(ms, 3),
             "detection": sum(m is not None for m in res) / len(ours),
             "median_rotation_error_deg": round(float(np.median(errs[:, 0])), 4),
             "median_translation_error_pct": round(100 * float(np.median(errs[:, 1])), 4),
         }
+        info[f"variant_{key}"] = variant
+        # Every variant must still track (contour-only corners cost about 1 % of distance).
+        assert variant["detection"] >= 0.95, (key, variant)
+        assert variant["median_rotation_error_deg"] < 1.0, (key, variant)
+        assert variant["median_translation_error_pct"] < 2.0, (key, variant)
     benchmark.extra_info.update(info)
     print(info)
     # Outputs must be right (the targets themselves are reported, not timed assertions).
