@@ -61,8 +61,10 @@ def test_report_names_the_fitted_parameters_and_flags_misses():
     assert rows["xoom"].calibrated == ()
     empty = calibration_report({"xoom": FrameTrace()}, tolerance=0.0)
     assert empty.rows[0].within  # an empty frame on the Xoom is vsync-capped at 60
-    slow = calibration_report({"droid": effect_trace("refraction", "xoom")}, tolerance=0.01)
-    assert "OUTSIDE" in slow.to_text() or slow.ok
+    # an empty frame on the Harmony pays only the per-frame overhead: far above 12 FPS
+    miss = calibration_report({"harmony": FrameTrace()}, tolerance=0.01)
+    assert not miss.ok and not miss.rows[0].within and miss.rows[0].residual > 0.01
+    assert "OUTSIDE ±1%" in miss.to_text()
 
 
 def test_calibration_report_rejects_devices_without_a_paper_figure():
