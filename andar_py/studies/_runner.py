@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from .._io import write_json_atomic, write_png_atomic, write_text_atomic
+from .._io import is_dir, write_json_atomic, write_png_atomic, write_text_atomic
 from ..errors import ConfigError
 from ._core import Progress, StudyConfig, StudyResult, StudyUnavailable
 
@@ -78,7 +79,7 @@ def run_tradeoffs(args: Any) -> int:
     quick = bool(getattr(args, "quick", False))
     as_json = bool(getattr(args, "json", False))
     names = getattr(args, "studies", None) or STUDY_NAMES
-    if out.exists() and not out.is_dir():
+    if os.path.lexists(out) and not is_dir(out):
         raise ConfigError(f"--out {str(out)!r} exists and is not a folder")
     results, skipped = run_studies(names, quick=quick, progress=True)
     command = "andar bench tradeoffs" + (" --quick" if quick else "") + f" --out {out}"
