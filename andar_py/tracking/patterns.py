@@ -299,7 +299,11 @@ class Pattern:
                 f"resolution must be an integer {MIN_RESOLUTION}..{MAX_RESOLUTION}, "
                 f"got {resolution!r}"
             )
-        if not 0.0 < float(border_fraction) < 0.5:
+        try:
+            bf_ok = 0.0 < float(border_fraction) < 0.5
+        except (TypeError, ValueError):
+            bf_ok = False
+        if not bf_ok:
             raise ConfigError(f"border_fraction must be in (0, 0.5), got {border_fraction!r}")
         h, w = img.shape[:2]
         grid = interior_grid(int(resolution), float(border_fraction), SUPERSAMPLE)

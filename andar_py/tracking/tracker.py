@@ -293,7 +293,17 @@ class Tracker:
                     f"camera must be a CameraParams, got {type(camera).__name__} (no {attr!r})"
                 )
         self.camera = camera
-        self.specs: tuple[MarkerSpec, ...] = tuple(specs)
+        if isinstance(specs, MarkerSpec):
+            raise ConfigError(
+                f"specs must be a sequence of MarkerSpec (e.g. [spec]), got the single "
+                f"MarkerSpec {specs.name!r}"
+            )
+        try:
+            self.specs: tuple[MarkerSpec, ...] = tuple(specs)
+        except TypeError:
+            raise ConfigError(
+                f"specs must be a sequence of MarkerSpec, got {type(specs).__name__}"
+            ) from None
         for s in self.specs:
             if not isinstance(s, MarkerSpec):
                 raise ConfigError(f"specs must be MarkerSpec objects, got {type(s).__name__}")
@@ -469,8 +479,19 @@ class Tracker:
         ------
         TrackingError
             Wrong dtype, shape, or a size that differs from the camera's.
+        ConfigError
+            A ``timestamp_s`` that is not a finite number.
         """
         t0 = time.perf_counter()
+        if timestamp_s is not None:
+            try:
+                ts_ok = math.isfinite(float(timestamp_s))
+            except (TypeError, ValueError):
+                ts_ok = False
+            if not ts_ok:
+                raise ConfigError(
+                    f"timestamp_s must be a finite number of seconds, got {timestamp_s!r}"
+                )
         gray, bgr = as_gray_frame(frame)
         h, w = gray.shape
         if (w, h) != (int(self.camera.width), int(self.camera.height)):

@@ -148,3 +148,5 @@ def test_bad_arguments_raise_config_errors() -> None:
         Pattern.from_image(np.zeros((40, 40), np.uint8), resolution=8)
     with pytest.raises(ConfigError, match="border_fraction"):
         Pattern.from_image(np.zeros((40, 40), np.uint8), border_fraction=0.5)
+    with pytest.raises(ConfigError, match=r"border_fraction must be in \(0, 0\.5\), got 'x'"):
+        Pattern.from_image(np.zeros((40, 40), np.uint8), border_fraction="x")  # type: ignore[arg-type]

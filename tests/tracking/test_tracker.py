@@ -327,6 +327,16 @@ def test_bad_tracker_options_raise_config_errors(camera) -> None:
         MarkerSpec("x", HIRO, -3)
     with pytest.raises(ConfigError, match="non-empty string"):
         MarkerSpec("", HIRO)
+    with pytest.raises(ConfigError, match=r"sequence of MarkerSpec \(e\.g\. \[spec\]\).*'hiro'"):
+        Tracker(camera, spec)  # type: ignore[arg-type]
+    with pytest.raises(ConfigError, match="sequence of MarkerSpec, got NoneType"):
+        Tracker(camera, None)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("ts", ["x", float("nan"), float("inf"), [0.1]])
+def test_bad_timestamps_raise_config_errors(tracker, ts) -> None:
+    with pytest.raises(ConfigError, match="timestamp_s must be a finite number"):
+        tracker.process(np.array(default_frame().image), timestamp_s=ts)
 
 
 def test_tracker_without_markers_returns_empty_results(camera) -> None:
