@@ -81,10 +81,10 @@ def run(cfg: StudyConfig) -> StudyResult:
     """Run the depth study (see the module docstring)."""
     try:
         from ..camera import FAR_MM, NEAR_MM
-        from ..scene import RenderOptions
     except ImportError as exc:
         raise StudyUnavailable(f"depth: {exc}") from exc
-    del RenderOptions  # imported to fail early when the scene package is missing
+    # What the library's depth option picks on each source (RenderOptions().depth).
+    default_mode = _rig.defaults().depth.value  # "auto" | "texture" | "packed"
     r = _rig.rig()
     fr = _rig.fragments()
     _, mask, _ = _rig.analytic()
@@ -101,21 +101,16 @@ def run(cfg: StudyConfig) -> StudyResult:
     nowhere = lambda p: bool(p.has_extension("GL_OES_depth_texture"))  # noqa: E731
     # value, decode, GPU depth mode timed, availability, emulated on llvmpipe, default on
     sources = ("here", *DEVICES)
-    has_tex = {
-        src: load_profile(_rig.REFERENCE_DEVICE if src == "here" else src).has_extension(
-            "GL_OES_depth_texture"
-        )
-        for src in sources
+    profiles = {
+        src: load_profile(_rig.REFERENCE_DEVICE if src == "here" else src) for src in sources
     }
+    has_tex = {src: p.has_extension("GL_OES_depth_texture") for src, p in profiles.items()}
     packs_at = {src: _rig.shader_precision(src, "refract_back.frag") for src in sources}
-
-    # What the library's depth option picks on each source (RenderOptions().depth).
-    mode = _rig.defaults().depth.value  # "auto" | "texture" | "packed"
-    uses_tex = {src: mode == "texture" or (mode == "auto" and has_tex[src]) for src in sources}
-    depth_bits = {
-        src: int(load_profile(_rig.REFERENCE_DEVICE if src == "here" else src).depth_bits)
+    uses_tex = {
+        src: default_mode == "texture" or (default_mode == "auto" and has_tex[src])
         for src in sources
     }
+    depth_bits = {src: int(p.depth_bits) for src, p in profiles.items()}
 
     def packed_default(prec: Precision) -> tuple[str, ...]:
         return tuple(s for s in sources if not uses_tex[s] and packs_at[s] is prec)
