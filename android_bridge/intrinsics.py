@@ -280,9 +280,7 @@ class DisplayTransform:
 
     def apply_points(self, points: Any) -> np.ndarray:
         """(N, 2) float64 camera-image pixels → displayed-image pixels."""
-        p = np.asarray(points, dtype=np.float64)
-        if p.ndim != 2 or p.shape[1] != 2:
-            raise ConfigError(f"points must have shape (N, 2), got {np.shape(points)!r}")
+        p = _points(points)
         A = self.pixel_matrix
         return p @ A[:2, :2].T + A[:2, 2]
 
@@ -436,11 +434,20 @@ class DisplayTransform:
 
     def inverse_points(self, points: Any) -> np.ndarray:
         """(N, 2) float64 displayed-image pixels → camera-image pixels (e.g. a touch point)."""
-        p = np.asarray(points, dtype=np.float64)
-        if p.ndim != 2 or p.shape[1] != 2:
-            raise ConfigError(f"points must have shape (N, 2), got {np.shape(points)!r}")
+        p = _points(points)
         A = self.pixel_matrix
         return (p - A[:2, 2]) @ A[:2, :2]
+
+
+def _points(points: Any) -> np.ndarray:
+    """``points`` as (N, 2) float64; ConfigError naming the shape or value otherwise."""
+    try:
+        p = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError(f"points must be (N, 2) numbers, got {points!r}") from None
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ConfigError(f"points must have shape (N, 2), got {np.shape(points)!r}")
+    return p
 
 
 def _ndc_to_pixel(camera: CameraParams, viewport_exact: bool) -> np.ndarray:

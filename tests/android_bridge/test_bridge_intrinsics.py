@@ -231,3 +231,18 @@ def test_a_v3_camera_with_an_aspect_factor_rotates_by_180_but_not_by_90() -> Non
     np.testing.assert_allclose(got, t.apply_points(_observed(cam)), atol=1e-9)
     with pytest.raises(ConfigError, match=r"v3 camera with aspect factor ar=1\.02 by 90 degrees"):
         DisplayTransform(640, 480, 90).apply_camera(cam)
+
+
+@pytest.mark.parametrize(
+    ("points", "message"),
+    [
+        ([[1.0, 2.0, 3.0]], r"points must have shape \(N, 2\), got \(1, 3\)"),
+        ([["a", "b"]], r"points must be \(N, 2\) numbers, got \[\['a', 'b'\]\]"),
+    ],
+)
+def test_bad_points_raise_config_error_both_ways(points: object, message: str) -> None:
+    t = DisplayTransform(640, 480, 90)
+    with pytest.raises(ConfigError, match=message):
+        t.apply_points(points)
+    with pytest.raises(ConfigError, match=message):
+        t.inverse_points(points)
