@@ -176,8 +176,17 @@ def _distort_opencv(
     return fx * xd + skew * yd + cx, fy * yd + cy
 
 
+def _float_array(value: Any, name: str) -> np.ndarray:
+    """``value`` as a float64 array (not copied when it is one); ConfigError naming ``name``
+    when it holds no numbers (strings, ragged nesting, None inside)."""
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name} must hold numbers, got {value!r:.80}") from None
+
+
 def _as_points(pts: Any, name: str, dim: int = 2) -> np.ndarray:
-    arr = np.asarray(pts, dtype=np.float64)
+    arr = _float_array(pts, name)
     if arr.ndim == 1 and arr.shape[0] == dim:
         arr = arr[None, :]
     if arr.ndim != 2 or arr.shape[1] != dim:
@@ -277,7 +286,7 @@ class CameraParams:
     def __post_init__(self) -> None:
         where = repr(self.source) if self.source else "CameraParams"
         w, h = _check_size(self.width, self.height, where, ConfigError)
-        K = np.array(self.K, dtype=np.float64)
+        K = _float_array(self.K, f"{where}: K")
         if K.shape != (3, 3):
             raise ConfigError(f"{where}: K must have shape (3, 3), got {np.shape(self.K)!r}")
         if not np.all(np.isfinite(K)):
@@ -298,7 +307,7 @@ class CameraParams:
                 f"{where}: focal lengths must be >= {MIN_FOCAL_PX:g} px, "
                 f"got {K[0, 0]!r}, {K[1, 1]!r}"
             )
-        dist = np.array(self.dist, dtype=np.float64).reshape(-1)
+        dist = _float_array(self.dist, f"{where}: dist").reshape(-1).copy()
         if dist.shape == (4,):
             dist = np.append(dist, 0.0)
         if dist.shape != (5,):
@@ -310,15 +319,21 @@ class CameraParams:
             raise ConfigError(f"{where}: dist contains non-finite values: {dist.tolist()!r}")
         if np.any(np.abs(dist) > MAX_ABS_PARAM):
             raise ConfigError(f"{where}: implausible dist {dist.tolist()!r}")
-        model = DistortionModel(self.model)
-        factors = tuple(float(v) for v in self.factors)
+        try:
+            model = DistortionModel(self.model)
+        except ValueError:
+            raise ConfigError(
+                f"{where}: unknown distortion model {self.model!r} "
+                f"(expected one of {[m.value for m in DistortionModel]!r})"
+            ) from None
+        factors = tuple(_float_array(self.factors, f"{where}: factors").reshape(-1).tolist())
         version = model.artoolkit_version
         if version is None:
             if factors:
                 raise ConfigError(f"{where}: OPENCV model takes no ARToolKit factors")
         else:
             _validate_factors(version, factors, where)
-        frame = tuple(float(v) for v in self.frame)
+        frame = tuple(_float_array(self.frame, f"{where}: frame").reshape(-1).tolist())
         if (
             len(frame) != 4
             or not all(math.isfinite(v) for v in frame)
@@ -418,7 +433,7 @@ class CameraParams:
         ``dist`` is fitted to the native model (see the class docstring).
         """
         where = repr(source) if source else "CameraParams.from_artoolkit"
-        m = np.asarray(mat, dtype=np.float64)
+        m = _float_array(mat, f"{where}: mat")
         if m.shape == (3, 4):
             if np.any(m[:, 3] != 0.0):
                 raise FormatError(
@@ -430,7 +445,7 @@ class CameraParams:
         if not np.all(np.isfinite(m)):
             raise FormatError(f"{where}: non-finite value in mat {m.tolist()!r}")
         model = DistortionModel.from_version(version)
-        fac = tuple(float(v) for v in factors)
+        fac = tuple(_float_array(factors, f"{where}: factors").reshape(-1).tolist())
         _validate_factors(int(version), fac, where)
         if m[1, 0] != 0.0 or m[2, 0] != 0.0 or m[2, 1] != 0.0:
             raise FormatError(f"{where}: mat is not an upper-triangular K [I|0]: {m.tolist()!r}")

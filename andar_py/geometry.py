@@ -23,12 +23,13 @@ for ARToolKit's own ``(w-1)``-based matrix.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from .camera import _as_points
+from .camera import _as_points, _float_array
 from .errors import ConfigError
 
 __all__ = [
@@ -51,7 +52,7 @@ _BOX_EDGES = np.array(
 
 
 def _matrix(m: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
-    arr = np.asarray(m, dtype=np.float64)
+    arr = _float_array(m, name)
     if arr.shape != shape:
         raise ConfigError(f"{name} must have shape {shape!r}, got {np.shape(m)!r}")
     if not np.all(np.isfinite(arr)):
@@ -98,9 +99,15 @@ def modelview_from_pose(rotation: Any, translation: Any, *, scale: float = 1.0) 
         "translation",
         (3,),
     )
+    try:
+        k = float(scale)
+    except (TypeError, ValueError):
+        k = math.nan
+    if not math.isfinite(k):
+        raise ConfigError(f"scale must be a finite number, got {scale!r}")
     M = np.eye(4)
     M[:3, :3] = R
-    M[:3, 3] = t * float(scale)
+    M[:3, 3] = t * k
     M[1:3, :] *= -1.0
     return M
 

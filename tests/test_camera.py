@@ -703,3 +703,30 @@ def test_constructor_validates_intrinsics() -> None:
         CameraParams(640, 480, [[1, 0, 0], [1, 1, 0], [0, 0, 1]], np.zeros(5))
     with pytest.raises(ConfigError, match="dist must be"):
         CameraParams(640, 480, np.eye(3), np.zeros(3))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"K": "abc"}, r"K must hold numbers, got 'abc'"),
+        ({"K": [[1, 2], [3]]}, r"K must hold numbers"),
+        ({"dist": ["k1", 0, 0, 0]}, r"dist must hold numbers"),
+        ({"model": "fisheye"}, r"unknown distortion model 'fisheye'"),
+        ({"model": "artoolkit-v1", "factors": ["a"]}, r"factors must hold numbers"),
+        ({"frame": 1}, r"frame must be 4 finite values"),
+    ],
+)
+def test_non_numeric_constructor_arguments_raise_config_errors(kwargs: dict, match: str) -> None:
+    args = {"K": [[500.0, 0, 320], [0, 500, 240], [0, 0, 1]], "dist": np.zeros(5), **kwargs}
+    with pytest.raises(ConfigError, match=match):
+        CameraParams(640, 480, **args)
+
+
+def test_non_numeric_points_raise_config_errors() -> None:
+    cam = CameraParams.from_fov(640, 480, 60.0)
+    with pytest.raises(ConfigError, match=r"project: points_cam must hold numbers"):
+        cam.project("abc")
+    with pytest.raises(ConfigError, match=r"observed_to_ideal: pts must hold numbers"):
+        cam.observed_to_ideal([["a", "b"]])
+    with pytest.raises(ConfigError, match=r"mat must hold numbers"):
+        CameraParams.from_artoolkit(640, 480, "abc", 1, [320.0, 240.0, 1.0, 1.0])

@@ -264,3 +264,13 @@ def test_ssbb_exact_validates_faces(cam: CameraParams) -> None:
     with pytest.raises(ConfigError, match="size must be"):
         ssbb_exact(V, np.array([[0, 1, 2]]), mv, P, (0, 10))
     assert ssbb_exact(V, np.zeros((0, 3), dtype=int), mv, P, SIZE) is None
+
+
+def test_non_numeric_or_non_finite_arguments_raise_config_errors() -> None:
+    with pytest.raises(ConfigError, match=r"rotation must hold numbers"):
+        modelview_from_pose("R", [0.0, 0.0, 400.0])
+    for scale in ("a", float("nan"), float("inf")):
+        with pytest.raises(ConfigError, match=r"scale must be a finite number"):
+            modelview_from_pose(np.eye(3), [0.0, 0.0, 400.0], scale=scale)
+    with pytest.raises(ConfigError, match=r"Aabb\.lo must hold numbers"):
+        Aabb("lo", [1.0, 1.0, 1.0])
