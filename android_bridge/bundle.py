@@ -150,6 +150,11 @@ def _slug(defines: Mapping[str, str]) -> str:
     return re.sub(r"[^a-z0-9_.-]+", "_", "-".join(parts))
 
 
+def _json_bytes(obj: Any) -> bytes:
+    """The bundle's JSON encoding: sorted keys, 2-space indent, a final newline (reproducible)."""
+    return (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode("utf-8")
+
+
 def _sha256(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
@@ -169,7 +174,7 @@ class _Writer:
         return rel
 
     def json(self, rel: str, obj: Any) -> str:
-        return self.bytes(rel, (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode("utf-8"))
+        return self.bytes(rel, _json_bytes(obj))
 
 
 def _relative_source(path: Path, shader_root: Path) -> str:
@@ -445,10 +450,7 @@ def build_bundle(
             "andar_py": __version__,
             "files": [f.to_json() for f in files],
         }
-        write_bytes_atomic(
-            tmp / MANIFEST_NAME,
-            (json.dumps(manifest, indent=2, sort_keys=True) + "\n").encode("utf-8"),
-        )
+        write_bytes_atomic(tmp / MANIFEST_NAME, _json_bytes(manifest))
     return BundleReport(dest, profile.name, files, n_prog, n_var, n_skip, tuple(sorted(entries)))
 
 
