@@ -222,16 +222,14 @@ def as_gray_frame(frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
         )
     if frame.ndim == 3 and frame.shape[2] == 1:
         frame = frame[..., 0]
-    if frame.ndim == 2:
-        if frame.shape[0] < 3 or frame.shape[1] < 3:
-            raise TrackingError(f"frame is too small to track: shape {frame.shape!r}")
-        return np.ascontiguousarray(frame), None
-    if frame.ndim != 3 or frame.shape[2] not in (3, 4):
+    if frame.ndim != 2 and (frame.ndim != 3 or frame.shape[2] not in (3, 4)):
         raise TrackingError(
             f"frame must be (H, W) grey, (H, W, 3) BGR or (H, W, 4) BGRA, got shape {frame.shape!r}"
         )
     if frame.shape[0] < 3 or frame.shape[1] < 3:
         raise TrackingError(f"frame is too small to track: shape {frame.shape!r}")
+    if frame.ndim == 2:
+        return np.ascontiguousarray(frame), None
     bgr = np.ascontiguousarray(frame[..., :3])
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY), bgr
 
