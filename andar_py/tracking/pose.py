@@ -44,7 +44,7 @@ from typing import Any
 
 import numpy as np
 
-from ..camera import CameraParams
+from ..camera import CameraParams, _float_array
 from ..errors import AndarError, ConfigError, TrackingError
 
 __all__ = [
@@ -633,8 +633,8 @@ def _as_previous(previous: Any) -> tuple[np.ndarray, np.ndarray] | None:
             raise ConfigError(
                 f"previous must be (rotation, translation) or a pose object, got {previous!r}"
             ) from None
-    R = np.asarray(R, dtype=np.float64)
-    t = np.asarray(t, dtype=np.float64).reshape(-1)
+    R = _float_array(R, "previous rotation")
+    t = _float_array(t, "previous translation").reshape(-1)
     if R.shape != (3, 3) or t.shape != (3,):
         raise ConfigError(
             f"previous pose must be rotation (3, 3) and translation (3,), "
@@ -719,7 +719,7 @@ def estimate_pose(
         ) from None
     if not isinstance(camera, CameraParams):
         raise ConfigError(f"camera must be a CameraParams, got {type(camera).__name__}")
-    c = np.asarray(corners, dtype=np.float64)
+    c = _float_array(corners, "corners")
     if c.shape != (4, 2):
         raise ConfigError(f"corners must have shape (4, 2), got {np.shape(corners)!r}")
     if not np.all(np.isfinite(c)):

@@ -339,6 +339,10 @@ def test_bad_arguments_raise_config_error(cam: CameraParams) -> None:
         estimate_pose(good, cam, SIZE_MM, previous=42)
     with pytest.raises(ConfigError, match="camera must be a CameraParams"):
         estimate_pose(good, "camera_para.dat", SIZE_MM)  # type: ignore[arg-type]
+    with pytest.raises(ConfigError, match="corners must hold numbers"):
+        estimate_pose([["a", "b"]] * 4, cam, SIZE_MM)
+    with pytest.raises(ConfigError, match="previous rotation must hold numbers"):
+        estimate_pose(good, cam, SIZE_MM, previous=("R", np.zeros(3)))
 
 
 def test_ippe_lm_falls_back_to_numpy_lm_when_opencv_refinement_fails(
