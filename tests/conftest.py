@@ -9,11 +9,13 @@ Hypothesis profiles (choose with ``HYPOTHESIS_PROFILE=...``):
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import pytest
+from _support import outside_reads
 from hypothesis import HealthCheck, settings
 
 settings.register_profile(
@@ -32,26 +34,29 @@ settings.register_profile(
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def _find_fixtures() -> Path:
-    """The shared ARToolKit fixtures: $ANDAR_FIXTURES, else ../shared/fixtures beside the repo."""
-    env = os.environ.get("ANDAR_FIXTURES")
-    candidates = [Path(env)] if env else []
-    candidates += [REPO.parent / "shared" / "fixtures", REPO / "shared" / "fixtures"]
-    for c in candidates:
-        if (c / "artoolkit").is_dir():
-            return c
-    raise RuntimeError(
-        "ARToolKit fixtures not found: set ANDAR_FIXTURES to the folder holding 'artoolkit/' "
-        f"(looked in {[str(c) for c in candidates]})"
-    )
+FIXTURES = REPO / "tests" / "fixtures"
 
 
 @pytest.fixture(scope="session")
 def fixtures_dir() -> Path:
-    """Path of ``shared/fixtures`` (holds ``artoolkit/{andar,artoolkitx,nyartoolkit}``)."""
-    return _find_fixtures()
+    """The vendored real-world data files (``tests/fixtures/``; origins in each ``SOURCES.md``).
+
+    Holds ``artoolkit/{andar,artoolkitx,nyartoolkit}``: files other tools wrote, kept in the
+    repository so that a clone with nothing beside it runs the whole suite.
+    """
+    return FIXTURES
+
+
+sys.addaudithook(outside_reads.audit_hook(REPO))
+
+
+@pytest.fixture(autouse=True)
+def _no_reads_outside_the_repo() -> Iterator[None]:
+    """Fail any test that opened a file beside the repository (see ``_support.outside_reads``)."""
+    before = len(outside_reads.REFUSED)
+    yield
+    new = outside_reads.REFUSED[before:]
+    assert not new, f"this test opened files outside the repository: {new}"
 
 
 @pytest.fixture(autouse=True)

@@ -39,7 +39,15 @@ def test_readme_quick_start_is_under_15_lines_and_writes_a_png(tmp_path, monkeyp
     assert (diff > 30).sum() > 2000
 
 
-def test_readme_test_command_is_the_one_ci_runs():
+def _shell_blocks() -> list[str]:
+    return re.findall(r"```\n(.*?)```", README.read_text(encoding="utf-8"), flags=re.S)
+
+
+def test_readme_install_and_test_commands_are_the_ones_ci_runs_in_its_isolated_clone():
     ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8")
-    assert "python -m pytest -q" in README.read_text(encoding="utf-8")
-    assert "\npython -m pytest -q\n" in ci
+    install, test = _shell_blocks()[:2]
+    assert install.strip().endswith("pip install -e '.[test]' && andar demo")
+    assert test.strip() == "python -m pytest -q"
+    isolated = ci[ci.index("git clone") :]  # after the clone into an empty folder
+    assert f"\n{install.strip()}\n" in isolated
+    assert f"\n{test.strip()}\n" in isolated
