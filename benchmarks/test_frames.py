@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 import pytest
 
-from andar_py.tracking.synth import default_frame
+from andar_py.bench.synth import default_frame
 from android_bridge import frames
 
 W, H = 640, 480

@@ -20,8 +20,8 @@ import time
 import numpy as np
 import pytest
 
+from andar_py.bench.scenes import bench_frame, bench_scene
 from andar_py.render import Renderer
-from andar_py.render.bench import bench_frame, bench_scene
 
 SIZE = (640, 480)
 ROUNDS = 21

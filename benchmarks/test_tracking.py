@@ -20,16 +20,16 @@ import cv2
 import numpy as np
 import pytest
 
-from andar_py.camera import CameraParams
-from andar_py.data import data_path
-from andar_py.tracking import MarkerSpec, Pattern, Tracker
-from andar_py.tracking.synth import (
+from andar_py.bench.synth import (
     default_camera,
     hiro_image,
     look_at,
     marker_corners_3d,
     render_marker_frame,
 )
+from andar_py.camera import CameraParams
+from andar_py.data import data_path
+from andar_py.tracking import MarkerSpec, Pattern, Tracker
 
 N_POSES = 40
 SIZE_MM = 80.0

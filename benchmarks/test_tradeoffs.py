@@ -49,9 +49,9 @@ def tracking_frames() -> Any:
 def test_tracking_estimator_and_subpixel(
     benchmark: Any, tracking_frames: Any, estimator: str, subpixel: bool
 ) -> None:
+    from andar_py.bench.synth import hiro_image
     from andar_py.studies.tracking import rotation_error_deg
     from andar_py.tracking import MarkerSpec, Pattern, Tracker
-    from andar_py.tracking.synth import hiro_image
 
     benchmark.group = "tracking"
     camera, frames = tracking_frames

@@ -33,7 +33,7 @@ def test_readme_quick_start_is_under_15_lines_and_writes_a_png(tmp_path, monkeyp
     fps = float(printed.split()[-1])
     assert 0.5 < fps < 60.0
     # Something was drawn over the camera frame where the marker is.
-    from andar_py.tracking.synth import default_frame
+    from andar_py.bench.synth import default_frame
 
     diff = np.abs(image.astype(np.int16) - default_frame().image.astype(np.int16)).sum(axis=2)
     assert (diff > 30).sum() > 2000

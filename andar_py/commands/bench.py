@@ -4,7 +4,7 @@
 refraction) on each device with :func:`andar_py.device.estimate`, prints model FPS and ms with
 the breakdown, the paper's figure beside the reflection rows, and what drawing every FBO pass
 before the screen saves (``order="paper"`` versus ``"fbo_first"``). The traces are real renders
-when the renderer provides ``andar_py.render.bench_trace``, else the hand-built traces of
+when the renderer provides ``andar_py.bench.bench_trace``, else the hand-built traces of
 :mod:`andar_py.device.workloads`; each row says which (``trace``).
 
 ``--json``::
@@ -56,8 +56,8 @@ def bench_devices(
 ) -> dict[str, Any]:
     """The ``andar bench devices --json`` object (see the module docstring)."""
     from ..device.cost import PAPER_FPS, calibration_report, estimate
-    from ..device.profile import load_profile
     from ..device.workloads import EFFECTS, bench_trace
+    from ..profiles import load_profile
 
     rows = []
     reflection: dict[str, Any] = {}
@@ -138,8 +138,8 @@ def _table(result: dict[str, Any]) -> str:
 
 def _fit() -> dict[str, Any]:
     """The calibrated numbers re-fitted on the hand-built reflection traces, beside the files'."""
-    from ..device.profile import load_profile
     from ..device.workloads import fit_calibration
+    from ..profiles import load_profile
 
     out = {}
     for key, value in fit_calibration().items():
@@ -158,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.what == "tradeoffs":
         return _tradeoffs(args)
-    from ..device.profile import profile_names
+    from ..profiles import profile_names
 
     devices = args.device or list(DEFAULT_DEVICES)
     if "all" in devices:

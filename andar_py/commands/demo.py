@@ -1,7 +1,7 @@
 """``andar demo``: the bundled scenes on the bundled Hiro frame → PNGs and a summary.
 
 Renders a reflective sphere, a refractive sphere, and both beside a diffuse cube on the
-synthetic Hiro frame (:func:`andar_py.tracking.synth.default_frame`), writes
+synthetic Hiro frame (:func:`andar_py.bench.synth.default_frame`), writes
 ``<scene>.png``, ``<scene>.yaml`` (the scene, ready for ``andar render``), ``frame.png`` and
 ``summary.json`` / ``summary.txt`` (passes and modelled FPS per device) into ``--out``
 (default ``andar_out/``, replaced atomically), and prints the paths. Needs nothing but the
@@ -31,10 +31,10 @@ def run(args: argparse.Namespace) -> int:
     import yaml
 
     from .._io import atomic_dir, write_png_atomic, write_text_atomic
+    from ..bench.synth import default_camera, default_frame
     from ..cli import emit_json
     from ..render import Renderer
     from ..scene.bundled import BUNDLED_SCENES, bundled_scene
-    from ..tracking.synth import default_camera, default_frame
     from .render import cost_summary, track_and_render
 
     synth = default_frame()

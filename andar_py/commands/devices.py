@@ -73,7 +73,7 @@ def _show(p: Any) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..cli import emit_json
-    from ..device.profile import load_profile, profile_names
+    from ..profiles import load_profile, profile_names
 
     if args.name:
         p = load_profile(args.name)

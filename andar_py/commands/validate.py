@@ -58,7 +58,7 @@ def _parse_defines(items: list[str]) -> dict[str, str]:
 
 
 def _devices(name: str) -> list[Any]:
-    from ..device.profile import load_profile, profile_names
+    from ..profiles import load_profile, profile_names
 
     names = profile_names() if name == ALL_DEVICES else [name]
     return [load_profile(n) for n in names]

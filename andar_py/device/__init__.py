@@ -1,6 +1,6 @@
 """Device profiles, the profile-guarded GLES context, frame traces and the cost model.
 
-``profile``  loads ``profiles/*.yaml`` into frozen :class:`DeviceProfile` values;
+``profile``  re-exported from :mod:`andar_py.profiles` (the data layer below this one);
 ``gles``     :class:`DeviceContext`, the only way the renderer creates GL objects and draws;
 ``trace``    :class:`FrameTrace`, the ordered record of a frame's GL events;
 ``cost``     :func:`estimate`, a trace × a profile → :class:`FrameCost` (pure arithmetic).
@@ -13,10 +13,10 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from .profile import (
+from ..profiles import (
     CalibratedParameter,
     DeviceProfile,
-    Renderer,
+    RendererKind,
     load_profile,
     profile_names,
 )
@@ -34,7 +34,7 @@ _LAZY = {
 __all__ = [
     "CalibratedParameter",
     "DeviceProfile",
-    "Renderer",
+    "RendererKind",
     "load_profile",
     "profile_names",
     *sorted(_LAZY),

@@ -59,7 +59,7 @@ from types import MappingProxyType
 from typing import Any
 
 from ..errors import ProfileError
-from .profile import DeviceProfile, load_profile
+from ..profiles import DeviceProfile, load_profile
 from .trace import (
     SCREEN,
     Clear,

@@ -69,8 +69,8 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from ..errors import ConfigError, ProfileViolation, RenderError, ShaderError
+from ..profiles import DeviceProfile, load_profile
 from . import _glraw
-from .profile import DeviceProfile, load_profile
 from .trace import SCREEN, Draw, FrameTrace, TraceBuilder
 
 if TYPE_CHECKING:

@@ -32,7 +32,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any, Literal
 
-from .profile import DeviceProfile, load_profile
+from ..profiles import DeviceProfile, load_profile
 from .trace import SCREEN, FrameTrace, TraceBuilder
 
 __all__ = [
@@ -59,7 +59,7 @@ CALIBRATION_DEVICES: tuple[str, ...] = ("droid", "harmony", "xoom")
 CAMERA_SIZE = (640, 480)  # px, AndAR's preview / camera_para.dat size, uploaded as RGB8
 CUBE_FACE_PX = 256  # texels per cube-face side
 #: Fraction of the screen the object covers: the renderer's benchmark scene (a 30 mm sphere on
-#: the 80 mm Hiro marker of the bundled frame, ``andar_py.render.bench_trace``) shades 53,132 of
+#: the 80 mm Hiro marker of the bundled frame, ``andar_py.bench.scenes_trace``) shades 53,132 of
 #: the Xoom's 1,024,000 screen pixels with its reflection pass (5.2 %), measured with a
 #: samples-passed query; the hand-built trace uses the same share on every screen.
 OBJECT_COVERAGE = 0.052
@@ -268,7 +268,7 @@ def bench_trace(
 ) -> FrameTrace:
     """The trace ``andar bench devices`` costs: a real render when the renderer offers one.
 
-    Uses ``andar_py.render.bench_trace(effect, profile, order=order)`` if that function exists
+    Uses ``andar_py.bench.scenes_trace(effect, profile, order=order)`` if that function exists
     (and returns a FrameTrace; a final screen readback, the headless display, is dropped),
     otherwise :func:`effect_trace`.
     """
@@ -286,7 +286,7 @@ def bench_trace(
 
 def _render_hook() -> Any:
     try:
-        render = importlib.import_module("andar_py.render")
+        render = importlib.import_module("andar_py.bench")
     except Exception:
         return None
     return getattr(render, "bench_trace", None)

@@ -301,7 +301,7 @@ def resolve_profile(device: Any) -> Any:
         return device
     if not isinstance(device, str | os.PathLike):
         raise ConfigError(f"device must be a profile name or DeviceProfile, got {device!r}")
-    from ..device.profile import load_profile
+    from ..profiles import load_profile
 
     return load_profile(device if isinstance(device, str) else Path(device))
 

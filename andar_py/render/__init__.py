@@ -8,14 +8,12 @@ The cube-map fold's geometry is pure numpy in :mod:`.fold`.
 
 from __future__ import annotations
 
-from .bench import BENCH_EFFECTS, bench_trace
 from .fold import FACE_NAMES, FoldLayout, env_from_eye, fold_layout
 from .frames import YuvPlanes
 from .plan import DEPTH_PASSES, PASSES_FOR_MATERIAL, PassOrder, pass_names, plan
 from .renderer import Frame, Renderer
 
 __all__ = [
-    "BENCH_EFFECTS",
     "DEPTH_PASSES",
     "FACE_NAMES",
     "PASSES_FOR_MATERIAL",
@@ -24,7 +22,6 @@ __all__ = [
     "PassOrder",
     "Renderer",
     "YuvPlanes",
-    "bench_trace",
     "env_from_eye",
     "fold_layout",
     "pass_names",

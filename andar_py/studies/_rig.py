@@ -1,6 +1,6 @@
 """The shared test rig of the GPU studies: one frame, one pose, one analytic sphere.
 
-The frame is the bundled demo frame (:func:`andar_py.tracking.synth.default_frame`: Hiro on a
+The frame is the bundled demo frame (:func:`andar_py.bench.synth.default_frame`: Hiro on a
 textured table, 640x480) and the pose its ground truth, so no tracking error enters the render
 studies. The object is a sphere of ``SPHERE_RADIUS_MM`` standing ``SPHERE_HEIGHT_MM`` above the
 marker. The renderer draws it as a tessellated mesh; the CPU references use the analytic
@@ -83,8 +83,8 @@ class Rig:
 def rig() -> Rig:
     """The default rig (cached)."""
     try:
+        from ..bench import synth
         from ..geometry import modelview_from_pose
-        from ..tracking import synth
     except ImportError as exc:
         raise StudyUnavailable(f"rig: {exc}") from exc
     fr = synth.default_frame()

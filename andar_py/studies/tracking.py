@@ -1,7 +1,7 @@
 """Tracking study: pose estimator × subpixel corners × threshold mode × pattern resolution.
 
 Reference: the synthetic ground truth. Every frame is rendered by
-:func:`andar_py.tracking.synth.render_marker_frame` from a known marker → camera pose (a ray
+:func:`andar_py.bench.synth.render_marker_frame` from a known marker → camera pose (a ray
 cast of the marker plane, supersampled, with blur, noise and an uneven light), so the true
 rotation and translation are the ones the frame was made from, not the output of any estimator.
 Errors: the geodesic rotation error in degrees (median over the frames where the marker was
@@ -52,7 +52,7 @@ def rotation_error_deg(r_est: np.ndarray, r_true: np.ndarray) -> float:
 
 
 def _frames(n: int, seed: int) -> tuple[Any, list[_Truth]]:
-    from ..tracking import synth
+    from ..bench import synth
 
     camera = synth.default_camera()
     rng = np.random.default_rng(seed)
@@ -149,7 +149,8 @@ def run(cfg: StudyConfig) -> StudyResult:
     import time
 
     try:
-        from ..tracking import MarkerSpec, Pattern, Tracker, synth
+        from ..bench import synth
+        from ..tracking import MarkerSpec, Pattern, Tracker
     except ImportError as exc:  # the tracker is not in this build
         raise StudyUnavailable(f"tracking: {exc}") from exc
 

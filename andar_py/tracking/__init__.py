@@ -2,7 +2,8 @@
 
 Modules: :mod:`.patterns` (``.patt`` files, training, matching), :mod:`.candidates` (threshold,
 contours, quads, subpixel corners), :mod:`.pose` (estimators), :mod:`.tracker` (the
-:class:`Tracker`), :mod:`.smoothing` (pose filters), :mod:`.synth` (synthetic frames).
+:class:`Tracker`), :mod:`.smoothing` (pose filters).
+Synthetic frames with ground truth live in :mod:`andar_py.bench.synth`.
 
 Conventions
 -----------

@@ -1,12 +1,12 @@
 """Shared test utilities: synthetic marker frames and their ground truth.
 
-The renderer itself lives in the library (:mod:`andar_py.tracking.synth`, also used by the demo
+The renderer itself lives in the library (:mod:`andar_py.bench.synth`, also used by the demo
 and the benchmarks); it is re-exported here with the test-only utilities.
 """
 
 from __future__ import annotations
 
-from andar_py.tracking.synth import (
+from andar_py.bench.synth import (
     SynthFrame,
     default_camera,
     default_frame,

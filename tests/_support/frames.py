@@ -1,12 +1,12 @@
-"""Synthetic-frame utilities on top of :mod:`andar_py.tracking.synth`."""
+"""Synthetic-frame utilities on top of :mod:`andar_py.bench.synth`."""
 
 from __future__ import annotations
 
 import cv2
 import numpy as np
 
+from andar_py.bench.synth import look_at
 from andar_py.tracking.patterns import Pattern
-from andar_py.tracking.synth import look_at
 
 
 def pose_at(

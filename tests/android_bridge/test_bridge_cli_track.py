@@ -9,9 +9,9 @@ import cv2
 import numpy as np
 import pytest
 
+from andar_py.bench.synth import default_frame
 from andar_py.cli import main as andar_main
 from andar_py.data import data_path
-from andar_py.tracking.synth import default_frame
 from android_bridge import frames
 
 

@@ -362,10 +362,10 @@ def _bt601_bilinear_chroma(img: frames.YuvImage) -> np.ndarray:
 def test_yuv_planes_render_the_same_background_as_the_bgr_frame(
     gl, xoom_renderer, fmt: str
 ) -> None:
+    from andar_py.bench.synth import default_camera, default_frame
     from andar_py.render import YuvPlanes
     from andar_py.scene import Scene
     from andar_py.tracking import TrackingResult
-    from andar_py.tracking.synth import default_camera, default_frame
 
     cam = default_camera()
     bgr = np.ascontiguousarray(default_frame().image)

@@ -205,8 +205,8 @@ def test_camera_of_another_size_is_refused() -> None:
 
 @pytest.mark.parametrize("rotation", [90, 180, 270])
 def test_tracking_the_rotated_image_with_rotated_intrinsics_gives_the_rotated_pose(rotation):
+    from andar_py.bench.synth import default_camera, default_frame
     from andar_py.tracking import MarkerSpec, Pattern, Tracker
-    from andar_py.tracking.synth import default_camera, default_frame
 
     cam, frame = default_camera(), default_frame()
     spec = MarkerSpec("hiro", Pattern.load(data_path("patt.hiro")), 80.0)

@@ -8,11 +8,11 @@ import cv2
 import numpy as np
 import pytest
 
+from andar_py.bench.synth import default_camera, default_frame, marker_corners_3d
 from andar_py.data import data_path
 from andar_py.errors import ConfigError
 from andar_py.geometry import gl_column_major, project_to_image
 from andar_py.tracking import MarkerSpec, Pattern, Tracker
-from andar_py.tracking.synth import default_camera, default_frame, marker_corners_3d
 from android_bridge import frames, live
 from android_bridge.intrinsics import DisplayTransform
 from android_bridge.live import Bridge, LatestFrameProcessor

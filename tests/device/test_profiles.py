@@ -9,8 +9,8 @@ import pytest
 import yaml
 
 from andar_py.device import DeviceProfile, load_profile, profile_names
-from andar_py.device.profile import LIMIT_KEYS, PROFILE_DIR, Renderer
 from andar_py.errors import ProfileError
+from andar_py.profiles import LIMIT_KEYS, PROFILE_DIR, RendererKind
 
 NAMES = ["desktop", "droid", "es2-minimum", "harmony", "xoom"]
 
@@ -41,7 +41,7 @@ def test_every_bundled_profile_loads_with_all_limits_and_sources(name):
 
 def test_droid_is_a_tiler_with_highp_and_24_bit_depth():
     p = load_profile("droid")
-    assert p.tiler and p.renderer is Renderer.TILE_BASED
+    assert p.tiler and p.renderer is RendererKind.TILE_BASED
     assert p.fragment_highp
     assert p.depth_bits == 24 and p.depth_renderbuffer_bits == {16, 24}
     assert p.limits["MAX_TEXTURE_SIZE"] == 2048

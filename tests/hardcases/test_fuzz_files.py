@@ -21,8 +21,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from andar_py.data import data_path
-from andar_py.device.profile import PROFILE_DIR, DeviceProfile, load_profile
 from andar_py.errors import AndarError, FormatError, ProfileError, SceneError
+from andar_py.profiles import PROFILE_DIR, DeviceProfile, load_profile
 from andar_py.scene import Scene
 from andar_py.scene.meshes import load_obj
 from andar_py.tracking import Pattern

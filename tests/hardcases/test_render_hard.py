@@ -14,12 +14,12 @@ import cv2
 import numpy as np
 import pytest
 
+from andar_py.bench.synth import default_frame
 from andar_py.camera import CameraParams
 from andar_py.data import data_path
 from andar_py.render import Renderer
 from andar_py.scene import Scene
 from andar_py.tracking import MarkerSpec, Pattern, Tracker
-from andar_py.tracking.synth import default_frame
 
 
 @functools.cache

@@ -1,6 +1,6 @@
 """Tracker hard cases: continuous mode across lost frames, degenerate and hostile frames.
 
-Synthetic frames (``andar_py.tracking.synth``) of the bundled Hiro marker with their exact
+Synthetic frames (``andar_py.bench.synth``) of the bundled Hiro marker with their exact
 ground truth. Tolerances: the corners come from a rendered, anti-aliased image, so a pose is
 good to about 0.5° and 1 % of the distance at these sizes (what the tracker's own round-trip
 tests establish); continuous mode must not be worse than a fresh solve by more than that.
@@ -17,6 +17,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from andar_py.bench.synth import render_marker_frame
 from andar_py.camera import CameraParams
 from andar_py.data import data_path
 from andar_py.errors import AndarError, TrackingError
@@ -28,7 +29,6 @@ from andar_py.tracking.pose import (
     rotation_angle_deg,
 )
 from andar_py.tracking.smoothing import OneEuroPoseFilter
-from andar_py.tracking.synth import render_marker_frame
 
 CAM = CameraParams.load(data_path("camera_para.dat"))
 HIRO_IMG = cv2.imread(str(data_path("hiro.png")), cv2.IMREAD_UNCHANGED)

@@ -9,8 +9,8 @@ import cv2
 import numpy as np
 import pytest
 
+from andar_py.bench.synth import default_frame
 from andar_py.cli import main
-from andar_py.tracking.synth import default_frame
 
 SCENE = """
 render: {cube_face: 64}

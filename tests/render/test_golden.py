@@ -15,9 +15,9 @@ import cv2
 import numpy as np
 import pytest
 
+from andar_py.bench.synth import default_camera, default_frame
 from andar_py.geometry import modelview_from_pose
 from andar_py.scene.bundled import bundled_scene
-from andar_py.tracking.synth import default_camera, default_frame
 
 from .helpers import Pose, Tracking
 

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from _support import pose_at, rotation_error_deg
 
+from andar_py.bench.synth import default_camera, hiro_image, render_marker_frame
 from andar_py.data import data_path
 from andar_py.errors import ConfigError
 from andar_py.geometry import modelview_from_pose
 from andar_py.tracking import MarkerSpec, OneEuroPoseFilter, Pattern, Tracker
-from andar_py.tracking.synth import default_camera, hiro_image, render_marker_frame
 
 
 def _jittered(rng, rot, tr, deg=0.3, mm=0.5):

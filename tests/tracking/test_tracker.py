@@ -13,16 +13,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import andar_py as ar
-from andar_py.camera import CameraParams
-from andar_py.data import data_path
-from andar_py.errors import ConfigError, TrackingError
-from andar_py.tracking import MarkerSpec, Pattern, Tracker
-from andar_py.tracking.synth import (
+from andar_py.bench.synth import (
     default_camera,
     default_frame,
     hiro_image,
     render_marker_frame,
 )
+from andar_py.camera import CameraParams
+from andar_py.data import data_path
+from andar_py.errors import ConfigError, TrackingError
+from andar_py.tracking import MarkerSpec, Pattern, Tracker
 
 HIRO = Pattern.load(data_path("patt.hiro"))
 KANJI = Pattern.load(data_path("patt.kanji"))

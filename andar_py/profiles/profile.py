@@ -1,7 +1,7 @@
 """Device profiles: what a 2010-era GLES 2.0 GPU could do, as data.
 
-One YAML file per device lives in ``andar_py/device/profiles/``. Every number in it is a mapping
-``{value: ..., source: ...}`` where ``source`` is a tag from the research notes (``"[S2]"``),
+One YAML file per device lives beside this module, in ``andar_py/profiles/``. Every number in it
+is a mapping ``{value: ..., source: ...}`` where ``source`` is a tag from the research notes (``"[S2]"``),
 ``"paper"``, ``"inferred ..."``, ``"unverified"`` or ``"calibrated"``; a calibrated number also
 names the figure it was fitted to (``fitted_to: "paper: reflection 12 FPS on the Harmony"``).
 A file may start from another profile with ``base: <name>`` and override whole sections or single
@@ -60,13 +60,13 @@ __all__ = [
     "Formats",
     "GpuRates",
     "NpotRules",
-    "Renderer",
+    "RendererKind",
     "TrackingCost",
     "load_profile",
     "profile_names",
 ]
 
-PROFILE_DIR = Path(__file__).resolve().parent / "profiles"
+PROFILE_DIR = Path(__file__).resolve().parent
 
 #: The GL_MAX_* limits every profile states, without the ``GL_`` prefix.
 LIMIT_KEYS: tuple[str, ...] = (
@@ -97,7 +97,7 @@ COLOR_FORMATS: frozenset[str] = frozenset(
 DEPTH_FORMATS: frozenset[str] = frozenset({"depth16", "depth24", "depth32"})
 
 
-class Renderer(enum.Enum):
+class RendererKind(enum.Enum):
     """How the GPU rasterises: binning into on-chip tiles, or straight to memory."""
 
     TILE_BASED = "tile_based"
@@ -223,7 +223,7 @@ class DeviceProfile:
     Attributes
     ----------
     name, display_name, gpu_name : str
-    renderer : Renderer
+    renderer : RendererKind
     limits : Mapping[str, int]
         The :data:`LIMIT_KEYS` values (``MAX_VIEWPORT_DIMS`` is the square limit).
     extensions : frozenset[str]
@@ -257,7 +257,7 @@ class DeviceProfile:
     name: str
     display_name: str
     gpu_name: str
-    renderer: Renderer
+    renderer: RendererKind
     limits: Mapping[str, int]
     extensions: frozenset[str]
     fragment_highp: bool
@@ -284,7 +284,7 @@ class DeviceProfile:
     @property
     def tiler(self) -> bool:
         """True for a tile-based renderer (framebuffer switches cost a tile store + reload)."""
-        return self.renderer is Renderer.TILE_BASED
+        return self.renderer is RendererKind.TILE_BASED
 
     @property
     def depth_texture(self) -> bool:
@@ -537,10 +537,10 @@ def _parse(data: dict[str, Any], path: Path) -> DeviceProfile:
     name = r.text("name")
     renderer_raw = r.sourced("renderer")
     try:
-        renderer = Renderer(renderer_raw)
+        renderer = RendererKind(renderer_raw)
     except ValueError:
         raise r.fail(
-            "renderer", f"expected one of {[m.value for m in Renderer]}, got {renderer_raw!r}"
+            "renderer", f"expected one of {[m.value for m in RendererKind]}, got {renderer_raw!r}"
         ) from None
 
     limits_node = r.section("limits")

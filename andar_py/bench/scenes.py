@@ -51,7 +51,7 @@ def bench_frame() -> tuple[Any, Any]:
     """The bundled Hiro frame, (H, W, 3) uint8 BGR, and its ground-truth TrackingResult."""
     from ..geometry import modelview_from_pose
     from ..tracking import MarkerPose, TrackingResult
-    from ..tracking.synth import default_camera, default_frame
+    from .synth import default_camera, default_frame
 
     synth = default_frame()
     cam = default_camera()
@@ -81,7 +81,7 @@ def bench_trace(effect: str, profile: Any, *, order: str = "fbo_first", ctx: Any
     FrameTrace
     """
     from ..device import load_profile
-    from .renderer import Renderer
+    from ..render import Renderer
 
     p = load_profile(profile)
     scene = bench_scene(effect)

@@ -26,8 +26,8 @@ import cv2
 import numpy as np
 
 from ..errors import ConfigError
-from .candidates import as_lens
-from .pose import marker_points
+from ..tracking.candidates import as_lens
+from ..tracking.pose import marker_points
 
 if TYPE_CHECKING:
     from ..camera import CameraParams
