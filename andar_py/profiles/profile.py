@@ -3,9 +3,10 @@
 One YAML file per device lives beside this module, in ``andar_py/profiles/``. Every number in it
 is a mapping ``{value: ..., source: ...}`` where ``source`` is a tag from the research notes
 (``"[S2]"``), ``"paper"``, ``"inferred ..."``, ``"unverified"`` or ``"calibrated"``; a calibrated
-number also names the figure it was fitted to (``fitted_to: "paper: reflection 12 FPS on the Harmony"``).
-A file may start from another profile with ``base: <name>`` and override whole sections or single
-keys (lists are replaced, mappings merged).
+number also names the figure it was fitted to
+(``fitted_to: "paper: reflection 12 FPS on the Harmony"``). A file may start from another profile
+with ``base: <name>`` and override whole sections or single keys (lists are replaced, mappings
+merged).
 
 Schema (every section required unless it comes from ``base``)::
 
