@@ -12,7 +12,7 @@ Public contract::
     renderer = ar.Renderer(device="xoom", size=(640, 480))
     out = renderer.render(scene, frame, result)     # Frame(image, trace, stats)
     cost = ar.estimate(out.trace, "droid")          # FrameCost
-    report = ar.validate_shader("glsl_es/reflect.frag", device="droid")
+    report = ar.validate_shader("glsl_es/reflection.frag", device="droid")
 
 Names are imported lazily so that ``import andar_py`` stays cheap and the
 tracking half never loads moderngl.

@@ -21,11 +21,11 @@ import sys
 from collections.abc import Sequence
 from importlib.metadata import entry_points
 from types import ModuleType
-from typing import Any, NoReturn
+from typing import NoReturn
 
 from .errors import AndarError
 
-__all__ = ["emit_json", "main"]
+__all__ = ["build_parser", "main"]
 
 # Used when the package is imported from a source tree that was never installed
 # (no entry-point metadata); android_bridge's commands need the installed metadata.
@@ -54,11 +54,6 @@ def _fail(line: str, etype: str, message: str, *, json_mode: bool) -> NoReturn:
     # One line whatever the message holds (str.splitlines also splits on \r, \x0b, \u2028...).
     print(" ".join(line.splitlines()), file=sys.stderr, flush=True)
     raise SystemExit(2)
-
-
-def emit_json(obj: Any) -> None:
-    """Print one JSON object on its own line (the machine output of every subcommand)."""
-    print(json.dumps(obj), flush=True)
 
 
 def _commands() -> dict[str, str]:

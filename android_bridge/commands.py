@@ -48,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
         markers=args.marker,
     )
     if getattr(args, "json", False):
-        from andar_py.cli import emit_json
+        from andar_py._output import emit_json
 
         emit_json(report.to_json())
     else:

@@ -27,7 +27,7 @@ SIZE = (640, 480)
 ROUNDS = 21
 TARGETS = {"diffuse": 1.2, "reflection": 2.5, "refraction": 4.0}
 EFFECTS = ("background", "diffuse", "reflection", "refraction")
-DRAW_PASS = {"diffuse": "diffuse", "reflection": "reflect", "refraction": "refract"}
+DRAW_PASS = {"diffuse": "diffuse", "reflection": "reflection", "refraction": "refraction"}
 
 
 @pytest.fixture(scope="module")

@@ -83,7 +83,7 @@ def test_ssbb_mode(benchmark: Any, mode: str) -> None:
 
     benchmark.group = "ssbb"
     r = _rig.rig()
-    scene = _rig.sphere_scene({"type": "reflective"}, {"ssbb": mode})
+    scene = _rig.sphere_scene({"type": "reflection"}, {"ssbb": mode})
     fn = _ssbb_call(mode, scene.objects[0], r)
     box = benchmark(fn)
     x0, y0, x1, y1 = true_extent()
@@ -100,7 +100,7 @@ def test_ssbb_mode(benchmark: Any, mode: str) -> None:
 
 @pytest.fixture(scope="module")
 def fold_reference() -> Any:
-    scene = _rig.sphere_scene({"type": "reflective"}, {"cube_face": 128})
+    scene = _rig.sphere_scene({"type": "reflection"}, {"cube_face": 128})
     frame = _rig.render_frame(scene)
     return fold_cube(_rig.rig().image, _rig.fold_regions_of(frame, scene), 128)
 
@@ -110,7 +110,7 @@ def fold_reference() -> Any:
 def test_cube_fold(benchmark: Any, fold_reference: Any, projective: bool, triangles: int) -> None:
     benchmark.group = "fold"
     opts = {"cube_face": 128, "projective": projective, "front_triangles": triangles}
-    scene = _rig.sphere_scene({"type": "reflective"}, opts)
+    scene = _rig.sphere_scene({"type": "reflection"}, opts)
     frame = benchmark(lambda: _rig.render_frame(scene, keep=True))
     cube = np.asarray(frame.intermediates["cube[hiro]"], dtype=np.float64)[..., ::-1]
     side = float(np.abs(cube[:4] - fold_reference[:4]).mean())
@@ -119,7 +119,7 @@ def test_cube_fold(benchmark: Any, fold_reference: Any, projective: bool, triang
     assert back < 1.5  # levels: the back face is a plain rectangle either way
     assert side < 1.5 if projective else side > 2.0  # the affine seam shows on the sides
     benchmark.extra_info.update({"side_levels": side, "front_levels": front, "back_levels": back})
-    default = _rig.sphere_scene({"type": "reflective"}, {"cube_face": 128})
+    default = _rig.sphere_scene({"type": "reflection"}, {"cube_face": 128})
     _ratio(
         benchmark,
         lambda: _rig.render_frame(scene, keep=True),
@@ -134,13 +134,13 @@ def test_cube_fold(benchmark: Any, fold_reference: Any, projective: bool, triang
 def test_cube_face_size(benchmark: Any, face: int) -> None:
     benchmark.group = "cube_size"
     _, mask, _ = _rig.analytic()
-    scene = _rig.sphere_scene({"type": "reflective"}, {"cube_face": face})
+    scene = _rig.sphere_scene({"type": "reflection"}, {"cube_face": face})
     frame = benchmark(lambda: _rig.render_frame(scene))
     ref = _rig.reference_reflection(_rig.fold_regions_of(frame, scene))
     err = _rig.image_error(frame.image, ref, mask)
     assert err < 10.0  # levels against the analytic reflection at infinite resolution
     benchmark.extra_info["error_levels"] = err
-    default = _rig.sphere_scene({"type": "reflective"}, {})
+    default = _rig.sphere_scene({"type": "reflection"}, {})
     _ratio(benchmark, lambda: _rig.render_frame(scene), lambda: _rig.render_frame(default))
 
 
@@ -153,7 +153,7 @@ def test_refraction_thickness(benchmark: Any, thickness: str) -> None:
 
     benchmark.group = "thickness"
     _, mask, _ = _rig.analytic()
-    mat = {"type": "refractive", "eta": 1.2, "fresnel": False}
+    mat = {"type": "refraction", "eta": 1.2, "fresnel": False}
     scene = _rig.sphere_scene(mat, {"thickness": thickness})
     frame = benchmark(lambda: _rig.render_frame(scene))
     ref, _ = _rig.reference_refraction(_rig.fold_regions_of(frame, scene), 1.2)
@@ -170,7 +170,7 @@ def test_refraction_thickness(benchmark: Any, thickness: str) -> None:
 def test_refraction_depth_storage(benchmark: Any, depth: str) -> None:
     benchmark.group = "depth"
     _, mask, _ = _rig.analytic()
-    mat = {"type": "refractive", "eta": 1.2, "fresnel": False}
+    mat = {"type": "refraction", "eta": 1.2, "fresnel": False}
     scene = _rig.sphere_scene(mat, {"depth": depth})
     frame = benchmark(lambda: _rig.render_frame(scene))
     ref, _ = _rig.reference_refraction(_rig.fold_regions_of(frame, scene), 1.2)

@@ -10,9 +10,9 @@ programs:
       - defines: {}
       - defines: {CAMERA_YUV: 1}
       - defines: {CAMERA_YUV: 1, CHROMA_VU: 1}
-  cube_fold:  # camera frame -> one cube-map face (Ropinski)
-    vertex: cube_fold.vert
-    fragment: cube_fold.frag
+  cube_map:  # camera frame -> one cube-map face (Ropinski)
+    vertex: cube_map.vert
+    fragment: cube_map.frag
     variants:
       - defines: {}
       - defines: {CAMERA_YUV: 1}
@@ -27,21 +27,21 @@ programs:
     fragment: shadow.frag
     variants:
       - defines: {}
-  reflect:  # cube-map reflection
+  reflection:  # cube-map reflection
     vertex: object.vert
-    fragment: reflect.frag
+    fragment: reflection.frag
     variants:
       - defines: {}
       - defines: {FRESNEL: 1}
-  refract_back:  # Wyman pass 1: back normals / packed depth
+  refraction_back:  # Wyman pass 1: back normals / packed depth
     vertex: object.vert
-    fragment: refract_back.frag
+    fragment: refraction_back.frag
     variants:
       - defines: {}
       - defines: {DEPTH_PACKED: 1}
-  refract_front:  # Wyman pass 2: two-interface refraction
+  refraction:  # Wyman pass 2: two-interface refraction
     vertex: object.vert
-    fragment: refract_front.frag
+    fragment: refraction.frag
     variants:
       - defines: {DEPTH_TEXTURE: 1}
         requires: [GL_OES_depth_texture]

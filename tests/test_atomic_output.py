@@ -281,7 +281,7 @@ def _pattern_save(p: Path, variant: int) -> None:
 
 def _trace_save(p: Path, variant: int) -> None:
     b = TraceBuilder(meta={"size": (64, 64)})
-    b.draw("reflect", fragments=100 + variant, cycles_per_fragment=4.0)
+    b.draw("reflection", fragments=100 + variant, cycles_per_fragment=4.0)
     b.build().save(p)
 
 

@@ -29,7 +29,7 @@ def test_readme_quick_start_is_under_15_lines_and_writes_a_png(tmp_path, monkeyp
     assert image is not None and image.shape == (480, 640, 3)
     printed = capsys.readouterr().out
     # The reflective sphere needs the cube map and the reflection pass, and the Droid is slow.
-    assert "cube_map[hiro]" in printed and "reflect[ball]" in printed
+    assert "cube_map[hiro]" in printed and "reflection[ball]" in printed
     fps = float(printed.split()[-1])
     assert 0.5 < fps < 60.0
     # Something was drawn over the camera frame where the marker is.

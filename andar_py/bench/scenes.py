@@ -19,8 +19,8 @@ _SPHERE = {"primitive": "sphere", "radius": 30, "segments": 48, "rings": 24}
 BENCH_EFFECTS: dict[str, dict[str, Any] | None] = {
     "background": None,
     "diffuse": {"type": "diffuse"},
-    "reflection": {"type": "reflective"},
-    "refraction": {"type": "refractive"},
+    "reflection": {"type": "reflection"},
+    "refraction": {"type": "refraction"},
 }
 
 

@@ -154,7 +154,7 @@ def _fit() -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..cli import emit_json
+    from .._output import emit_json
 
     if args.what == "tradeoffs":
         return _tradeoffs(args)

@@ -31,8 +31,8 @@ def run(args: argparse.Namespace) -> int:
     import yaml
 
     from .._io import atomic_dir, write_png_atomic, write_text_atomic
+    from .._output import emit_json
     from ..bench.synth import default_camera, default_frame
-    from ..cli import emit_json
     from ..render import Renderer
     from ..scene.bundled import BUNDLED_SCENES, bundled_scene
     from .render import cost_summary, track_and_render

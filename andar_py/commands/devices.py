@@ -72,7 +72,7 @@ def _show(p: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..cli import emit_json
+    from .._output import emit_json
     from ..profiles import load_profile, profile_names
 
     if args.name:

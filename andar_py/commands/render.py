@@ -122,8 +122,8 @@ def cost_summary(trace: Any) -> dict[str, dict[str, float]]:
 
 def run(args: argparse.Namespace) -> int:
     from .._io import write_png_atomic
+    from .._output import emit_json
     from ..camera import CameraParams
-    from ..cli import emit_json
     from ..scene import Scene
 
     out_path = Path(args.out)

@@ -203,8 +203,8 @@ def _read_frames(
 
 
 def run(args: argparse.Namespace) -> int:
+    from .._output import emit_json
     from ..camera import CameraParams
-    from ..cli import emit_json
     from ..tracking import MarkerSpec, Pattern, Tracker
 
     camera = CameraParams.load(args.camera)

@@ -201,7 +201,7 @@ def _human(result: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..cli import emit_json
+    from .._output import emit_json
     from ..glsl.validate import validate_many
 
     defines = _parse_defines(args.define)

@@ -12,7 +12,7 @@ in this headless port); any other name is the label of a framebuffer object, wit
 
 JSON form (``FrameTrace.to_json()``)::
 
-    {"meta": {...}, "events": [{"kind": "draw", "program": "reflect", ...}, ...]}
+    {"meta": {...}, "events": [{"kind": "draw", "program": "reflection", ...}, ...]}
 """
 
 from __future__ import annotations

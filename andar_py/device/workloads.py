@@ -69,21 +69,21 @@ FRONT_FAN_TRIANGLES = 16  # the front face's border fan ("n" triangles, Ropinski
 FALLBACK_PROGRAM_COST: Mapping[str, tuple[float, float]] = MappingProxyType(
     {
         "background": (3.0, 1.0),
-        "cube_fold": (12.0, 1.0),
+        "cube_map": (12.0, 1.0),
         "diffuse": (46.0, 0.0),
-        "reflect": (30.0, 1.0),
-        "refract_back": (18.0, 0.0),
-        "refract_front": (145.0, 4.0),
+        "reflection": (30.0, 1.0),
+        "refraction_back": (18.0, 0.0),
+        "refraction": (145.0, 4.0),
     }
 )
 _PROGRAM_FILES: Mapping[str, tuple[str, str]] = MappingProxyType(
     {
         "background": ("background.vert", "background.frag"),
-        "cube_fold": ("cube_fold.vert", "cube_fold.frag"),
+        "cube_map": ("cube_map.vert", "cube_map.frag"),
         "diffuse": ("object.vert", "diffuse.frag"),
-        "reflect": ("object.vert", "reflect.frag"),
-        "refract_back": ("object.vert", "refract_back.frag"),
-        "refract_front": ("object.vert", "refract_front.frag"),
+        "reflection": ("object.vert", "reflection.frag"),
+        "refraction_back": ("object.vert", "refraction_back.frag"),
+        "refraction": ("object.vert", "refraction.frag"),
     }
 )
 _COST_CACHE: dict[tuple[str, str, tuple[tuple[str, Any], ...]], tuple[float, float]] = {}
@@ -191,14 +191,14 @@ def effect_trace(
         )
 
     def cube_map() -> None:
-        c, t = program_cost("cube_fold", p)
+        c, t = program_cost("cube_map", p)
         b.bind_texture("camera", 0)
         for face in ("+x", "-x", "+y", "-y", "+z", "-z"):
             b.bind_framebuffer(f"cube:{face}", (cube_face, cube_face))
             b.clear(depth=False)
             fan = face == "+z"  # the front face: the outer border in n triangles
             b.draw(
-                "cube_fold",
+                "cube_map",
                 fragments=cube_face * cube_face,
                 cycles_per_fragment=c,
                 lookups=t,
@@ -209,11 +209,11 @@ def effect_trace(
     def back_pass() -> None:
         packed = not p.depth_texture
         defines = {"DEPTH_PACKED": 1} if packed else {}
-        c, t = program_cost("refract_back", p, defines)
-        b.bind_framebuffer("refract_back", (w, h), depth_bytes_per_pixel=depth_bpp)
+        c, t = program_cost("refraction_back", p, defines)
+        b.bind_framebuffer("refraction_back", (w, h), depth_bytes_per_pixel=depth_bpp)
         b.clear()
         b.draw(
-            "refract_back",
+            "refraction_back",
             fragments=obj_px,
             cycles_per_fragment=c,
             lookups=t,
@@ -252,10 +252,10 @@ def effect_trace(
     if effect == "diffuse":
         obj("diffuse", [])
     elif effect == "reflection":
-        obj("reflect", ["cube"])
+        obj("reflection", ["cube"])
     elif effect == "refraction":
         defines = {"DEPTH_PACKED": 1} if not p.depth_texture else {"DEPTH_TEXTURE": 1}
-        obj("refract_front", ["cube", "refract_back"], defines)
+        obj("refraction", ["cube", "refraction_back"], defines)
     return b.build()
 
 

@@ -10,7 +10,7 @@
 Example::
 
     from andar_py.glsl import validate_shader
-    report = validate_shader("reflect.frag", device="droid", defines={"FRESNEL": 1})
+    report = validate_shader("reflection.frag", device="droid", defines={"FRESNEL": 1})
     for d in report.diagnostics:
         print(d.format())
 

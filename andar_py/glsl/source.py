@@ -106,7 +106,7 @@ class ShaderSource:
 
     @property
     def name(self) -> str:
-        """The file name, e.g. ``"reflect.frag"``."""
+        """The file name, e.g. ``"reflection.frag"``."""
         return self.path.name
 
     @property
@@ -208,7 +208,7 @@ def stage_of(path: str | os.PathLike[str]) -> Stage:
 
 def _resolve_shader(name_or_path: str | os.PathLike[str]) -> Path:
     raw = Path(name_or_path)
-    # "reflect.frag" (a shipped name), a path, or "glsl_es/reflect.frag" from anywhere
+    # "reflection.frag" (a shipped name), a path, or "glsl_es/reflection.frag" from anywhere
     candidates = [raw] if raw.is_absolute() else [SHADER_DIR / raw, raw, SHADER_DIR.parent / raw]
     for cand in candidates:
         if is_file(cand):
@@ -332,7 +332,7 @@ def load_source(
     profile: Any = None,
     include_dirs: Sequence[str | os.PathLike[str]] = (),
 ) -> ShaderSource:
-    """Load a shader by name (``"reflect.frag"``, looked up in ``glsl_es/``) or by path.
+    """Load a shader by name (``"reflection.frag"``, looked up in ``glsl_es/``) or by path.
 
     Parameters
     ----------
@@ -411,9 +411,9 @@ def load_manifest(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
     The format::
 
         programs:
-          refract_front:
-            vertex: refract.vert
-            fragment: refract_front.frag
+          refraction:
+            vertex: object.vert
+            fragment: refraction.frag
             variants:                       # optional; default: one variant without defines
               - defines: {DEPTH_TEXTURE: 1}
                 requires: [GL_OES_depth_texture]   # not applicable on profiles without it

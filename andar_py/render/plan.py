@@ -36,10 +36,10 @@ from .passes import (
     DiffusePass,
     Pass,
     PassTarget,
-    ReflectPass,
-    RefractBackPass,
-    RefractDepthPass,
-    RefractPass,
+    ReflectionPass,
+    RefractionBackPass,
+    RefractionDepthPass,
+    RefractionPass,
     ShadowPass,
     SsbbPass,
 )
@@ -68,14 +68,14 @@ class MaterialPasses:
 
 PASSES_FOR_MATERIAL: dict[MaterialKind, MaterialPasses] = {
     MaterialKind.DIFFUSE: MaterialPasses(cube_map=False, back_faces=False, draw=DiffusePass),
-    MaterialKind.REFLECTIVE: MaterialPasses(cube_map=True, back_faces=False, draw=ReflectPass),
-    MaterialKind.REFRACTIVE: MaterialPasses(cube_map=True, back_faces=True, draw=RefractPass),
+    MaterialKind.REFLECTION: MaterialPasses(cube_map=True, back_faces=False, draw=ReflectionPass),
+    MaterialKind.REFRACTION: MaterialPasses(cube_map=True, back_faces=True, draw=RefractionPass),
 }
 
 #: Back-face passes per resolved depth mode.
 DEPTH_PASSES: dict[DepthMode, tuple[type[Pass], ...]] = {
-    DepthMode.TEXTURE: (RefractBackPass,),
-    DepthMode.PACKED: (RefractBackPass, RefractDepthPass),
+    DepthMode.TEXTURE: (RefractionBackPass,),
+    DepthMode.PACKED: (RefractionBackPass, RefractionDepthPass),
 }
 
 _AUTO_DEPTH = {True: DepthMode.TEXTURE, False: DepthMode.PACKED}
@@ -115,7 +115,7 @@ def _modelview(tracking: Any, marker: str) -> np.ndarray | None:
 
 def _pass_kwargs(cls: type[Pass], draw: ObjectDraw, depth: DepthMode) -> dict[str, Any]:
     kw: dict[str, Any] = {"subject": draw.name, "draw": draw}
-    if cls in (RefractBackPass, RefractPass):
+    if cls in (RefractionBackPass, RefractionPass):
         kw["depth"] = depth
     return kw
 

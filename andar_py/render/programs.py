@@ -7,9 +7,9 @@ See that module for the ``#include`` / ``#define`` / ``#line`` rules and the cac
 Examples
 --------
 >>> from andar_py.render.programs import load_source
->>> src = load_source("reflect.frag", {"FRESNEL": 1}, profile="droid")  # doctest: +SKIP
+>>> src = load_source("reflection.frag", {"FRESNEL": 1}, profile="droid")  # doctest: +SKIP
 >>> src.stage, src.origin(0, 12)  # doctest: +SKIP
-('fragment', (PosixPath('.../glsl_es/reflect.frag'), 12))
+('fragment', (PosixPath('.../glsl_es/reflection.frag'), 12))
 """
 
 from __future__ import annotations

@@ -79,7 +79,7 @@ class Renderer:
     >>> r = Renderer(device="xoom", size=(640, 480))                 # doctest: +SKIP
     >>> out = r.render(scene, frame_bgr, tracker.process(frame_bgr))  # doctest: +SKIP
     >>> out.image.shape, out.passes                                   # doctest: +SKIP
-    ((480, 640, 3), ['background', 'ssbb[hiro]', 'cube_map[hiro]', 'reflect[ball]'])
+    ((480, 640, 3), ['background', 'ssbb[hiro]', 'cube_map[hiro]', 'reflection[ball]'])
     """
 
     def __init__(

@@ -6,8 +6,8 @@ from .materials import (
     DiffuseMaterial,
     Material,
     MaterialKind,
-    ReflectiveMaterial,
-    RefractiveMaterial,
+    ReflectionMaterial,
+    RefractionMaterial,
     schlick_f0,
 )
 from .meshes import Mesh, cube, load_obj, plane, primitive, sphere, thickness_along_normals, torus
@@ -29,8 +29,8 @@ __all__ = [
     "Material",
     "MaterialKind",
     "Mesh",
-    "ReflectiveMaterial",
-    "RefractiveMaterial",
+    "ReflectionMaterial",
+    "RefractionMaterial",
     "RenderOptions",
     "Scene",
     "SceneObject",

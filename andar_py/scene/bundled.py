@@ -24,7 +24,7 @@ BUNDLED_SCENES: dict[str, dict[str, Any]] = {
                 "marker": "hiro",
                 "mesh": {"primitive": "sphere", "radius": 30, "segments": 64, "rings": 32},
                 "transform": {"translate": [0, 0, 30]},
-                "material": {"type": "reflective", "tint": [0.95, 0.95, 0.97]},
+                "material": {"type": "reflection", "tint": [0.95, 0.95, 0.97]},
             }
         ],
     },
@@ -37,7 +37,7 @@ BUNDLED_SCENES: dict[str, dict[str, Any]] = {
                 "mesh": {"primitive": "sphere", "radius": 30, "segments": 64, "rings": 32},
                 "transform": {"translate": [0, 0, 30]},
                 "material": {
-                    "type": "refractive",
+                    "type": "refraction",
                     "eta": 1.2,
                     "fresnel": True,
                     "tint": [0.93, 0.98, 1.0],
@@ -52,13 +52,13 @@ BUNDLED_SCENES: dict[str, dict[str, Any]] = {
                 "name": "chrome_ball",
                 "mesh": {"primitive": "sphere", "radius": 17, "segments": 48, "rings": 24},
                 "transform": {"translate": [-21, 19, 17]},
-                "material": {"type": "reflective", "tint": [0.95, 0.95, 0.97]},
+                "material": {"type": "reflection", "tint": [0.95, 0.95, 0.97]},
             },
             {
                 "name": "glass_ball",
                 "mesh": {"primitive": "sphere", "radius": 17, "segments": 48, "rings": 24},
                 "transform": {"translate": [21, 19, 17]},
-                "material": {"type": "refractive", "eta": 1.2, "fresnel": True},
+                "material": {"type": "refraction", "eta": 1.2, "fresnel": True},
             },
             {
                 "name": "red_cube",

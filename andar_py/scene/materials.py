@@ -16,8 +16,8 @@ __all__ = [
     "DiffuseMaterial",
     "Material",
     "MaterialKind",
-    "ReflectiveMaterial",
-    "RefractiveMaterial",
+    "ReflectionMaterial",
+    "RefractionMaterial",
     "schlick_f0",
 ]
 
@@ -28,8 +28,8 @@ class MaterialKind(enum.Enum):
     """The closed set of material kinds a scene may use."""
 
     DIFFUSE = "diffuse"
-    REFLECTIVE = "reflective"
-    REFRACTIVE = "refractive"
+    REFLECTION = "reflection"
+    REFRACTION = "refraction"
 
 
 def schlick_f0(eta: float) -> float:
@@ -48,7 +48,7 @@ class DiffuseMaterial:
 
 
 @dataclass(frozen=True)
-class ReflectiveMaterial:
+class ReflectionMaterial:
     """A mirror: the reflected eye ray looks up the cube map folded from the camera frame.
 
     With ``fresnel`` the reflection is mixed over ``base`` by Schlick's term with
@@ -63,11 +63,11 @@ class ReflectiveMaterial:
     base: Rgb = (0.12, 0.12, 0.13)
     highlight: float = 0.6  # specular highlight of the camera-fixed light (0: none)
 
-    kind = MaterialKind.REFLECTIVE
+    kind = MaterialKind.REFLECTION
 
 
 @dataclass(frozen=True)
-class RefractiveMaterial:
+class RefractionMaterial:
     """Two-interface refraction after Wyman 2005 with index of refraction ``eta``.
 
     ``fresnel`` mixes in the reflection by Schlick's term (``f0`` defaults to the
@@ -80,7 +80,7 @@ class RefractiveMaterial:
     f0: float | None = None
     highlight: float = 0.6  # specular highlight of the camera-fixed light (0: none)
 
-    kind = MaterialKind.REFRACTIVE
+    kind = MaterialKind.REFRACTION
 
     @property
     def reflectance(self) -> float:
@@ -88,4 +88,4 @@ class RefractiveMaterial:
         return schlick_f0(self.eta) if self.f0 is None else self.f0
 
 
-Material = DiffuseMaterial | ReflectiveMaterial | RefractiveMaterial
+Material = DiffuseMaterial | ReflectionMaterial | RefractionMaterial

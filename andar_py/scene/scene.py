@@ -18,16 +18,16 @@ A scene file::
         marker: hiro
         mesh: {primitive: sphere, radius: 30}     # or "teapot.obj", or {obj: teapot.obj}
         transform: {translate: [0, 0, 30], rotate: [0, 0, 45], scale: 1.0}   # mm, degrees
-        material: {type: refractive, eta: 1.2, fresnel: true, tint: [0.9, 1.0, 0.95]}
+        material: {type: refraction, eta: 1.2, fresnel: true, tint: [0.9, 1.0, 0.95]}
 
 Materials (colours are [r, g, b] in 0..1 or "#rrggbb"):
 
 * ``diffuse``: ``color`` (0.8 grey), ``ambient`` (0.25).
-* ``reflective``: ``tint`` (white), ``highlight`` (0.6, the camera light's specular
+* ``reflection``: ``tint`` (white), ``highlight`` (0.6, the camera light's specular
   spot), ``fresnel`` (false); with ``fresnel: true`` the reflection is mixed over ``base``
   (dark grey) by Schlick's term with ``f0`` (0.8, a polished metal; ~0.04 for a lacquer
   look where ``base`` dominates face-on).
-* ``refractive``: ``eta`` (1.2, the paper's), ``tint`` (white), ``highlight`` (0.6),
+* ``refraction``: ``eta`` (1.2, the paper's), ``tint`` (white), ``highlight`` (0.6),
   ``fresnel`` (false; mixes in the reflection by Schlick's term), ``f0`` (default
   ((eta - 1) / (eta + 1))^2).
 
@@ -64,8 +64,8 @@ from .materials import (
     DiffuseMaterial,
     Material,
     MaterialKind,
-    ReflectiveMaterial,
-    RefractiveMaterial,
+    ReflectionMaterial,
+    RefractionMaterial,
 )
 from .meshes import PRIMITIVE_NAMES, Mesh, load_obj, primitive, primitive_parameters
 
@@ -296,32 +296,41 @@ def _read_options(r: _Reader) -> RenderOptions:
     return opts
 
 
+#: Material type names of andar_py 0.1, now the effect names (one name per concept).
+_RENAMED_TYPES = {"reflective": MaterialKind.REFLECTION, "refractive": MaterialKind.REFRACTION}
+
+
 def _read_material(r: _Reader) -> Material:
+    old = r.get("type")
+    if isinstance(old, str) and old in _RENAMED_TYPES:
+        new = _RENAMED_TYPES[old].value
+        r.fail(f"material type {old!r} is now called {new!r}: write 'type: {new}'", "type")
     kind = r.choice("type", MaterialKind, MaterialKind.DIFFUSE)
     if not r.has("type"):
-        r.fail("missing required key 'type' (diffuse | reflective | refractive)", "type")
+        kinds = " | ".join(m.value for m in MaterialKind)
+        r.fail(f"missing required key 'type' ({kinds})", "type")
     mat: Material
     if kind is MaterialKind.DIFFUSE:
         mat = DiffuseMaterial(
             color=r.color("color", DiffuseMaterial.color),
             ambient=r.number("ambient", DiffuseMaterial.ambient, lo=0.0),
         )
-    elif kind is MaterialKind.REFLECTIVE:
-        mat = ReflectiveMaterial(
-            tint=r.color("tint", ReflectiveMaterial.tint),
+    elif kind is MaterialKind.REFLECTION:
+        mat = ReflectionMaterial(
+            tint=r.color("tint", ReflectionMaterial.tint),
             fresnel=r.boolean("fresnel", False),
-            f0=r.number("f0", ReflectiveMaterial.f0, lo=0.0),
-            base=r.color("base", ReflectiveMaterial.base),
-            highlight=r.number("highlight", ReflectiveMaterial.highlight, lo=0.0),
+            f0=r.number("f0", ReflectionMaterial.f0, lo=0.0),
+            base=r.color("base", ReflectionMaterial.base),
+            highlight=r.number("highlight", ReflectionMaterial.highlight, lo=0.0),
         )
     else:
         f0 = r.get("f0")
-        mat = RefractiveMaterial(
+        mat = RefractionMaterial(
             eta=r.number("eta", DEFAULT_ETA, lo=0.0, lo_open=True),
-            tint=r.color("tint", RefractiveMaterial.tint),
+            tint=r.color("tint", RefractionMaterial.tint),
             fresnel=r.boolean("fresnel", False),
             f0=None if f0 is None else r.number("f0", 0.0, lo=0.0),
-            highlight=r.number("highlight", RefractiveMaterial.highlight, lo=0.0),
+            highlight=r.number("highlight", RefractionMaterial.highlight, lo=0.0),
         )
     r.done()
     return mat

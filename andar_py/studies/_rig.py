@@ -133,7 +133,7 @@ def face_px(cfg: StudyConfig) -> int:
     return 128 if cfg.quick else int(defaults().cube_face)
 
 
-def shader_precision(source: str, shader: str = "reflect.frag") -> Any:
+def shader_precision(source: str, shader: str = "reflection.frag") -> Any:
     """The fragment precision ``shader`` runs at on ``source`` ("here" or a device name).
 
     highp when the shader asks for it behind ``GL_FRAGMENT_PRECISION_HIGH`` and the profile has

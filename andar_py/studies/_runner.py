@@ -72,7 +72,7 @@ def run_tradeoffs(args: Any) -> int:
     ``{"studies": [{"name", "knob", "settings": [{"value", "error", "error_unit", "ms",
     "ms_model"}]}]}`` on stdout; otherwise a short summary. The progress bar goes to stderr.
     """
-    from ..cli import emit_json
+    from .._output import emit_json
     from . import _report
 
     out = Path(getattr(args, "out", None) or ".")

@@ -1,7 +1,7 @@
 """The reflection and refraction shaders' arithmetic, modelled in numpy at a chosen precision.
 
 This is the *approximation under study*, not a reference: it re-evaluates the math of
-``glsl_es/reflect.frag`` and ``glsl_es/refract_front.frag`` (Wyman 2005) on exact inputs -- the
+``glsl_es/reflection.frag`` and ``glsl_es/refraction.frag`` (Wyman 2005) on exact inputs -- the
 analytic sphere's positions and normals, back-face maps made by ray casting the analytic sphere
 -- so that the only errors left are those of the approximation itself (thickness estimate,
 back-normal lookup) and of whatever is injected on purpose: a number format (each operation
@@ -83,7 +83,7 @@ class Arith:
 def reflect_model(
     arith: Arith, eye_pos: np.ndarray, eye_normal: np.ndarray, env_from_eye: np.ndarray
 ) -> np.ndarray:
-    """reflect.frag's lookup direction for ``eye_pos`` (mm) and ``eye_normal`` (N, 3); the
+    """reflection.frag's lookup direction for ``eye_pos`` (mm) and ``eye_normal`` (N, 3); the
     position is handed over in the shaders' varying unit (:func:`fragment_units_per_mm`)."""
     pos = arith.r(eye_pos * fragment_units_per_mm())
     nrm = arith.r(eye_normal)
@@ -130,7 +130,7 @@ def refract_model(
     thickness_n: np.ndarray | None = None,
     normal_bits: int | None = 8,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """refract_front.frag's exit direction (eye space) for fragments at ``pixels`` (N, 2) int.
+    """refraction.frag's exit direction (eye space) for fragments at ``pixels`` (N, 2) int.
 
     ``decode_distance(distance)`` returns what the shader reads back as the back surface's eye
     distance in mm (storage mode applied). Positions, distances and ``thickness_n`` (mm) are

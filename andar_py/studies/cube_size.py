@@ -47,7 +47,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     scenes: list[Any] = []
     reference = None
     for face in sizes:
-        scene = _rig.sphere_scene({"type": "reflective"}, {"cube_face": face})
+        scene = _rig.sphere_scene({"type": "reflection"}, {"cube_face": face})
         frame = _rig.render_frame(scene)
         images[face] = np.asarray(frame.image, dtype=np.float64)
         if reference is None:

@@ -105,7 +105,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         src: load_profile(_rig.REFERENCE_DEVICE if src == "here" else src) for src in sources
     }
     has_tex = {src: p.has_extension("GL_OES_depth_texture") for src, p in profiles.items()}
-    packs_at = {src: _rig.shader_precision(src, "refract_back.frag") for src in sources}
+    packs_at = {src: _rig.shader_precision(src, "refraction_back.frag") for src in sources}
     uses_tex = {
         src: default_mode == "texture" or (default_mode == "auto" and has_tex[src])
         for src in sources
@@ -161,7 +161,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         ),
     ]
     face = _rig.face_px(cfg)
-    material = {"type": "refractive", "eta": ETA, "fresnel": False}
+    material = {"type": "refraction", "eta": ETA, "fresnel": False}
     timing: dict[str, tuple[float, ModelledMs, Any]] = {}
     mode_scenes: dict[str, Any] = {}
     reference: Any = None

@@ -48,7 +48,7 @@ def run(cfg: StudyConfig) -> StudyResult:
 
     opts = _rig.defaults()
     face_px = _rig.face_px(cfg)
-    material = {"type": "reflective"}
+    material = {"type": "reflection"}
     reference: np.ndarray | None = None
     settings: list[Setting] = []
     scenes: list[Any] = []

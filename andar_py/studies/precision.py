@@ -51,7 +51,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     r = _rig.rig()
     fr = _rig.fragments()
     face = _rig.face_px(cfg)
-    scene = _rig.sphere_scene({"type": "reflective"}, {"cube_face": face})
+    scene = _rig.sphere_scene({"type": "reflection"}, {"cube_face": face})
     frame = _rig.render_frame(scene)
     regions = _rig.fold_regions_of(frame, scene)
     rot = _rig.reflect_frame(r, regions.inner)
@@ -63,7 +63,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     exact_t = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, ETA).direction[:, 0]
     avail = _rig.PRECISION_OFFERED
     sources = ("here", *DEVICES)
-    runs_at = {src: _rig.shader_precision(src, "reflect.frag") for src in sources}
+    runs_at = {src: _rig.shader_precision(src, "reflection.frag") for src in sources}
     default_for = {
         prec: tuple(src for src in sources if runs_at[src] is prec) for prec in Precision
     }

@@ -74,7 +74,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     settings: list[Setting] = []
     scenes: list[Any] = []
     for mode in MODES:
-        scene = _rig.sphere_scene({"type": "reflective"}, {"ssbb": mode, "cube_face": face})
+        scene = _rig.sphere_scene({"type": "reflection"}, {"ssbb": mode, "cube_face": face})
         frame = _rig.render_frame(scene)
         box = frame.stats["ssbb"]["hiro"]
         s_mode = fold_rect(tuple(box), r.size, scale)

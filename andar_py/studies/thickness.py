@@ -61,7 +61,7 @@ def run(cfg: StudyConfig) -> StudyResult:
     reference: Any = None
     for mode in MODES:
         scene = _rig.sphere_scene(
-            {"type": "refractive", "eta": ETA, "fresnel": False},
+            {"type": "refraction", "eta": ETA, "fresnel": False},
             {"thickness": mode, "cube_face": face},
         )
         frame = _rig.render_frame(scene)

@@ -91,12 +91,12 @@ def test_bundle_holds_each_applicable_variant_resolved_and_validated(droid_bundl
 def test_variants_needing_a_missing_extension_are_skipped_and_listed(droid_bundle: Path) -> None:
     profile = json.loads((droid_bundle / "device.json").read_text())
     shaders = json.loads((droid_bundle / "shaders.json").read_text())["programs"]
-    skipped = shaders["refract_front"]["skipped"]
+    skipped = shaders["refraction"]["skipped"]
     if "GL_OES_depth_texture" in profile["extensions"]:
         assert skipped == []
     else:
         assert skipped and all(s["missing"] == ["GL_OES_depth_texture"] for s in skipped)
-        assert not any("depth_texture" in v for v in shaders["refract_front"]["variants"])
+        assert not any("depth_texture" in v for v in shaders["refraction"]["variants"])
     assert "path" not in profile and profile["name"] == "droid"
 
 
@@ -170,7 +170,7 @@ def test_scene_is_shipped_with_its_mesh_and_markers(tmp_path: Path) -> None:
         "objects:\n"
         "  - {name: tri, marker: kanji, mesh: tri.obj, material: {type: diffuse}}\n"
         "  - {name: ball, marker: hiro, mesh: {primitive: sphere, radius: 20},"
-        " material: {type: reflective}}\n"
+        " material: {type: reflection}}\n"
     )
     out = tmp_path / "bundle"
     report = build_bundle(out, "xoom", scene=src / "scene.yaml")

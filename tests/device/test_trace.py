@@ -34,7 +34,7 @@ def _trace() -> FrameTrace:
     )
     b.bind_framebuffer("cube:+x", (256, 256))
     b.clear(depth=False, pixels=100)
-    b.draw("cube_fold", fragments=65536, cycles_per_fragment=12.5, lookups=1)
+    b.draw("cube_map", fragments=65536, cycles_per_fragment=12.5, lookups=1)
     b.bind_texture("cube", 0)
     b.readback("screen", 854 * 480 * 4, "rgba8", (854, 480))
     b.warn("npot_wrap", "texture('camera')", "samples black")

@@ -49,7 +49,7 @@ def test_variant_needing_a_missing_extension_is_not_applicable_not_failed(capsys
     assert main(["validate", "--device", "harmony", "--json"]) == 0
     results = _json(capsys)["results"]
     na = [r for r in results if any(d["rule"] == "not_applicable" for d in r["diagnostics"])]
-    assert na, "refract_front's DEPTH_TEXTURE variants need GL_OES_depth_texture"
+    assert na, "refraction's DEPTH_TEXTURE variants need GL_OES_depth_texture"
     assert all(r["ok"] and "DEPTH_TEXTURE" in r["defines"] for r in na)
     assert all("GL_OES_depth_texture" in r["diagnostics"][0]["message"] for r in na)
 

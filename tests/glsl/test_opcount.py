@@ -53,7 +53,7 @@ def test_dependent_texture_read_costs_more_on_sgx(corpus: Path):
 
 
 def test_fresnel_variant_costs_more_than_plain_reflection_everywhere():
-    entry = load_manifest()["programs"]["reflect"]
+    entry = load_manifest()["programs"]["reflection"]
     for device in profile_names():
         costs = []
         for defines in ({}, {"FRESNEL": 1}):
@@ -66,7 +66,7 @@ def test_fresnel_variant_costs_more_than_plain_reflection_everywhere():
 
 
 def test_reflection_reports_one_lookup_and_weights_differ_per_core():
-    entry = load_manifest()["programs"]["reflect"]
+    entry = load_manifest()["programs"]["reflection"]
     vs, fs = load_source(entry["vertex"]), load_source(entry["fragment"])
     cycles = {d: analyze_program(vs, fs, d).cycles_per_fragment for d in profile_names()}
     assert analyze_program(vs, fs, "droid").texture_lookups_per_fragment == 1

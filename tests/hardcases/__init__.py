@@ -17,7 +17,7 @@ documented fallback):
                           internal reflection, thickness fallbacks, RGBA8 depth packing;
 - ``test_shading_gl``     the same through the shaders themselves on the ``gl`` fixture
                           (``shaders/probe.frag`` includes ``glsl_es/include/*.glsl``; llvmpipe
-                          runs highp as fp32, mediump as fp16), and ``refract_front.frag``'s
+                          runs highp as fp32, mediump as fp16), and ``refraction.frag``'s
                           fallbacks;
 - ``test_cost_hard``      the cost model on empty traces, zero fragments and enormous counts;
 - ``test_android_hard``   view angles near 0° and 180°, display transforms, YUV extremes.

@@ -42,7 +42,7 @@ def frame(fragments: int, cycles: float = 8.0, lookups: float = 1.0, draws: int 
     b.bind_framebuffer(SCREEN, SIZE, depth_bytes_per_pixel=3)
     b.clear()
     for _ in range(draws):
-        b.draw("reflect", fragments=fragments, cycles_per_fragment=cycles, lookups=lookups)
+        b.draw("reflection", fragments=fragments, cycles_per_fragment=cycles, lookups=lookups)
     return b.build()
 
 
@@ -86,7 +86,7 @@ def test_extreme_cycles_per_fragment_stay_finite(device, cycles):
 def test_non_finite_or_negative_rates_in_a_trace_are_rejected_naming_the_field(bad):
     b = TraceBuilder(meta={"size": SIZE})
     with pytest.raises(AndarError, match=r"cycles_per_fragment|lookups"):
-        b.draw("reflect", fragments=10, cycles_per_fragment=bad)
+        b.draw("reflection", fragments=10, cycles_per_fragment=bad)
 
 
 @given(
@@ -109,10 +109,10 @@ def test_cost_of_any_trace_is_finite_and_grows_with_the_work(device, draws, extr
         if switch:
             b.bind_framebuffer(f"fbo{k % 3}" if k % 2 else SCREEN, (256, 256))
         b.upload("camera", up, "rgb8", (640, 480))
-        b.draw("reflect", fragments=frags, cycles_per_fragment=cyc, lookups=look)
+        b.draw("reflection", fragments=frags, cycles_per_fragment=cyc, lookups=look)
     base = estimate(b.build(), device)
     assert_finite_cost(base)
-    b.draw("reflect", fragments=extra, cycles_per_fragment=10.0, lookups=1.0)
+    b.draw("reflection", fragments=extra, cycles_per_fragment=10.0, lookups=1.0)
     more = estimate(b.build(), device)
     assert_finite_cost(more)
     assert more.ms >= base.ms

@@ -185,13 +185,13 @@ _BASE_SCENE = {
             "marker": "hiro",
             "mesh": {"primitive": "sphere", "radius": 30, "segments": 16, "rings": 8},
             "transform": {"translate": [0, 0, 30], "rotate": [0, 0, 45], "scale": 1.0},
-            "material": {"type": "refractive", "eta": 1.2, "fresnel": True},
+            "material": {"type": "refraction", "eta": 1.2, "fresnel": True},
         },
         {
             "name": "box",
             "marker": "kanji",
             "mesh": {"primitive": "cube", "size": 40},
-            "material": {"type": "reflective"},
+            "material": {"type": "reflection"},
         },
     ],
 }
@@ -231,7 +231,7 @@ _fuzz_values = st.recursive(
         st.integers(-(2**66), 2**66),
         st.floats(),
         st.text(max_size=8),
-        st.sampled_from(["sphere", "refractive", "../../etc/passwd", "missing.obj", "hiro"]),
+        st.sampled_from(["sphere", "refraction", "../../etc/passwd", "missing.obj", "hiro"]),
     ),
     lambda c: st.one_of(
         st.lists(c, max_size=4), st.dictionaries(st.text(max_size=6), c, max_size=4)

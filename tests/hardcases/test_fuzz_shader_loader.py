@@ -201,7 +201,9 @@ _define_values = st.one_of(
 
 @given(st.dictionaries(_define_names, _define_values, max_size=5))
 def test_fuzzed_define_sets_load_or_raise_shader_error_naming_the_define(defines):
-    out = only_andar_errors(load_source, "reflect.frag", defines, names=("reflect.frag", "define"))
+    out = only_andar_errors(
+        load_source, "reflection.frag", defines, names=("reflection.frag", "define")
+    )
     if not isinstance(out, ShaderError):
         lines = out.text.splitlines()
         assert lines[0].startswith("#version 100")
@@ -212,7 +214,7 @@ def test_fuzzed_define_sets_load_or_raise_shader_error_naming_the_define(defines
 
 def test_many_defines_stay_bounded_and_keep_version_first():
     defines = {f"D{k}": k for k in range(2000)}
-    src = load_source("reflect.frag", defines)
+    src = load_source("reflection.frag", defines)
     assert src.text.startswith("#version 100\n#define D0 0\n")
 
 

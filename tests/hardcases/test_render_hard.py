@@ -51,8 +51,8 @@ def _obj(name, translate, mesh, material):
 
 def _scene(case: str, result) -> Scene:
     eye, fwd = _camera_in_marker_frame(result)
-    glass = {"type": "refractive", "eta": 1.5, "fresnel": True}
-    mirror = {"type": "reflective", "fresnel": True}
+    glass = {"type": "refraction", "eta": 1.5, "fresnel": True}
+    mirror = {"type": "reflection", "fresnel": True}
     objects = {
         # the eye inside a 3 m glass ball: it covers the screen and crosses the near plane
         "around_camera": [_obj("ball", eye, {"primitive": "sphere", "radius": 3000.0}, glass)],
@@ -120,9 +120,9 @@ def test_extreme_output_sizes_render_every_material(size, renderers):
             "render": {"cube_face": 16},
             "objects": [
                 _obj(
-                    "a", (0, 0, 30), {"primitive": "sphere", "radius": 30}, {"type": "reflective"}
+                    "a", (0, 0, 30), {"primitive": "sphere", "radius": 30}, {"type": "reflection"}
                 ),
-                _obj("b", (0, 0, 90), {"primitive": "cube", "size": 40}, {"type": "refractive"}),
+                _obj("b", (0, 0, 90), {"primitive": "cube", "size": 40}, {"type": "refraction"}),
                 _obj("c", (0, 0, 140), {"primitive": "torus"}, {"type": "diffuse"}),
             ],
         }

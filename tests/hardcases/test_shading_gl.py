@@ -3,7 +3,7 @@
 ``shaders/probe.frag`` includes the shipped ``glsl_es/include/*.glsl`` (loaded with the
 project's own :func:`andar_py.render.programs.load_source`) and evaluates one function per
 ``PROBE_*`` define, one GL point per test case, into a float render target; the results are
-compared with the float64 mirrors of ``_mirror.py``. ``glsl_es/refract_front.frag`` itself is
+compared with the float64 mirrors of ``_mirror.py``. ``glsl_es/refraction.frag`` itself is
 then driven with crafted back-face textures to check each documented fallback.
 
 Precision: llvmpipe evaluates ``highp`` as IEEE single and ``mediump`` as IEEE half (fp16, as
@@ -241,7 +241,7 @@ def test_shader_depth_pack_round_trips_through_rgba8_at_0_1_and_every_byte_bound
 
 
 def test_shader_depth_pack_in_mediump_round_trips_through_rgba8(gl):
-    # what refract_back.frag (precision mediump) stores on this machine; fp16 keeps 11
+    # what refraction_back.frag (precision mediump) stores on this machine; fp16 keeps 11
     # significant bits, so about 2 bytes of depth: within 4·2^-11 + 2/65025
     d = np.concatenate([np.linspace(0.0, 0.999, 200), [0.9995, 0.9999, 0.999999, 1.0]])
     stored = run_pack_rgba8(gl, d, mediump=True)
@@ -263,7 +263,7 @@ def test_shader_depth_unpack_matches_the_mirror_for_any_rgba8_value(gl):
 
 
 # ---------------------------------------------------------------------------------------------
-# glsl_es/refract_front.frag (DEPTH_PACKED, as on every shipped device profile) on crafted input
+# glsl_es/refraction.frag (DEPTH_PACKED, as on every shipped device profile) on crafted input
 
 W, H = 16, 4
 # lengths in the fragment stage's decimetres (FRAGMENT_UNITS_PER_MM): the shader is mediump, and
@@ -369,11 +369,11 @@ def _cases():
 CASES = _cases()
 
 
-def test_refract_front_shader_takes_each_documented_fallback(gl):
+def test_refraction_shader_takes_each_documented_fallback(gl):
     import moderngl
 
-    vert = load_source(SHADERS / "refract_probe.vert")
-    frag = load_source("refract_front.frag", {"DEPTH_PACKED": 1})
+    vert = load_source(SHADERS / "refraction_probe.vert")
+    frag = load_source("refraction.frag", {"DEPTH_PACKED": 1})
     prog = gl.program(vertex_shader=vert.text, fragment_shader=frag.text)
     cube_px = 64
     dirs = _cube_directions(cube_px).astype("f4")
@@ -440,7 +440,7 @@ def test_refract_front_shader_takes_each_documented_fallback(gl):
         assert ang <= tol_deg, f"{name}: exit direction off by {ang:.2f} deg ({got!r} vs {want!r})"
 
 
-def test_refract_front_cases_exercise_distinct_directions():
+def test_refraction_cases_exercise_distinct_directions():
     # the harness is only meaningful when the fallbacks point somewhere different
     by = {c[0]: c for c in CASES}
     view = _unit(by["no_back_face"][2])
@@ -453,7 +453,7 @@ def test_refract_front_cases_exercise_distinct_directions():
     assert math.degrees(math.acos(np.clip(tir @ v55, -1, 1))) > 60.0  # exit TIR bounced back
 
 
-# --------------------------------------------------------------------------- glsl_es/reflect.frag
+# ------------------------------------------------------------------------- glsl_es/reflection.frag
 
 
 def _reflect_cases():
@@ -488,8 +488,8 @@ def test_reflect_shader_reflects_about_the_safe_normal_for_degenerate_inputs(gl)
 
     cases = _reflect_cases()
     n = len(cases)
-    vert = load_source(SHADERS / "refract_probe.vert")
-    frag = load_source("reflect.frag")
+    vert = load_source(SHADERS / "refraction_probe.vert")
+    frag = load_source("reflection.frag")
     prog = gl.program(vertex_shader=vert.text, fragment_shader=frag.text)
     cube_px = 64
     dirs = _cube_directions(cube_px).astype("f4")

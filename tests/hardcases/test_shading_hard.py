@@ -246,11 +246,11 @@ def test_fresnel_term_stays_between_f0_and_one_for_any_cosine(cos_theta, f0):
 
 
 # ---------------------------------------------------------------------------------------------
-# the refraction pass's thickness fallbacks (refract_front.frag's branch structure)
+# the refraction pass's thickness fallbacks (refraction.frag's branch structure)
 
 
-def refract_front_exit(view, n1, eta, back_distance, eye_z, covered=True):
-    """Mirror of refract_front.frag up to the exit direction (no second interface)."""
+def refraction_exit(view, n1, eta, back_distance, eye_z, covered=True):
+    """Mirror of refraction.frag up to the exit direction (no second interface)."""
     reflected = m.reflect(view, n1)
     t1 = m.refract(view, n1, 1.0 / eta)
     if float(t1[0] @ t1[0]) < 0.5:
@@ -266,7 +266,7 @@ def test_zero_or_negative_thickness_falls_back_to_the_thin_shell(thickness, thet
     view = -unit(theta, 0.3)[None]
     n1 = np.array([[0.0, 0.0, 1.0]])
     eye_z = -500.0
-    case, d = refract_front_exit(view, n1, eta, 500.0 + thickness, eye_z)
+    case, d = refraction_exit(view, n1, eta, 500.0 + thickness, eye_z)
     assert case == "thin_shell"
     np.testing.assert_array_equal(d, view)
 
@@ -278,7 +278,7 @@ def test_entry_total_internal_reflection_falls_back_to_the_reflected_ray(eta, ph
     theta = crit + (math.pi / 2 - crit) * (1e-6 + frac * (1 - 2e-6))
     view = -unit(theta, phi)[None]
     n1 = np.array([[0.0, 0.0, 1.0]])
-    case, d = refract_front_exit(view, n1, eta, 520.0, -500.0)
+    case, d = refraction_exit(view, n1, eta, 520.0, -500.0)
     assert case == "entry_tir"
     np.testing.assert_allclose(d, m.reflect(view, n1))
     assert abs(float(np.linalg.norm(d)) - 1.0) <= 1e-12

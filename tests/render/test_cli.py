@@ -18,7 +18,7 @@ objects:
   - name: glass
     mesh: {primitive: sphere, radius: 25}
     transform: {translate: [0, 0, 25]}
-    material: {type: refractive, fresnel: true}
+    material: {type: refraction, fresnel: true}
 """
 
 
@@ -51,10 +51,10 @@ def test_render_tracks_renders_and_reports_json(tmp_path, frame_png, capsys, gl)
     assert report["passes"] == [
         "ssbb[hiro]",
         "cube_map[hiro]",
-        "refract_back[glass]",
-        "refract_depth[glass]",
+        "refraction_back[glass]",
+        "refraction_depth[glass]",
         "background",
-        "refract[glass]",
+        "refraction[glass]",
     ]
     assert report["fragments"] > 0 and report["trace_events"] > 10
     assert set(report["cost"]) == {"droid", "harmony", "xoom"}
@@ -108,7 +108,7 @@ def test_demo_writes_every_scene_and_a_summary(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary) == {"reflective_sphere", "refractive_sphere", "mixed"}
     assert "cube_map[hiro]" in summary["reflective_sphere"]["passes"]
-    assert "refract[glass_ball]" in summary["mixed"]["passes"]
+    assert "refraction[glass_ball]" in summary["mixed"]["passes"]
     assert summary["mixed"]["markers"] == ["hiro"]
     assert (out / "summary.txt").read_text().count("FPS") >= 9
     from andar_py.scene import Scene
@@ -145,4 +145,4 @@ def test_render_takes_markers_and_a_camera_from_the_command_line(tmp_path, frame
         ]
     )
     report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    assert rc == 0 and "mine" in report["markers"] and "refract[glass]" in report["passes"]
+    assert rc == 0 and "mine" in report["markers"] and "refraction[glass]" in report["passes"]

@@ -57,48 +57,48 @@ def test_diffuse_needs_no_cube_map_and_no_depth():
 
 
 def test_reflective_needs_ssbb_and_one_cube_map():
-    assert _names(_scene(("ball", "reflective", "hiro", 0)), tracking(HIRO)) == [
+    assert _names(_scene(("ball", "reflection", "hiro", 0)), tracking(HIRO)) == [
         "background",
         "ssbb[hiro]",
         "cube_map[hiro]",
-        "reflect[ball]",
+        "reflection[ball]",
     ]
 
 
 def test_refractive_on_tegra_packs_depth():
-    assert _names(_scene(("glass", "refractive", "hiro", 0)), tracking(HIRO), "xoom") == [
+    assert _names(_scene(("glass", "refraction", "hiro", 0)), tracking(HIRO), "xoom") == [
         "background",
         "ssbb[hiro]",
         "cube_map[hiro]",
-        "refract_back[glass]",
-        "refract_depth[glass]",
-        "refract[glass]",
+        "refraction_back[glass]",
+        "refraction_depth[glass]",
+        "refraction[glass]",
     ]
 
 
 def test_refractive_with_depth_textures_needs_one_back_pass():
-    names = _names(_scene(("glass", "refractive", "hiro", 0)), tracking(HIRO), "desktop")
-    assert "refract_depth[glass]" not in names and "refract_back[glass]" in names
+    names = _names(_scene(("glass", "refraction", "hiro", 0)), tracking(HIRO), "desktop")
+    assert "refraction_depth[glass]" not in names and "refraction_back[glass]" in names
 
 
 def test_forced_depth_texture_is_planned_even_where_it_cannot_work():
-    s = _scene(("glass", "refractive", "hiro", 0), render={"depth": "texture"})
-    assert "refract_depth[glass]" not in _names(s, tracking(HIRO), "harmony")
+    s = _scene(("glass", "refraction", "hiro", 0), render={"depth": "texture"})
+    assert "refraction_depth[glass]" not in _names(s, tracking(HIRO), "harmony")
 
 
 def test_objects_sharing_a_marker_share_one_cube_map():
     s = _scene(
-        ("a", "reflective", "hiro", -20),
-        ("b", "refractive", "hiro", 20),
+        ("a", "reflection", "hiro", -20),
+        ("b", "refraction", "hiro", 20),
         ("c", "diffuse", "hiro", 0),
     )
     names = _names(s, tracking(HIRO))
     assert names.count("cube_map[hiro]") == 1 and names.count("ssbb[hiro]") == 1
-    assert names[-1] == "diffuse[c]" and "reflect[a]" in names and "refract[b]" in names
+    assert names[-1] == "diffuse[c]" and "reflection[a]" in names and "refraction[b]" in names
 
 
 def test_the_shared_ssbb_is_the_union_of_the_objects_boxes():
-    s = _scene(("a", "reflective", "hiro", -40), ("b", "reflective", "hiro", 40))
+    s = _scene(("a", "reflection", "hiro", -40), ("b", "reflection", "hiro", 40))
     passes = plan(s, tracking(HIRO), CAM, load_profile("xoom"), SIZE)
     ssbb = next(p for p in passes if p.kind == "ssbb")
     boxes = dict(ssbb.per_object)
@@ -110,38 +110,43 @@ def test_the_shared_ssbb_is_the_union_of_the_objects_boxes():
 
 
 def test_each_marker_gets_its_own_cube_map():
-    s = _scene(("a", "reflective", "hiro", 0), ("b", "reflective", "kanji", 0))
+    s = _scene(("a", "reflection", "hiro", 0), ("b", "reflection", "kanji", 0))
     names = _names(s, tracking(HIRO, KANJI))
     assert "cube_map[hiro]" in names and "cube_map[kanji]" in names
 
 
 def test_an_untracked_marker_gets_nothing():
-    s = _scene(("a", "reflective", "hiro", 0), ("b", "refractive", "kanji", 0))
-    assert _names(s, tracking(HIRO)) == ["background", "ssbb[hiro]", "cube_map[hiro]", "reflect[a]"]
+    s = _scene(("a", "reflection", "hiro", 0), ("b", "refraction", "kanji", 0))
+    assert _names(s, tracking(HIRO)) == [
+        "background",
+        "ssbb[hiro]",
+        "cube_map[hiro]",
+        "reflection[a]",
+    ]
     assert _names(s, tracking()) == ["background"]
 
 
 def test_an_object_behind_the_camera_gets_nothing():
     r, _t = facing_pose(400)
     behind = ("hiro", r, np.array([0.0, 0.0, -400.0]))
-    assert _names(_scene(("a", "refractive", "hiro", 0)), tracking(behind)) == ["background"]
+    assert _names(_scene(("a", "refraction", "hiro", 0)), tracking(behind)) == ["background"]
 
 
 def test_an_object_off_screen_gets_nothing():
     off = ("hiro", *facing_pose(400, offset=(2000.0, 0.0)))
-    assert _names(_scene(("a", "reflective", "hiro", 0)), tracking(off)) == ["background"]
+    assert _names(_scene(("a", "reflection", "hiro", 0)), tracking(off)) == ["background"]
 
 
 def test_only_visible_objects_count_for_the_cube_map():
     # The reflective object is far off to the side; only the diffuse one is on screen.
-    s = _scene(("a", "reflective", "hiro", 5000), ("b", "diffuse", "hiro", 0))
+    s = _scene(("a", "reflection", "hiro", 5000), ("b", "diffuse", "hiro", 0))
     assert _names(s, tracking(HIRO)) == ["background", "diffuse[b]"]
 
 
 def test_on_a_tiler_every_fbo_pass_precedes_the_first_screen_draw():
     s = _scene(
-        ("a", "reflective", "hiro", -20),
-        ("b", "refractive", "kanji", 0),
+        ("a", "reflection", "hiro", -20),
+        ("b", "refraction", "kanji", 0),
         ("c", "diffuse", "hiro", 20),
     )
     passes = plan(s, tracking(HIRO, KANJI), CAM, load_profile("droid"), SIZE)
@@ -154,23 +159,23 @@ def test_on_a_tiler_every_fbo_pass_precedes_the_first_screen_draw():
         "cube_map[hiro]",
         "ssbb[kanji]",
         "cube_map[kanji]",
-        "refract_back[b]",
-        "refract_depth[b]",
+        "refraction_back[b]",
+        "refraction_depth[b]",
         "background",
-        "reflect[a]",
+        "reflection[a]",
         "diffuse[c]",
-        "refract[b]",
+        "refraction[b]",
     ]
 
 
 def test_on_an_immediate_mode_gpu_fbo_passes_follow_the_background():
-    s = _scene(("a", "reflective", "hiro", 0))
+    s = _scene(("a", "reflection", "hiro", 0))
     assert load_profile("xoom").tiler is False
     assert _names(s, tracking(HIRO), "xoom")[0] == "background"
 
 
 def test_every_pass_input_is_produced_before_it_is_read():
-    s = _scene(("a", "reflective", "hiro", -20), ("b", "refractive", "hiro", 20))
+    s = _scene(("a", "reflection", "hiro", -20), ("b", "refraction", "hiro", 20))
     for device in ("droid", "xoom", "desktop"):
         made = {"camera", "tracking"}
         for p in plan(s, tracking(HIRO), CAM, load_profile(device), SIZE):
@@ -186,12 +191,12 @@ def test_material_table_covers_every_material_kind():
 
 def test_shadows_follow_the_background_and_precede_every_object():
     s = _scene(
-        ("a", "reflective", "hiro", -20), ("b", "diffuse", "hiro", 20), render={"shadows": True}
+        ("a", "reflection", "hiro", -20), ("b", "diffuse", "hiro", 20), render={"shadows": True}
     )
     for device in ("xoom", "droid"):
         names = _names(s, tracking(HIRO), device)
         bg, sa, sb = (names.index(n) for n in ("background", "shadow[a]", "shadow[b]"))
-        first_object = min(names.index("reflect[a]"), names.index("diffuse[b]"))
+        first_object = min(names.index("reflection[a]"), names.index("diffuse[b]"))
         assert bg < sa < sb < first_object, (device, names)
 
 
@@ -202,4 +207,4 @@ def test_no_shadows_unless_asked():
 
 def test_an_object_beyond_the_far_plane_gets_nothing():
     far = ("hiro", *facing_pose(20000.0))  # 20 m away; the far plane is at 5 m
-    assert _names(_scene(("a", "reflective", "hiro", 0)), tracking(far)) == ["background"]
+    assert _names(_scene(("a", "reflection", "hiro", 0)), tracking(far)) == ["background"]

@@ -66,7 +66,7 @@ CLOSE = ("hiro", *facing_pose(220, tilt=25))  # the sphere fills ~1/3 of the sma
 
 def test_cube_map_puts_each_image_region_on_the_face_the_paper_says(renderer):
     r = renderer()
-    scene = Scene.from_dict(sphere_scene({"type": "reflective"}, render={"cube_face": 64}))
+    scene = Scene.from_dict(sphere_scene({"type": "reflection"}, render={"cube_face": 64}))
     trk = tracking(HIRO)
     img, _lay = _region_image(scene, trk, r)
     out = r.render(scene, img, trk, keep_intermediates=True)
@@ -96,7 +96,7 @@ def _mirror_scene(size=60.0):
                 {
                     "name": "mirror",
                     "mesh": {"primitive": "plane", "width": size, "height": size},
-                    "material": {"type": "reflective", "highlight": 0},
+                    "material": {"type": "reflection", "highlight": 0},
                 }
             ],
         }
@@ -122,7 +122,7 @@ def test_a_flat_mirror_reflects_the_face_its_normal_points_to(renderer, yaw, til
 def test_refraction_with_eta_one_sees_straight_through(renderer):
     r = renderer()
     scene = Scene.from_dict(
-        sphere_scene({"type": "refractive", "eta": 1.0, "highlight": 0}, render={"cube_face": 256})
+        sphere_scene({"type": "refraction", "eta": 1.0, "highlight": 0}, render={"cube_face": 256})
     )
     trk = tracking(CLOSE)
     img = gradient_image()
@@ -138,8 +138,8 @@ def test_refraction_with_eta_above_one_bends_the_view(renderer):
     r = renderer()
     trk = tracking(CLOSE)
     img = gradient_image()
-    straight = r.render(Scene.from_dict(sphere_scene({"type": "refractive", "eta": 1.0})), img, trk)
-    bent = r.render(Scene.from_dict(sphere_scene({"type": "refractive", "eta": 1.5})), img, trk)
+    straight = r.render(Scene.from_dict(sphere_scene({"type": "refraction", "eta": 1.0})), img, trk)
+    bent = r.render(Scene.from_dict(sphere_scene({"type": "refraction", "eta": 1.5})), img, trk)
     assert np.abs(straight.image.astype(int) - bent.image.astype(int)).mean() > 1.0
 
 
@@ -150,10 +150,10 @@ def _object_pixels(out, name):
 @pytest.mark.parametrize("device", ["droid", "harmony", "xoom"])
 def test_refraction_is_not_black_on_the_papers_devices(renderer, device):
     r = renderer(device)
-    scene = Scene.from_dict(sphere_scene({"type": "refractive"}))
+    scene = Scene.from_dict(sphere_scene({"type": "refraction"}))
     out = r.render(scene, gradient_image(), tracking(HIRO), keep_intermediates=True)
     assert out.stats["depth_mode"] == "packed"
-    assert "refract_depth[ball]" in out.passes
+    assert "refraction_depth[ball]" in out.passes
     assert out.stats["warnings"] == []  # NPOT camera frame, targets, programs: all legal there
     inside = _object_pixels(out, "ball")
     assert inside.sum() > 200
@@ -163,30 +163,32 @@ def test_refraction_is_not_black_on_the_papers_devices(renderer, device):
 
 
 def test_packed_depth_refracts_like_a_depth_texture(renderer):
-    scene = Scene.from_dict(sphere_scene({"type": "refractive"}))
+    scene = Scene.from_dict(sphere_scene({"type": "refraction"}))
     trk, img = tracking(HIRO), gradient_image()
     packed = renderer("xoom").render(scene, img, trk)
     texture = renderer("desktop").render(scene, img, trk)
-    assert texture.stats["depth_mode"] == "texture" and "refract_depth[ball]" not in texture.passes
+    assert (
+        texture.stats["depth_mode"] == "texture" and "refraction_depth[ball]" not in texture.passes
+    )
     diff = np.abs(packed.image.astype(int) - texture.image.astype(int))
     assert diff.mean() < 1.0 and np.percentile(diff, 99.5) < 40
 
 
 @pytest.mark.parametrize("device", ["harmony", "xoom"])
 def test_a_depth_texture_on_tegra_2_is_the_papers_solid_black(renderer, device):
-    scene = Scene.from_dict(sphere_scene({"type": "refractive"}, render={"depth": "texture"}))
+    scene = Scene.from_dict(sphere_scene({"type": "refraction"}, render={"depth": "texture"}))
     trk, img = tracking(HIRO), gradient_image()
     out = renderer(device).render(scene, img, trk, keep_intermediates=True)
     assert out.stats["depth_mode"] == "texture"
     depth = out.intermediates["back_depth[ball]"]
     assert depth.shape == (SIZE[1], SIZE[0]) and np.all(depth == 0.0)  # solid black
     assert any(w.startswith("depth_texture") for w in out.stats["warnings"])
-    good = renderer(device).render(Scene.from_dict(sphere_scene({"type": "refractive"})), img, trk)
+    good = renderer(device).render(Scene.from_dict(sphere_scene({"type": "refraction"})), img, trk)
     assert np.abs(out.image.astype(int) - good.image.astype(int)).mean() > 0.5
 
 
 def test_a_depth_texture_on_tegra_2_in_strict_mode_raises(renderer):
-    scene = Scene.from_dict(sphere_scene({"type": "refractive"}, render={"depth": "texture"}))
+    scene = Scene.from_dict(sphere_scene({"type": "refraction"}, render={"depth": "texture"}))
     with pytest.raises(ProfileViolation, match="depth_texture") as info:
         renderer("harmony", "strict").render(scene, gradient_image(), tracking(HIRO))
     assert info.value.rule == "depth_texture" and info.value.profile == "harmony"
@@ -234,7 +236,7 @@ def test_a_gray_frame_is_drawn_as_gray(renderer):
 
 def test_frames_reuse_their_gl_objects(renderer):
     r = renderer()
-    scene = Scene.from_dict(sphere_scene({"type": "refractive"}))
+    scene = Scene.from_dict(sphere_scene({"type": "refraction"}))
     trk, img = tracking(HIRO), gradient_image()
     r.render(scene, img, trk)
     second = r.render(scene, img, trk)
@@ -264,11 +266,11 @@ HARD_CASES = {
     "zero_length_normals": (facing_pose(400.0), 30.0, 30.0, _zero_normals(sphere(30, 24, 12))),
 }
 MATERIALS = {
-    "reflective": {"type": "reflective", "fresnel": True, "base": [0.5, 0.5, 0.5]},
-    "refractive": {"type": "refractive", "fresnel": True},
-    "eta_below_one": {"type": "refractive", "eta": 0.7},
-    "eta_to_one": {"type": "refractive", "eta": 1.0001},
-    "eta_high_exit_tir": {"type": "refractive", "eta": 2.4},
+    "reflection": {"type": "reflection", "fresnel": True, "base": [0.5, 0.5, 0.5]},
+    "refraction": {"type": "refraction", "fresnel": True},
+    "eta_below_one": {"type": "refraction", "eta": 0.7},
+    "eta_to_one": {"type": "refraction", "eta": 1.0001},
+    "eta_high_exit_tir": {"type": "refraction", "eta": 2.4},
 }
 
 
@@ -297,7 +299,7 @@ def test_hard_cases_render_without_nan(renderer, case, material):
 
 def test_an_object_behind_the_camera_leaves_only_the_background(renderer):
     rot, _t = facing_pose(400.0)
-    scene = Scene.from_dict(sphere_scene({"type": "refractive"}))
+    scene = Scene.from_dict(sphere_scene({"type": "refraction"}))
     img = gradient_image()
     out = renderer().render(scene, img, tracking(("hiro", rot, np.array([0.0, 0.0, -300.0]))))
     assert out.passes == ["background"]
@@ -324,7 +326,7 @@ def test_every_render_option_renders_and_changes_the_picture(renderer, render):
     r = renderer()
     trk, img = tracking(CLOSE), gradient_image()
     # A mirror ball shows the front face (the fan); glass shows the sides and back.
-    mat = {"type": "reflective"} if "front_triangles" in render else {"type": "refractive"}
+    mat = {"type": "reflection"} if "front_triangles" in render else {"type": "refraction"}
     base = Scene.from_dict(sphere_scene(mat, render={"cube_face": 64}))
     varied = Scene.from_dict(sphere_scene(mat, render={"cube_face": 64, **render}))
     a = r.render(base, img, trk).image.astype(int)
@@ -363,13 +365,13 @@ def test_the_default_paths_are_legal_on_the_papers_devices_in_strict_mode(render
                     "name": "m",
                     "mesh": {"primitive": "sphere", "radius": 15},
                     "transform": {"translate": [-20, 0, 15]},
-                    "material": {"type": "reflective", "fresnel": True},
+                    "material": {"type": "reflection", "fresnel": True},
                 },
                 {
                     "name": "g",
                     "mesh": {"primitive": "sphere", "radius": 15},
                     "transform": {"translate": [20, 0, 15]},
-                    "material": {"type": "refractive", "fresnel": True},
+                    "material": {"type": "refraction", "fresnel": True},
                 },
                 {
                     "name": "d",

@@ -13,7 +13,7 @@ HIRO = tracking(("hiro", *facing_pose(220, tilt=25)))  # the sphere fills ~1/3 o
 
 
 def test_interleaved_renderers_each_draw_into_their_own_context():
-    scene = Scene.from_dict(sphere_scene({"type": "reflective"}, render={"cube_face": 64}))
+    scene = Scene.from_dict(sphere_scene({"type": "reflection"}, render={"cube_face": 64}))
     img = gradient_image()
     first = Renderer(device="droid", size=SIZE)
     try:
@@ -29,7 +29,7 @@ def test_interleaved_renderers_each_draw_into_their_own_context():
     finally:
         first.close()
     assert alone.stats["fragments"] == again.stats["fragments"] == after_close.stats["fragments"]
-    assert "reflect[ball]" in alone.stats["passes"]
+    assert "reflection[ball]" in alone.stats["passes"]
     assert other.stats["fragments"] > SIZE[0] * SIZE[1]
     assert np.array_equal(alone.image, again.image)
     assert np.array_equal(alone.image, after_close.image)

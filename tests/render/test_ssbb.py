@@ -28,7 +28,7 @@ def _object(mesh_name: str):
     s = Scene.from_dict(
         {
             "objects": [
-                {"name": "o", "mesh": {"primitive": "cube"}, "material": {"type": "reflective"}}
+                {"name": "o", "mesh": {"primitive": "cube"}, "material": {"type": "reflection"}}
             ]
         }
     )

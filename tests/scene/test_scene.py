@@ -9,7 +9,7 @@ from andar_py.errors import SceneError
 from andar_py.scene import (
     DepthMode,
     MaterialKind,
-    RefractiveMaterial,
+    RefractionMaterial,
     Scene,
     SsbbMode,
     ThicknessMode,
@@ -50,10 +50,10 @@ objects:
     marker: kanji
     mesh: tri.obj
     transform: {translate: [1, 2, 3], rotate: [0, 0, 90], scale: 2}
-    material: {type: refractive, eta: 1.33, fresnel: true, tint: "#ff8000"}
+    material: {type: refraction, eta: 1.33, fresnel: true, tint: "#ff8000"}
   - name: mirror
     mesh: {primitive: plane, width: 10, height: 20}
-    material: {type: reflective, fresnel: true, f0: 0.5}
+    material: {type: reflection, fresnel: true, f0: 0.5}
 """
     p = tmp_path / "scene.yaml"
     p.write_text(yaml_text)
@@ -69,16 +69,16 @@ objects:
     assert o.depth is DepthMode.PACKED and o.thickness is ThicknessMode.BLEND
     glass, mirror = s.objects
     assert glass.marker == "kanji" and s.markers["kanji"].size_mm == 60.0
-    assert isinstance(glass.material, RefractiveMaterial) and glass.material.eta == 1.33
+    assert isinstance(glass.material, RefractionMaterial) and glass.material.eta == 1.33
     assert glass.material.tint == pytest.approx((1.0, 128 / 255, 0.0))
     # rotate z by 90 then scale 2: x axis → 2 * y
     assert np.allclose(glass.transform[:3, 0], (0, 2, 0), atol=1e-12)
     assert np.allclose(glass.transform[:3, 3], (1, 2, 3))
-    assert mirror.marker == "hiro" and mirror.kind is MaterialKind.REFLECTIVE
+    assert mirror.marker == "hiro" and mirror.kind is MaterialKind.REFLECTION
 
 
 def test_refractive_defaults_follow_the_paper():
-    s = Scene.from_dict({"objects": [_obj(material={"type": "refractive"})]})
+    s = Scene.from_dict({"objects": [_obj(material={"type": "refraction"})]})
     m = s.objects[0].material
     assert m.eta == 1.2 and m.reflectance == pytest.approx((0.2 / 2.2) ** 2)
 
@@ -93,14 +93,22 @@ def test_refractive_defaults_follow_the_paper():
         ({"render": {"projective": "yes"}}, r"render\.projective: expected true or false"),
         ({"objects": [_obj(material={"type": "glass"})]}, r"objects\[0\]\.material\.type"),
         (
-            {"objects": [_obj(material={"type": "refractive", "eta": "x"})]},
+            {"objects": [_obj(material={"type": "refraction", "eta": "x"})]},
             r"objects\[0\]\.material\.eta: expected a finite number, got str 'x'",
         ),
         (
-            {"objects": [_obj(material={"type": "refractive", "eta": 0})]},
+            {"objects": [_obj(material={"type": "refraction", "eta": 0})]},
             r"objects\[0\]\.material\.eta: expected a number > 0",
         ),
         ({"objects": [_obj(material={})]}, r"objects\[0\]\.material\.type: missing required"),
+        (
+            {"objects": [_obj(material={"type": "reflective"})]},
+            r"material\.type: material type 'reflective' is now called 'reflection'",
+        ),
+        (
+            {"objects": [_obj(material={"type": "refractive"})]},
+            r"material\.type: material type 'refractive' is now called 'refraction'",
+        ),
         ({"objects": [_obj(marker="kanji")]}, r"objects\[0\]\.marker: unknown marker 'kanji'"),
         ({"objects": [_obj(mesh="nope.obj")]}, r"objects\[0\]\.mesh\.obj: OBJ file .* not found"),
         (

@@ -6,9 +6,9 @@ from .background import BackgroundPass
 from .base import Pass, PassTarget
 from .cube_map import CubeMapPass
 from .diffuse import DiffusePass
-from .reflect import ReflectPass
-from .refract import RefractPass
-from .refract_back import RefractBackPass, RefractDepthPass
+from .reflection import ReflectionPass
+from .refraction import RefractionPass
+from .refraction_back import RefractionBackPass, RefractionDepthPass
 from .shadow import ShadowPass
 from .ssbb import SsbbPass
 
@@ -18,10 +18,10 @@ __all__ = [
     "DiffusePass",
     "Pass",
     "PassTarget",
-    "ReflectPass",
-    "RefractBackPass",
-    "RefractDepthPass",
-    "RefractPass",
+    "ReflectionPass",
+    "RefractionBackPass",
+    "RefractionDepthPass",
+    "RefractionPass",
     "ShadowPass",
     "SsbbPass",
 ]

@@ -34,7 +34,7 @@ class CubeMapPass(Pass):
 
     kind = "cube_map"
     target = PassTarget.FBO
-    shaders = ("cube_fold",)
+    shaders = ("cube_map",)
 
     @property
     def inputs(self) -> tuple[str, ...]:
@@ -56,7 +56,7 @@ class CubeMapPass(Pass):
             front_triangles=opts.front_triangles,
         )
         cube = gpu.cube_map(f"cube[{self.subject}]", opts.cube_face)
-        prog = gpu.program("cube_fold", state.camera_defines)
+        prog = gpu.program("cube_map", state.camera_defines)
         for face in range(6):
             gpu.bind_cube_face(cube, face)
             gpu.draw_triangles(prog, layout.vertices[face], state.resources["camera"])

@@ -18,19 +18,19 @@ from .base import Pass, PassTarget
 if TYPE_CHECKING:
     from ..state import FrameState
 
-__all__ = ["ReflectPass"]
+__all__ = ["ReflectionPass"]
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class ReflectPass(Pass):
+class ReflectionPass(Pass):
     """Draws one reflective object on the screen."""
 
     subject: str
     draw: ObjectDraw
 
-    kind = "reflect"
+    kind = "reflection"
     target = PassTarget.SCREEN
-    shaders = ("reflect",)
+    shaders = ("reflection",)
 
     @property
     def inputs(self) -> tuple[str, ...]:
@@ -56,4 +56,4 @@ class ReflectPass(Pass):
         )
         textures = {"u_env": state.resources[f"cube[{marker}]"]}
         gpu.bind_screen()
-        gpu.draw_mesh(gpu.program("reflect", defines), self.draw.obj.mesh, uniforms, textures)
+        gpu.draw_mesh(gpu.program("reflection", defines), self.draw.obj.mesh, uniforms, textures)

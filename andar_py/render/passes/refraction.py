@@ -4,7 +4,7 @@ The ray from the eye refracts into the object with 1/eta, travels the thickness 
 the back-face depth at the pixel, or Wyman's d_V/d_N blend with ``thickness: blend``),
 refracts out through the back-face normal read where the exit point projects, and looks
 up the cube map. Total internal reflection, zero thickness and an exit point off screen
-fall back explicitly (see glsl_es/refract_front.frag's header).
+fall back explicitly (see glsl_es/refraction.frag's header).
 """
 
 from __future__ import annotations
@@ -20,22 +20,22 @@ from .base import Pass, PassTarget
 if TYPE_CHECKING:
     from ..state import FrameState
 
-__all__ = ["RefractPass"]
+__all__ = ["RefractionPass"]
 
 _DEPTH_DEFINE = {DepthMode.TEXTURE: "DEPTH_TEXTURE", DepthMode.PACKED: "DEPTH_PACKED"}
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class RefractPass(Pass):
+class RefractionPass(Pass):
     """Draws one refractive object on the screen."""
 
     subject: str
     draw: ObjectDraw
     depth: DepthMode = DepthMode.PACKED
 
-    kind = "refract"
+    kind = "refraction"
     target = PassTarget.SCREEN
-    shaders = ("refract_front",)
+    shaders = ("refraction",)
 
     @property
     def inputs(self) -> tuple[str, ...]:
@@ -51,7 +51,7 @@ class RefractPass(Pass):
         return ("screen",)
 
     def defines(self, thickness: ThicknessMode) -> dict[str, int]:
-        """The ``refract_front`` variant this object needs."""
+        """The ``refraction`` variant this object needs."""
         d = {_DEPTH_DEFINE[self.depth]: 1}
         if self.draw.obj.material.fresnel:  # type: ignore[union-attr]
             d["FRESNEL"] = 1
@@ -90,7 +90,7 @@ class RefractPass(Pass):
         thickness = state.options.thickness
         gpu.bind_screen()
         gpu.draw_mesh(
-            gpu.program("refract_front", self.defines(thickness)),
+            gpu.program("refraction", self.defines(thickness)),
             self.draw.obj.mesh,
             uniforms,
             textures,

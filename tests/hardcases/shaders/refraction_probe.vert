@@ -1,5 +1,5 @@
 #version 100
-// Test-only vertex shader for glsl_es/refract_front.frag: one GL_POINT per test case on pixel
+// Test-only vertex shader for glsl_es/refraction.frag: one GL_POINT per test case on pixel
 // a_pixel (NDC), with the eye-space position and normal of that fragment given directly.
 
 attribute vec2 a_pixel;

@@ -7,7 +7,7 @@ Depth of the same surface goes either
 * to a depth texture attached to the same framebuffer (``DepthMode.TEXTURE``; needs
   ``GL_OES_depth_texture``; on Tegra 2, which lacks it, the emulated device gives the
   paper's solid black), or
-* through a second draw (:class:`RefractDepthPass`) into an RGBA8 texture holding the
+* through a second draw (:class:`RefractionDepthPass`) into an RGBA8 texture holding the
   linear depth packed by the shader (``DepthMode.PACKED``, every ES 2.0 device).
 """
 
@@ -23,20 +23,20 @@ from .base import Pass, PassTarget
 if TYPE_CHECKING:
     from ..state import FrameState
 
-__all__ = ["RefractBackPass", "RefractDepthPass"]
+__all__ = ["RefractionBackPass", "RefractionDepthPass"]
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class RefractBackPass(Pass):
+class RefractionBackPass(Pass):
     """Back-face normals (and, with a depth texture, depth) of one refractive object."""
 
     subject: str
     draw: ObjectDraw
     depth: DepthMode = DepthMode.PACKED
 
-    kind = "refract_back"
+    kind = "refraction_back"
     target = PassTarget.FBO
-    shaders = ("refract_back",)
+    shaders = ("refraction_back",)
 
     @property
     def outputs(self) -> tuple[str, ...]:
@@ -53,7 +53,7 @@ class RefractBackPass(Pass):
         gpu.clear(color=(0.0, 0.0, 0.0, 0.0))
         uniforms = transform_uniforms(self.draw, state.projection)
         gpu.draw_mesh(
-            gpu.program("refract_back", {}),
+            gpu.program("refraction_back", {}),
             self.draw.obj.mesh,
             uniforms,
             {},
@@ -69,15 +69,15 @@ class RefractBackPass(Pass):
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class RefractDepthPass(Pass):
+class RefractionDepthPass(Pass):
     """Back-face linear depth packed into RGBA8 (devices without depth textures)."""
 
     subject: str
     draw: ObjectDraw
 
-    kind = "refract_depth"
+    kind = "refraction_depth"
     target = PassTarget.FBO
-    shaders = ("refract_back",)
+    shaders = ("refraction_back",)
 
     @property
     def outputs(self) -> tuple[str, ...]:
@@ -92,7 +92,7 @@ class RefractDepthPass(Pass):
         uniforms = transform_uniforms(self.draw, state.projection)
         uniforms["u_depth_range"] = rng
         gpu.draw_mesh(
-            gpu.program("refract_back", {"DEPTH_PACKED": 1}),
+            gpu.program("refraction_back", {"DEPTH_PACKED": 1}),
             self.draw.obj.mesh,
             uniforms,
             {},
