@@ -42,6 +42,7 @@ from typing import Any
 
 from .._io import write_text_atomic
 from ..errors import ConfigError, ProfileError, ShaderError
+from ..profiles.rules import Rule
 from . import opcount
 from .ast import StageAst, Variable, parse_stage_dump
 from .packing import PackItem, PackResult, expand, pack
@@ -120,32 +121,6 @@ class Severity(str, enum.Enum):
     ERROR = "error"
     WARNING = "warning"
     INFO = "info"
-
-
-class Rule(str, enum.Enum):
-    """What a diagnostic is about (machine-readable; ``Diagnostic.rule`` holds the value)."""
-
-    GLSLANG = "glslang"  # any other glslang compile error (syntax, types, ...)
-    VERSION = "version"  # not "#version 100" on line 1
-    LOOP = "appendix_a_loop"  # Appendix A §4: while, do-while, non-inductive for
-    INDEX = "appendix_a_index"  # Appendix A §5: non-constant index expression
-    DEFAULT_PRECISION = "default_precision"  # fragment float without a default precision
-    EXTENSION_NOT_ENABLED = "extension_not_enabled"  # used without #extension
-    EXTENSION_UNSUPPORTED = "extension_unsupported"  # #extension the profile lacks
-    EXTENSION_UNKNOWN = "extension_unknown"  # glslang does not know it (warning)
-    RECURSION = "recursion"  # §6.1, found when linking
-    ENTRY_POINT = "entry_point"  # no main()
-    LINK = "link"  # any other link error
-    VARYING_TYPE = "varying_type"  # FS varying declared with another type in the VS
-    VARYING_UNDECLARED = "varying_undeclared"  # FS reads a varying the VS does not declare
-    UNIFORM_PACKING = "uniform_packing"  # Appendix A §7, MAX_*_UNIFORM_VECTORS
-    VARYING_PACKING = "varying_packing"  # Appendix A §7, MAX_VARYING_VECTORS
-    ATTRIBUTE_COUNT = "attribute_count"  # MAX_VERTEX_ATTRIBS
-    SAMPLER_COUNT = "sampler_count"  # MAX_(VERTEX_)TEXTURE_IMAGE_UNITS per stage
-    COMBINED_SAMPLER_COUNT = "combined_sampler_count"  # MAX_COMBINED_TEXTURE_IMAGE_UNITS
-    VERTEX_TEXTURE_FETCH = "vertex_texture_fetch"  # lookup in the VS with 0 vertex units
-    FRAGMENT_HIGHP = "fragment_highp"  # highp in the FS on a device without it
-    LOOKUP_STAGE = "lookup_stage"  # a lookup / built-in that stage does not have
 
 
 @dataclass(frozen=True)

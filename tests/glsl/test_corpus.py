@@ -9,7 +9,7 @@ import pytest
 
 from andar_py.device import profile_names
 from andar_py.glsl import analyze_program, load_source, validate_shader
-from andar_py.glsl.validate import Rule
+from andar_py.profiles.rules import Rule, Scope
 
 from .conftest import corpus_case, corpus_devices, corpus_names
 
@@ -28,7 +28,8 @@ def _check(case):
 def test_corpus_has_one_bad_shader_per_rule():
     fired = {rule for name in BAD for _, _, rule in corpus_case(name).expected}
     unreachable_here = {Rule.EXTENSION_UNKNOWN.value, Rule.ENTRY_POINT.value, Rule.LINK.value}
-    missing = {r.value for r in Rule} - fired - unreachable_here
+    validator_rules = {r.value for r in Rule if r.scope is not Scope.GL}
+    missing = validator_rules - fired - unreachable_here
     assert not missing, f"no corpus shader exercises {sorted(missing)}"
 
 
