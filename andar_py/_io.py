@@ -1,9 +1,16 @@
-"""Atomic output: every file andar_py writes goes to a temporary name and is renamed.
+"""File input and output shared by every reader and writer of the package.
 
-A failure (an exception, a kill) midway leaves the previous file intact and no
-half-written file under the final name. ``os.replace`` is atomic on POSIX and
-Windows when source and destination are on the same file system, which is why
-the temporary file is created in the destination's own folder.
+Input: :func:`read_limited` reads at most a documented number of bytes (:mod:`andar_py.limits`);
+:func:`parse_yaml` / :func:`parse_json` (and :func:`load_yaml` / :func:`load_json`, which read
+first) are the one YAML and the one JSON reader: safe types only, duplicate keys refused,
+nesting and alias expansion bounded, every error naming the file and line. :func:`brief` is
+the bounded ``repr`` that error messages quote values with.
+
+Output: every file andar_py writes goes to a temporary name and is renamed. A failure (an
+exception, a kill) midway leaves the previous file intact and no half-written file under the
+final name. ``os.replace`` is atomic on POSIX and Windows when source and destination are on
+the same file system, which is why the temporary file is created in the destination's own
+folder.
 """
 
 from __future__ import annotations
@@ -11,19 +18,27 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import reprlib
 import shutil
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any, BinaryIO
 
-from .errors import FileAccessError, FormatError
+from . import limits
+from .errors import AndarError, FileAccessError, FormatError
 
 __all__ = [
     "atomic_dir",
     "atomic_open",
+    "brief",
     "is_dir",
     "is_file",
+    "load_json",
+    "load_yaml",
+    "parse_json",
+    "parse_yaml",
+    "read_limited",
     "write_bytes_atomic",
     "write_json_atomic",
     "write_png_atomic",
@@ -49,6 +64,376 @@ def is_dir(path: str | os.PathLike[str]) -> bool:
         return Path(path).is_dir()
     except (OSError, ValueError):
         return False
+
+
+# ---------------------------------------------------------------------------------------------
+# reading
+
+
+class _BriefRepr(reprlib.Repr):
+    """A ``repr`` bounded in size and depth whatever the value (alias graphs included)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.maxlevel = 3
+        self.maxtuple = self.maxlist = self.maxarray = self.maxset = self.maxfrozenset = 6
+        self.maxdict = 6
+        self.maxstring = 60
+        self.maxlong = 40
+        self.maxother = 60
+
+    def repr1(self, x: Any, level: int) -> str:
+        import numpy as np
+
+        if isinstance(x, np.generic):  # np.float64(-700.0) -> -700.0
+            return self.repr1(x.item(), level)
+        if isinstance(x, np.ndarray):
+            if x.size <= 16:
+                return self.repr1(x.tolist(), level)
+            return f"<array of shape {x.shape} {x.dtype}>"
+        return super().repr1(x, level)
+
+
+_BRIEF = _BriefRepr()
+
+
+def brief(value: Any) -> str:
+    """``repr(value)`` for an error message: at most a few dozen characters and three levels.
+
+    Numpy scalars print as plain numbers and large arrays as their shape, so messages never
+    show ``np.float64(...)`` nor expand a YAML alias graph into megabytes.
+    """
+    text = _BRIEF.repr(value)
+    return text if len(text) <= 160 else text[:157] + "..."
+
+
+def _path_text(path: str | os.PathLike[str]) -> str:
+    """A printable name for ``path``, whatever bytes it holds (non-UTF-8 names included)."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        return str(path)
+    return os.fsencode(path).decode("utf-8", "backslashreplace")
+
+
+def read_limited(
+    path: str | os.PathLike[str],
+    *,
+    what: str,
+    limit: int,
+    limit_name: str,
+    error: type[AndarError] = FormatError,
+) -> bytes:
+    """The bytes of ``path``, refusing more than ``limit`` of them before reading them all.
+
+    Works on regular files and on devices or pipes (``/dev/zero`` is refused after ``limit + 1``
+    bytes, not read until memory runs out).
+
+    Parameters
+    ----------
+    path : path-like
+    what : str
+        What the file is, for messages ("camera file").
+    limit : int
+        Most bytes accepted.
+    limit_name : str
+        The limit's name in :mod:`andar_py.limits`, quoted in the error.
+    error : AndarError subclass
+        Raised for a file that cannot be read or is too large.
+    """
+    name = _path_text(path)
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(limit + 1)
+    except IsADirectoryError:
+        raise error(f"cannot read {what} {name!r}: it is a folder, not a file") from None
+    except (OSError, ValueError, TypeError) as exc:
+        reason = getattr(exc, "strerror", None) or exc
+        raise error(f"cannot read {what} {name!r}: {reason}") from None
+    if len(data) > limit:
+        raise error(
+            f"{name}: {what} is larger than {limit} bytes (andar_py.limits.{limit_name}); "
+            "is it the right file?"
+        )
+    return data
+
+
+def _decode(data: bytes, source: str, what: str, error: type[AndarError]) -> str:
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(
+            f"{source!r}: not UTF-8 text ({exc.reason} at byte {exc.start}); a {what} is UTF-8"
+        ) from None
+
+
+def _yaml_loader(
+    source: str,
+    error: type[AndarError],
+    constructors: Mapping[str, Callable[[dict[str, Any]], Any]],
+    max_depth: int,
+) -> Any:
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        """SafeLoader that bounds nesting while composing and refuses duplicate keys."""
+
+        _depth = 0
+
+        def compose_node(self, parent: Any, index: Any) -> Any:
+            self._depth += 1
+            try:
+                if self._depth > max_depth:
+                    mark = self.peek_event().start_mark
+                    raise error(
+                        f"{source}:{mark.line + 1}: nested deeper than {max_depth} levels "
+                        "(andar_py.limits.MAX_NESTING_DEPTH)"
+                    )
+                return super().compose_node(parent, index)
+            finally:
+                self._depth -= 1
+
+        def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+            if isinstance(node, yaml.MappingNode):
+                seen: dict[Any, int] = {}
+                for key_node, _value in node.value:
+                    if key_node.tag == "tag:yaml.org,2002:merge":
+                        continue
+                    key = self.construct_object(key_node, deep=True)
+                    line = key_node.start_mark.line + 1
+                    try:
+                        first = seen.get(key)
+                    except TypeError:
+                        raise error(
+                            f"{source}:{line}: a mapping key must be a plain value, "
+                            f"got {brief(key)}"
+                        ) from None
+                    if first is not None:
+                        raise error(
+                            f"{source}:{line}: duplicate key {brief(key)} "
+                            f"(first given on line {first}); each key may appear once"
+                        )
+                    seen[key] = line
+            return super().construct_mapping(node, deep)
+
+    for tag, build in constructors.items():
+
+        def construct(loader: Any, node: Any, build: Any = build) -> Any:
+            return build(loader.construct_mapping(node, deep=True))
+
+        Loader.add_constructor(tag, construct)
+    return Loader
+
+
+def _expanded_values(root: Any, cap: int) -> int | None:
+    """Values in the YAML node graph ``root`` once aliases are expanded, capped at ``cap + 1``.
+
+    Aliases share node objects, so the count is memoised per node: linear in the graph, not in
+    its (possibly exponential) expansion. Returns None for a recursive graph (an alias inside
+    its own anchor), which no finite document can hold.
+    """
+    import yaml
+
+    sizes: dict[int, int] = {}
+    open_nodes: set[int] = set()
+    stack: list[tuple[Any, bool]] = [(root, False)]
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        if isinstance(node, yaml.ScalarNode):
+            sizes[key] = 1
+            continue
+        children = (
+            [c for pair in node.value for c in pair]
+            if isinstance(node, yaml.MappingNode)
+            else list(node.value)
+        )
+        if done:
+            open_nodes.discard(key)
+            sizes[key] = min(1 + sum(sizes[id(c)] for c in children), cap + 1)
+            continue
+        if key in sizes:
+            continue
+        if key in open_nodes:
+            return None
+        open_nodes.add(key)
+        stack.append((node, True))
+        for child in children:
+            if id(child) in open_nodes:
+                return None
+            if id(child) not in sizes:
+                stack.append((child, False))
+    return sizes[id(root)]
+
+
+def parse_yaml(
+    text: str,
+    source: str,
+    *,
+    what: str = "YAML file",
+    error: type[AndarError] = FormatError,
+    constructors: Mapping[str, Callable[[dict[str, Any]], Any]] | None = None,
+    max_depth: int = limits.MAX_NESTING_DEPTH,
+    max_values: int = limits.MAX_STRUCTURE_VALUES,
+) -> Any:
+    """The one YAML reader: safe types, no duplicate keys, bounded nesting and expansion.
+
+    Parameters
+    ----------
+    text : str
+    source : str
+        The file name (or ``<scene>``) every message starts with.
+    what : str
+        What the file is, for messages.
+    error : AndarError subclass
+        The exception raised (``FormatError``; ``SceneError`` for scenes, ...).
+    constructors : {tag: callable}, optional
+        Extra tags (e.g. OpenCV's ``tag:yaml.org,2002:opencv-matrix``), each built from the
+        node's mapping.
+    max_depth, max_values : int
+        :data:`andar_py.limits.MAX_NESTING_DEPTH` and :data:`~andar_py.limits.MAX_STRUCTURE_VALUES`.
+
+    Returns
+    -------
+    Any
+        ``None`` for an empty document.
+
+    Raises
+    ------
+    ``error``
+        Invalid YAML (with the line), a duplicate key, more than one document, nesting past
+        ``max_depth`` or more than ``max_values`` values after alias expansion.
+    """
+    import yaml
+
+    loader = None
+    try:
+        loader = _yaml_loader(source, error, constructors or {}, max_depth)(text)
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        values = _expanded_values(node, max_values)
+        if values is None:
+            raise error(f"{source}: an alias refers to the node that holds it (recursive YAML)")
+        if values > max_values:
+            raise error(
+                f"{source}: holds more than {max_values} values once its aliases are expanded "
+                "(andar_py.limits.MAX_STRUCTURE_VALUES); a YAML alias bomb?"
+            )
+        return loader.construct_document(node)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{source}:{mark.line + 1}" if mark is not None else source
+        raise error(f"{where}: invalid YAML ({exc.problem or exc}) in this {what}") from None
+    except yaml.YAMLError as exc:
+        raise error(f"{source}: invalid YAML ({exc}) in this {what}") from None
+    except RecursionError:
+        raise error(
+            f"{source}: nested too deeply (andar_py.limits.MAX_NESTING_DEPTH = {max_depth})"
+        ) from None
+    finally:
+        if loader is not None:
+            loader.dispose()
+
+
+def _json_depth(obj: Any, max_depth: int) -> int:
+    depth = 0
+    stack: list[tuple[Any, int]] = [(obj, 1)]
+    while stack:
+        value, level = stack.pop()
+        if isinstance(value, dict):
+            items: Any = value.values()
+        elif isinstance(value, list):
+            items = value
+        else:
+            continue
+        depth = max(depth, level)
+        if depth > max_depth:
+            return depth
+        stack.extend((v, level + 1) for v in items)
+    return depth
+
+
+def parse_json(
+    text: str,
+    source: str,
+    *,
+    what: str = "JSON file",
+    error: type[AndarError] = FormatError,
+    max_depth: int = limits.MAX_NESTING_DEPTH,
+) -> Any:
+    """The one JSON reader: no duplicate keys, no NaN/Infinity, bounded nesting.
+
+    Raises ``error`` naming ``source`` and the line for invalid JSON, a duplicate key, a
+    non-finite constant or nesting past ``max_depth``.
+    """
+
+    def pairs(items: list[tuple[str, Any]]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for k, v in items:
+            if k in out:
+                raise error(
+                    f"{source}: duplicate key {brief(k)} in {what}; each key may appear once"
+                )
+            out[k] = v
+        return out
+
+    def constant(name: str) -> Any:
+        raise error(f"{source}: {name} is not JSON (non-finite numbers are not allowed)")
+
+    try:
+        obj = json.loads(text, object_pairs_hook=pairs, parse_constant=constant)
+    except json.JSONDecodeError as exc:
+        raise error(
+            f"{source}:{exc.lineno}: invalid JSON ({exc.msg}, column {exc.colno}) in this {what}"
+        ) from None
+    except RecursionError:
+        obj = None
+        depth = max_depth + 1
+    else:
+        depth = _json_depth(obj, max_depth)
+    if depth > max_depth:
+        raise error(
+            f"{source}: nested deeper than {max_depth} levels (andar_py.limits.MAX_NESTING_DEPTH)"
+        )
+    return obj
+
+
+def load_yaml(
+    path: str | os.PathLike[str],
+    *,
+    what: str,
+    error: type[AndarError] = FormatError,
+    limit: int = limits.MAX_CONFIG_FILE_BYTES,
+    limit_name: str = "MAX_CONFIG_FILE_BYTES",
+    constructors: Mapping[str, Callable[[dict[str, Any]], Any]] | None = None,
+) -> Any:
+    """Read (at most ``limit`` bytes of) ``path`` and :func:`parse_yaml` it."""
+    data = read_limited(path, what=what, limit=limit, limit_name=limit_name, error=error)
+    source = _path_text(path)
+    return parse_yaml(
+        _decode(data, source, what, error),
+        source,
+        what=what,
+        error=error,
+        constructors=constructors,
+    )
+
+
+def load_json(
+    path: str | os.PathLike[str],
+    *,
+    what: str,
+    error: type[AndarError] = FormatError,
+    limit: int = limits.MAX_CONFIG_FILE_BYTES,
+    limit_name: str = "MAX_CONFIG_FILE_BYTES",
+) -> Any:
+    """Read (at most ``limit`` bytes of) ``path`` and :func:`parse_json` it."""
+    data = read_limited(path, what=what, limit=limit, limit_name=limit_name, error=error)
+    source = _path_text(path)
+    return parse_json(_decode(data, source, what, error), source, what=what, error=error)
+
+
+# ---------------------------------------------------------------------------------------------
+# writing
 
 
 def _cannot_write(dest: Path, exc: Exception) -> FileAccessError:

@@ -60,7 +60,8 @@ from typing import Any
 
 import numpy as np
 
-from ._io import write_bytes_atomic, write_text_atomic
+from . import limits
+from ._io import brief, parse_json, parse_yaml, read_limited, write_bytes_atomic, write_text_atomic
 from .errors import ConfigError, FormatError
 
 __all__ = [
@@ -890,12 +891,12 @@ class CameraParams:
             impossible values, or has unknown / missing keys; the message names the file.
         """
         p = Path(path)
-        try:
-            data = p.read_bytes()
-        except OSError as exc:
-            raise FormatError(
-                f"cannot read camera file {str(p)!r}: {exc.strerror or exc}"
-            ) from None
+        data = read_limited(
+            p,
+            what="camera file",
+            limit=limits.MAX_CONFIG_FILE_BYTES,
+            limit_name="MAX_CONFIG_FILE_BYTES",
+        )
         suffix = p.suffix.lower()
         if suffix in (".yaml", ".yml", ".json"):
             return cls._from_text(data, str(p), suffix)
@@ -1038,12 +1039,7 @@ class CameraParams:
         except UnicodeDecodeError as exc:
             raise FormatError(f"{source!r} is not UTF-8 text: {exc}") from None
         if suffix == ".json":
-            try:
-                obj = json.loads(text)
-            except json.JSONDecodeError as exc:
-                raise FormatError(
-                    f"{source!r}: invalid JSON at line {exc.lineno}: {exc.msg}"
-                ) from None
+            obj = parse_json(text, source, what="camera file")
         else:
             obj = _load_yaml(text, source)
         return cls.from_dict(obj, source=source)
@@ -1079,9 +1075,9 @@ def _numeric_array(v: Any, source: str, key: str) -> np.ndarray:
     except (TypeError, ValueError):
         arr = None
     if arr is None:
-        raise FormatError(f"{source!r}: key {key!r} must hold numbers, got {v!r}")
+        raise FormatError(f"{source!r}: key {key!r} must hold numbers, got {brief(v)}")
     if not np.all(np.isfinite(arr)):
-        raise FormatError(f"{source!r}: key {key!r} holds non-finite values: {v!r}")
+        raise FormatError(f"{source!r}: key {key!r} holds non-finite values: {brief(v)}")
     return arr
 
 
@@ -1107,24 +1103,21 @@ def _normalise_opencv_storage(d: Mapping[str, Any]) -> Mapping[str, Any]:
 
 
 def _load_yaml(text: str, source: str) -> Any:
-    import yaml
+    """Camera YAML through the package's one reader, with OpenCV's ``!!opencv-matrix`` tag."""
 
-    class _Loader(yaml.SafeLoader):
-        pass
-
-    def _opencv_matrix(loader: yaml.SafeLoader, node: yaml.Node) -> Any:
-        m = loader.construct_mapping(node, deep=True)  # type: ignore[arg-type]
+    def opencv_matrix(m: dict[str, Any]) -> Any:
         try:
             return np.reshape(
                 np.array(m["data"], dtype=np.float64), (int(m["rows"]), int(m["cols"]))
             )
         except (KeyError, TypeError, ValueError):
-            raise FormatError(f"{source!r}: malformed !!opencv-matrix {m!r}") from None
+            raise FormatError(f"{source!r}: malformed !!opencv-matrix {brief(m)}") from None
 
-    _Loader.add_constructor("tag:yaml.org,2002:opencv-matrix", _opencv_matrix)
-    if text.startswith("%YAML:"):
-        text = text.split("\n", 1)[1] if "\n" in text else ""
-    try:
-        return yaml.load(text, Loader=_Loader)
-    except yaml.YAMLError as exc:
-        raise FormatError(f"{source!r}: invalid YAML: {exc}") from None
+    if text.startswith("%YAML:"):  # cv2.FileStorage's header, which PyYAML does not accept
+        text = "\n" + text.split("\n", 1)[1] if "\n" in text else ""
+    return parse_yaml(
+        text,
+        source,
+        what="camera file",
+        constructors={"tag:yaml.org,2002:opencv-matrix": opencv_matrix},
+    )

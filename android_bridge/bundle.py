@@ -44,7 +44,7 @@ from typing import Any
 import yaml
 
 from andar_py import __version__
-from andar_py._io import atomic_dir, write_bytes_atomic
+from andar_py._io import atomic_dir, load_json, load_yaml, write_bytes_atomic
 from andar_py.camera import CameraParams
 from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
 from andar_py.glsl.source import MANIFEST_PATH, ShaderSource, load_manifest, load_source
@@ -327,7 +327,7 @@ def _write_scene(w: _Writer, scene_path: Path, markers: dict[str, MarkerEntry]) 
     from andar_py.scene import Scene
 
     scene = Scene.load(scene_path)  # validates (SceneError names the key path)
-    data = yaml.safe_load(scene_path.read_text(encoding="utf-8")) or {}
+    data = load_yaml(scene_path, what="scene file", error=SceneError) or {}
     base = scene_path.parent
     for name in scene.marker_names:
         ref = scene.markers[name]
@@ -473,14 +473,7 @@ def verify_bundle(path: str | os.PathLike[str]) -> dict[str, Any]:
     """
     root = Path(path)
     mpath = root / MANIFEST_NAME
-    try:
-        manifest = json.loads(mpath.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise FormatError(f"bundle {str(root)!r}: cannot read {MANIFEST_NAME}: {exc}") from None
-    except json.JSONDecodeError as exc:
-        raise FormatError(f"bundle {str(mpath)!r}: invalid JSON: {exc.msg}") from None
-    except UnicodeDecodeError as exc:
-        raise FormatError(f"bundle {str(mpath)!r}: not UTF-8 text: {exc.reason}") from None
+    manifest = load_json(mpath, what=f"bundle {MANIFEST_NAME}")
     if not isinstance(manifest, dict) or manifest.get("format") != BUNDLE_FORMAT:
         raise FormatError(f"{str(mpath)!r} is not an {BUNDLE_FORMAT!r} manifest")
     entries = manifest.get("files", [])

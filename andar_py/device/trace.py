@@ -27,7 +27,8 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any, ClassVar
 
-from .._io import write_text_atomic
+from .. import limits
+from .._io import load_json, parse_json, write_text_atomic
 from ..errors import FormatError
 
 __all__ = [
@@ -343,11 +344,7 @@ class FrameTrace:
     @classmethod
     def loads(cls, text: str, *, source: str = "<trace>") -> FrameTrace:
         """Parse a JSON string written by :meth:`dumps`."""
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise FormatError(f"{source}: not valid JSON ({exc})") from exc
-        return cls.from_json(data, source=source)
+        return cls.from_json(parse_json(text, source, what="trace"), source=source)
 
     def save(self, path: str | Path) -> None:
         """Write the trace as JSON (atomically)."""
@@ -357,13 +354,10 @@ class FrameTrace:
     def load(cls, path: str | Path) -> FrameTrace:
         """Read a trace written by :meth:`save`."""
         p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except UnicodeDecodeError as exc:
-            raise FormatError(f"{p}: a trace must be UTF-8 JSON text ({exc})") from None
-        except OSError as exc:
-            raise FormatError(f"{p}: cannot read trace ({exc})") from exc
-        return cls.loads(text, source=str(p))
+        data = load_json(
+            p, what="trace", limit=limits.MAX_TRACE_FILE_BYTES, limit_name="MAX_TRACE_FILE_BYTES"
+        )
+        return cls.from_json(data, source=str(p))
 
 
 def _count(name: str, value: Any, where: str = "") -> int:

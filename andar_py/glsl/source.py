@@ -37,11 +37,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
-
 from glsl_es import SHADER_DIR
 
-from .._io import is_file
+from .._io import is_file, load_yaml
 from ..errors import FormatError, ShaderError
 
 __all__ = [
@@ -432,14 +430,7 @@ def load_manifest(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
         names the key path, e.g. ``programs.background.variants[1].defines``).
     """
     mpath = Path(path) if path is not None else MANIFEST_PATH
-    try:
-        raw = yaml.safe_load(mpath.read_text(encoding="utf-8"))
-    except UnicodeDecodeError as exc:
-        raise FormatError(f"shader manifest {str(mpath)!r}: not UTF-8 text ({exc})") from None
-    except OSError as exc:
-        raise FormatError(f"shader manifest {str(mpath)!r}: cannot read: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise FormatError(f"shader manifest {str(mpath)!r}: not valid YAML: {exc}") from None
+    raw = load_yaml(mpath, what="shader manifest")
     where = str(mpath)
     if not isinstance(raw, dict) or "programs" not in raw:
         raise FormatError(f"{where}: top level must be a mapping with key 'programs'")

@@ -43,9 +43,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-import yaml
-
-from .._io import is_file
+from .._io import is_file, load_yaml
 from ..errors import ProfileError
 
 __all__ = [
@@ -404,14 +402,7 @@ def load_profile(name_or_path: str | Path | DeviceProfile) -> DeviceProfile:
 
 
 def _read_yaml(path: Path) -> dict[str, Any]:
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except UnicodeDecodeError as exc:
-        raise ProfileError(f"{path}: a device profile must be UTF-8 YAML text ({exc})") from None
-    except OSError as exc:
-        raise ProfileError(f"{path}: cannot read device profile ({exc})") from exc
-    except yaml.YAMLError as exc:
-        raise ProfileError(f"{path}: not valid YAML ({exc})") from exc
+    data = load_yaml(path, what="device profile", error=ProfileError)
     if not isinstance(data, dict):
         raise ProfileError(f"{path}: a device profile must be a mapping, got {type(data).__name__}")
     return data

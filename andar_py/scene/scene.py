@@ -48,9 +48,8 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 import numpy as np
-import yaml
 
-from .._io import is_file
+from .._io import is_file, load_yaml
 from ..errors import AndarError, SceneError
 from .constants import (
     CUBE_FACE_PX,
@@ -415,20 +414,7 @@ class Scene:
             unknown marker; the message names the file and the key path.
         """
         p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise SceneError(f"{str(p)!r}: cannot read scene file ({exc.strerror})") from None
-        except UnicodeDecodeError as exc:
-            raise SceneError(
-                f"{str(p)!r}: scene file is not UTF-8 text (byte {exc.start})"
-            ) from None
-        try:
-            data = yaml.safe_load(text)
-        except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            where = f":{mark.line + 1}" if mark is not None else ""
-            raise SceneError(f"{p}{where}: invalid YAML ({exc})") from None
+        data = load_yaml(p, what="scene file", error=SceneError)
         return cls.from_dict(data if data is not None else {}, source=str(p), base_dir=p.parent)
 
     @classmethod

@@ -46,7 +46,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .._io import write_bytes_atomic
+from .. import limits
+from .._io import read_limited, write_bytes_atomic
 from ..errors import ConfigError, FormatError
 
 __all__ = [
@@ -332,10 +333,12 @@ class Pattern:
             count that is not ``12 N²`` for N in 16..64.
         """
         p = Path(path)
-        try:
-            raw = p.read_bytes()
-        except OSError as exc:
-            raise FormatError(f"cannot read pattern file {str(p)!r}: {exc.strerror}") from None
+        raw = read_limited(
+            p,
+            what="pattern file",
+            limit=limits.MAX_PATTERN_FILE_BYTES,
+            limit_name="MAX_PATTERN_FILE_BYTES",
+        )
         return cls.parse(raw, source=str(p))
 
     @classmethod

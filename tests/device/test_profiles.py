@@ -247,7 +247,7 @@ def test_bad_renderer_and_extension_entries_are_rejected(tmp_path):
 def test_not_yaml_and_not_a_mapping_are_rejected(tmp_path):
     p = tmp_path / "broken.yaml"
     p.write_text("name: [unclosed\n")
-    with pytest.raises(ProfileError, match=r"broken\.yaml: not valid YAML"):
+    with pytest.raises(ProfileError, match=r"broken\.yaml:2: invalid YAML"):
         load_profile(p)
     p.write_text("- just\n- a list\n")
     with pytest.raises(ProfileError, match="must be a mapping"):

@@ -91,7 +91,7 @@ def test_every_event_kind_survives_json():
 def test_bad_json_names_the_event():
     with pytest.raises(FormatError, match=r"events\[0\]: unknown event kind 'teleport'"):
         FrameTrace.from_json({"events": [{"kind": "teleport"}]})
-    with pytest.raises(FormatError, match="not valid JSON"):
+    with pytest.raises(FormatError, match="invalid JSON"):
         FrameTrace.loads("{")
     with pytest.raises(FormatError, match="expected"):
         FrameTrace.from_json([1, 2])
@@ -124,7 +124,7 @@ def test_bad_size_and_undecodable_file_are_format_errors(tmp_path):
         FrameTrace.from_json({"events": [bind]})
     path = tmp_path / "trace.json"
     path.write_bytes(b"\xff\xfe")
-    with pytest.raises(FormatError, match=r"trace\.json: a trace must be UTF-8"):
+    with pytest.raises(FormatError, match=r"trace\.json': not UTF-8 text"):
         FrameTrace.load(path)
 
 

@@ -156,7 +156,7 @@ def test_shipped_manifest_parses_with_every_key():
             r"programs\.p: unknown key 'bogus'",
         ),
         ("programs:\n  p: {1: x, bogus: y}\n", r"programs\.p: unknown key 1"),
-        ("programs: [\n", "not valid YAML"),
+        ("programs: [\n", "invalid YAML"),
     ],
 )
 def test_bad_manifest_names_the_key(tmp_path: Path, body: str, match: str):

@@ -1,0 +1,103 @@
+"""andar_py._io readers: the one YAML and JSON reader, bounded reads, bounded messages."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+import pytest
+
+from andar_py import limits
+from andar_py._io import brief, load_json, load_yaml, parse_json, parse_yaml, read_limited
+from andar_py.errors import FormatError, SceneError
+
+_BOMB = "".join(
+    f"{k}: &{k} [{', '.join([f'*{p}'] * 9) if p else ', '.join(['x'] * 9)}]\n"
+    for p, k in zip(["", "a", "b", "c", "d", "e", "f", "g"], "abcdefgh")
+)
+
+
+def test_an_alias_bomb_is_refused_quickly_and_the_message_stays_short():
+    start = time.perf_counter()
+    with pytest.raises(FormatError, match=r"MAX_STRUCTURE_VALUES.*alias bomb") as err:
+        parse_yaml(_BOMB + "K: *h\n", "cam.yaml")
+    assert time.perf_counter() - start < 2.0
+    assert len(str(err.value)) < 300
+
+
+def test_a_recursive_alias_is_refused():
+    with pytest.raises(FormatError, match=r"cam\.yaml: an alias refers to the node"):
+        parse_yaml("a: &a [1, *a]\n", "cam.yaml")
+
+
+def test_aliases_that_expand_to_a_small_document_are_fine():
+    data = parse_yaml("base: &b {x: 1, y: 2}\nthis: *b\nmerged: {<<: *b, y: 3}\n", "s.yaml")
+    assert data == {"base": {"x": 1, "y": 2}, "this": {"x": 1, "y": 2}, "merged": {"x": 1, "y": 3}}
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["a: " + "[" * 1000 + "]" * 1000, "".join(" " * i + "-\n" for i in range(1000))],
+    ids=["flow", "block"],
+)
+def test_yaml_nested_past_the_limit_is_refused_naming_the_limit(text):
+    with pytest.raises(SceneError, match=r"deep\.yaml:\d+: nested deeper than 64 levels"):
+        parse_yaml(text, "deep.yaml", error=SceneError)
+
+
+def test_json_nested_past_the_limit_is_refused_naming_the_limit():
+    for depth in (limits.MAX_NESTING_DEPTH + 1, 100_000):
+        with pytest.raises(FormatError, match=r"t\.json: nested deeper than 64 levels"):
+            parse_json("[" * depth + "]" * depth, "t.json")
+    assert parse_json("[" * 10 + "]" * 10, "t.json") == [[[[[[[[[[]]]]]]]]]]
+
+
+def test_duplicate_keys_are_an_error_with_both_lines():
+    with pytest.raises(
+        FormatError, match=r"c\.yaml:3: duplicate key 'K' \(first given on line 1\)"
+    ):
+        parse_yaml("K: [1]\nwidth: 640\nK: [2]\n", "c.yaml")
+    with pytest.raises(FormatError, match=r"c\.json: duplicate key 'K'"):
+        parse_json('{"K": 1, "K": 2}', "c.json")
+
+
+def test_invalid_text_names_the_file_and_line():
+    with pytest.raises(FormatError, match=r"s\.yaml:2: invalid YAML"):
+        parse_yaml("a: [1,\n", "s.yaml")
+    with pytest.raises(FormatError, match=r"t\.json:2: invalid JSON"):
+        parse_json('{"a": 1,\n}', "t.json")
+    with pytest.raises(FormatError, match=r"t\.json: NaN is not JSON"):
+        parse_json('{"a": NaN}', "t.json")
+    with pytest.raises(FormatError, match=r"s\.yaml: invalid YAML"):
+        parse_yaml("\x1f", "s.yaml")
+
+
+def test_reading_a_device_stops_at_the_limit_instead_of_running_out_of_memory():
+    if not os.path.exists("/dev/zero"):
+        pytest.fail("this test reads /dev/zero, which every POSIX system has")
+    with pytest.raises(FormatError, match=r"camera file is larger than 1024 bytes \(andar_py"):
+        read_limited("/dev/zero", what="camera file", limit=1024, limit_name="X")
+
+
+def test_load_names_a_missing_file_a_folder_and_a_non_utf8_name(tmp_path):
+    with pytest.raises(SceneError, match=r"cannot read scene file .*missing\.yaml"):
+        load_yaml(tmp_path / "missing.yaml", what="scene file", error=SceneError)
+    with pytest.raises(FormatError, match=r"is a folder"):
+        load_json(tmp_path, what="trace")
+    latin1 = os.fsencode(tmp_path) + b"/caf\xe9.yaml"
+    with open(latin1, "wb") as fh:
+        fh.write(b"\xff\xfe")
+    with pytest.raises(FormatError, match=r"caf\\+xe9\.yaml': not UTF-8 text"):
+        load_yaml(latin1, what="camera file")
+
+
+def test_brief_is_bounded_and_prints_numpy_scalars_as_numbers():
+    assert brief(np.float64(-700.0)) == "-700.0"
+    assert brief(np.eye(3)) == "[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]"
+    assert brief(np.zeros((100, 100))) == "<array of shape (100, 100) float64>"
+    nested: list = []
+    for _ in range(50):
+        nested = [nested] * 9
+    assert len(brief(nested)) <= 160
+    assert len(brief("x" * 10_000)) <= 160
