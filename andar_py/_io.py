@@ -144,14 +144,16 @@ def read_limited(
         with open(path, "rb") as fh:
             data = fh.read(limit + 1)
     except IsADirectoryError:
-        raise error(f"cannot read {what} {name!r}: it is a folder, not a file") from None
+        raise error(f"cannot read {what} {name!r}: it is a folder, not a file", path=name) from None
     except (OSError, ValueError, TypeError) as exc:
         reason = getattr(exc, "strerror", None) or exc
-        raise error(f"cannot read {what} {name!r}: {reason}") from None
+        raise error(f"cannot read {what} {name!r}: {reason}", path=name) from None
     if len(data) > limit:
         raise error(
             f"{name}: {what} is larger than {limit} bytes (andar_py.limits.{limit_name}); "
-            "is it the right file?"
+            "is it the right file?",
+            path=name,
+            key=limit_name,
         )
     return data
 

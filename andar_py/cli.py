@@ -8,7 +8,8 @@ entry-point group, so ``android_bridge`` adds ``andar bundle`` without
 Exit status: 0 success, 1 a check failed (e.g. ``andar validate`` found an
 invalid shader), 2 a usage error or any :class:`~andar_py.errors.AndarError`,
 printed as one line on stderr (and, with ``--json``, as
-``{"error": {"type": ..., "message": ...}}`` on stdout).
+``{"error": {"type": ..., "message": ..., "path"?, "key"?, "value"?}}`` on stdout, with the
+error's fields that are set; a ``ProfileViolation`` has ``rule``, ``call`` and ``profile``).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import sys
 from collections.abc import Sequence
 from importlib.metadata import entry_points
 from types import ModuleType
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .errors import AndarError
 
@@ -48,9 +49,17 @@ class _Parser(argparse.ArgumentParser):
         _fail(f"{self.prog}: error: {message}", "UsageError", message, json_mode=self.json_mode)
 
 
-def _fail(line: str, etype: str, message: str, *, json_mode: bool) -> NoReturn:
+def _fail(
+    line: str,
+    etype: str,
+    message: str,
+    *,
+    json_mode: bool,
+    fields: dict[str, Any] | None = None,
+) -> NoReturn:
     if json_mode:
-        print(json.dumps({"error": {"type": etype, "message": message}}), flush=True)
+        error = {"type": etype, "message": message, **(fields or {})}
+        print(json.dumps({"error": error}), flush=True)
     # One line whatever the message holds (str.splitlines also splits on \r, \x0b, \u2028...).
     print(" ".join(line.splitlines()), file=sys.stderr, flush=True)
     raise SystemExit(2)
@@ -103,7 +112,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AndarError as exc:
         cmd = args_list[0] if args_list else "andar"
         try:
-            _fail(f"andar {cmd}: error: {exc}", type(exc).__name__, str(exc), json_mode=json_mode)
+            _fail(
+                f"andar {cmd}: error: {exc}",
+                type(exc).__name__,
+                str(exc),
+                json_mode=json_mode,
+                fields=exc.fields(),
+            )
         except SystemExit:
             return 2
     except BrokenPipeError:

@@ -21,6 +21,9 @@ CLI turns any ``AndarError`` into one line on stderr and exit status 2.
 
 from __future__ import annotations
 
+import os
+from typing import Any
+
 __all__ = [
     "AndarError",
     "ConfigError",
@@ -36,7 +39,58 @@ __all__ = [
 
 
 class AndarError(Exception):
-    """Base of every error andar_py raises for input a user can get wrong."""
+    """Base of every error andar_py raises for input a user can get wrong.
+
+    Parameters
+    ----------
+    message : str
+        The one-line explanation, naming the file, key or value.
+    path : str, optional
+        The file (or folder) the error is about.
+    key : str, optional
+        The key path inside it (``objects[1].material.eta``) or the argument's name.
+    value : Any, optional
+        The offending value (kept as given; JSON output shows its bounded ``repr``).
+
+    The fields are optional and machine-readable: ``andar ... --json`` reports them beside the
+    message, and callers can branch on them without parsing the text.
+    """
+
+    def __init__(
+        self, message: str = "", *, path: Any = None, key: str | None = None, value: Any = None
+    ) -> None:
+        super().__init__(message)
+        self.path = None if path is None else _path_str(path)
+        self.key = key
+        self.value = value
+
+    def fields(self) -> dict[str, Any]:
+        """``{"path", "key", "value"}`` that are set; ``value`` as a bounded ``repr`` string."""
+        out: dict[str, Any] = {}
+        if self.path is not None:
+            out["path"] = self.path
+        if self.key is not None:
+            out["key"] = self.key
+        if self.value is not None:
+            from ._io import brief
+
+            out["value"] = brief(self.value)
+        return out
+
+    def __reduce__(self) -> Any:  # keep the fields through pickling (e.g. multiprocessing)
+        return (_rebuild, (type(self), str(self), self.path, self.key, self.value))
+
+
+def _path_str(path: Any) -> str:
+    if isinstance(path, (str, bytes, os.PathLike)):
+        return os.fsencode(path).decode("utf-8", "backslashreplace")
+    return str(path)
+
+
+def _rebuild(cls: type[AndarError], message: str, path: Any, key: Any, value: Any) -> AndarError:
+    err = cls.__new__(cls)
+    AndarError.__init__(err, message, path=path, key=key, value=value)
+    return err
 
 
 class FormatError(AndarError):
@@ -91,10 +145,13 @@ class ProfileViolation(AndarError):
         self.call = call
         self.profile = profile
         self.detail = detail
-        msg = f"profile {profile!r} forbids {call}: rule {rule!r}"
+        msg = f"profile {profile!r} forbids {call}: rule {str(rule)!r}"
         if detail:
             msg += f" ({detail})"
-        super().__init__(msg)
+        super().__init__(msg, key=str(rule), value=call)
 
-    def __reduce__(self):  # keep picklable despite the custom __init__
+    def fields(self) -> dict[str, Any]:
+        return {"rule": str(self.rule), "call": self.call, "profile": self.profile}
+
+    def __reduce__(self) -> Any:  # keep picklable despite the custom __init__
         return (type(self), (self.rule, self.call, self.profile, self.detail))

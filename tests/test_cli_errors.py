@@ -257,7 +257,19 @@ def test_bad_arguments_with_json_print_one_error_object_on_stdout(
     lines = out.splitlines()
     assert len(lines) == 1, f"stdout is not one JSON line: {out!r}"
     obj = json.loads(lines[0])
-    assert set(obj) == {"error"} and set(obj["error"]) == {"type", "message"}
+    assert set(obj) == {"error"} and {"type", "message"} <= set(obj["error"])
+    assert set(obj["error"]) <= {
+        "type",
+        "message",
+        "path",
+        "key",
+        "value",
+        "rule",
+        "call",
+        "profile",
+    }
+    for field in set(obj["error"]) - {"type", "message"}:
+        assert isinstance(obj["error"][field], str) and obj["error"][field], obj
     assert isinstance(obj["error"]["type"], str) and obj["error"]["type"]
     assert needle in obj["error"]["message"], obj
 
