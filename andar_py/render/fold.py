@@ -74,7 +74,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConfigError
-from ..scene.constants import SSBB_SCALE
+from ..scene.constants import FRONT_TRIANGLES, SSBB_SCALE
 from .constants import (
     FOLD_MARGIN_FRACTION,
     FOLD_MARGIN_MIN_PX,
@@ -278,7 +278,7 @@ def fold_layout(
     *,
     scale: float = SSBB_SCALE,
     projective: bool = True,
-    front_triangles: int = 16,
+    front_triangles: int = FRONT_TRIANGLES,
     side_fraction: float = FOLD_SIDE_FRACTION,
 ) -> FoldLayout:
     """Lay out the six cube faces for one SSBB (see the module docstring).
