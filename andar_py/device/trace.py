@@ -148,13 +148,20 @@ class Draw(Event):
 
 @dataclass(frozen=True)
 class Upload(Event):
-    """``glTexImage2D`` / ``glTexSubImage2D``: ``bytes`` sent to ``texture`` as ``fmt``."""
+    """Data the driver copies to the GPU: ``bytes`` sent to ``texture`` as ``fmt``.
+
+    ``resource`` says what was written: ``"texture"`` (``glTexImage2D`` /
+    ``glTexSubImage2D``; ``size`` is the region, texels) or ``"buffer"`` (a vertex buffer
+    rewritten with ``glBufferSubData``; ``texture`` is then ``<geometry>.<attribute>``,
+    ``fmt`` the vertex format, e.g. ``"float32x2"``, and ``size`` is (vertices, 1)).
+    """
 
     kind: ClassVar[EventKind] = EventKind.UPLOAD
     texture: str
     bytes: int
     fmt: str
     size: tuple[int, int]
+    resource: str = "texture"
 
 
 @dataclass(frozen=True)
@@ -478,9 +485,21 @@ class TraceBuilder:
             )
         )
 
-    def upload(self, texture: str, nbytes: int, fmt: str, size: tuple[int, int]) -> None:
-        """Record a texture upload of ``nbytes`` bytes."""
-        self.append(Upload(texture, _count("bytes", nbytes), fmt, (int(size[0]), int(size[1]))))
+    def upload(
+        self,
+        texture: str,
+        nbytes: int,
+        fmt: str,
+        size: tuple[int, int],
+        *,
+        resource: str = "texture",
+    ) -> None:
+        """Record an upload of ``nbytes`` bytes (a texture's texels, or a vertex ``"buffer"``)."""
+        self.append(
+            Upload(
+                texture, _count("bytes", nbytes), fmt, (int(size[0]), int(size[1])), str(resource)
+            )
+        )
 
     def readback(self, source: str, nbytes: int, fmt: str, size: tuple[int, int]) -> None:
         """Record a ``glReadPixels`` of ``nbytes`` bytes."""

@@ -16,6 +16,11 @@ import enum
 
 __all__ = ["Rule", "Scope", "rules_table"]
 
+# What emulate mode does with a program the device would not build: llvmpipe has the
+# resources, so the frame is rendered and can be inspected, and the trace says what broke.
+_RENDERS_ANYWAY = "emulate records it and renders anyway (the desktop driver has the resources)"
+_RENDERS_ANYWAY_LINK = "link failure on the device; " + _RENDERS_ANYWAY
+
 
 class Scope(enum.Enum):
     """Who checks a rule."""
@@ -65,13 +70,15 @@ class Rule(str, enum.Enum):
         "cube_map_size",
         Scope.GL,
         "GL_MAX_CUBE_MAP_TEXTURE_SIZE",
-        "GL_INVALID_VALUE: the cube map gets no image and samples (0, 0, 0, 1)",
+        "GL_INVALID_VALUE: the cube map gets no image and samples (0, 0, 0, 1); uploads are "
+        "ignored",
     )
     RENDERBUFFER_SIZE = (
         "renderbuffer_size",
         Scope.GL,
         "GL_MAX_RENDERBUFFER_SIZE",
-        "no storage: a framebuffer using it is incomplete; its clears and draws are dropped",
+        "GL_INVALID_VALUE, no storage: a framebuffer using it is incomplete; its clears and "
+        "draws are dropped (GL_INVALID_FRAMEBUFFER_OPERATION)",
     )
     VIEWPORT_SIZE = (
         "viewport_size",
@@ -101,49 +108,54 @@ class Rule(str, enum.Enum):
         "mipmap_incomplete",
         Scope.GL,
         "ES 2.0 §3.7.10 (texture completeness)",
-        "a mipmap filter without mipmaps: incomplete, samples black",
+        "a mipmap filter without mipmaps: the texture is incomplete and samples (0, 0, 0, 1)",
     )
     FORMAT_SAMPLE = (
         "format_sample",
         Scope.GL,
         "profile formats.color_sampleable / depth_sampleable",
-        "the format cannot be a texture: no image, samples black",
+        "the format cannot be a texture: no image, it samples (0, 0, 0, 1)",
     )
     FORMAT_FILTER = (
         "format_filter",
         Scope.GL,
         "profile formats.color_filterable (OES_texture_*_linear)",
-        "LINEAR on a float format without *_linear: samples black",
+        "LINEAR on a float format without *_linear: the texture is incomplete and samples "
+        "(0, 0, 0, 1)",
     )
     FORMAT_RENDER = (
         "format_render",
         Scope.GL,
         "profile formats.color_renderable / depth_renderable",
-        "framebuffer incomplete (GL_FRAMEBUFFER_UNSUPPORTED): its draws are dropped",
+        "the framebuffer is incomplete (GL_FRAMEBUFFER_UNSUPPORTED), or a renderbuffer has no "
+        "storage: its clears and draws are dropped",
     )
     DEPTH_TEXTURE = (
         "depth_texture",
         Scope.GL,
         "GL_OES_depth_texture",
-        "rendering into it 'works', sampling it gives solid black (the paper's refraction)",
+        "rendering depth into it works, sampling it gives solid black (0, 0, 0, 1): the "
+        "paper's refraction result",
     )
     DEPTH_RENDERBUFFER_BITS = (
         "depth_renderbuffer_bits",
         Scope.GL,
         "profile depth.renderbuffer_bits (GL_OES_depth24)",
-        "the depth format is invalid: the framebuffer is incomplete",
+        "GL_INVALID_ENUM, no storage: a framebuffer using it is incomplete; its clears and "
+        "draws are dropped",
     )
     FEEDBACK_LOOP = (
         "feedback_loop",
         Scope.GL,
         "ES 2.0 §4.4.3 (sampling a texture attached to the bound framebuffer)",
-        "undefined: the draw samples the texture's previous contents (what a tiler does)",
+        "undefined: the draw samples the texture's previous contents (what a tiler does), "
+        "from a copy taken before the draw",
     )
     TEXTURE_UNITS = (
         "texture_units",
         Scope.GL,
         "GL_MAX_TEXTURE_IMAGE_UNITS",
-        "more samplers bound than units: the extra ones sample black",
+        "more textures bound than units: the extra ones sample (0, 0, 0, 1)",
     )
     ELEMENT_INDEX_UINT = (
         "element_index_uint",
@@ -157,49 +169,49 @@ class Rule(str, enum.Enum):
         "uniform_packing",
         Scope.SHADER,
         "GLSL ES 1.00 Appendix A §7; GL_MAX_VERTEX/FRAGMENT_UNIFORM_VECTORS",
-        "link failure on the device; emulate records it and renders anyway",
+        _RENDERS_ANYWAY_LINK,
     )
     VARYING_PACKING = (
         "varying_packing",
         Scope.SHADER,
         "GLSL ES 1.00 Appendix A §7; GL_MAX_VARYING_VECTORS",
-        "link failure on the device; emulate records it and renders anyway",
+        _RENDERS_ANYWAY_LINK,
     )
     ATTRIBUTE_COUNT = (
         "attribute_count",
         Scope.SHADER,
         "GL_MAX_VERTEX_ATTRIBS",
-        "link failure on the device; emulate records it and renders anyway",
+        _RENDERS_ANYWAY_LINK,
     )
     SAMPLER_COUNT = (
         "sampler_count",
         Scope.SHADER,
         "GL_MAX_TEXTURE_IMAGE_UNITS / GL_MAX_VERTEX_TEXTURE_IMAGE_UNITS per stage",
-        "link failure on the device; emulate records it and renders anyway",
+        _RENDERS_ANYWAY_LINK,
     )
     COMBINED_SAMPLER_COUNT = (
         "combined_sampler_count",
         Scope.SHADER,
         "GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS",
-        "link failure on the device; emulate records it and renders anyway",
+        _RENDERS_ANYWAY_LINK,
     )
     VERTEX_TEXTURE_FETCH = (
         "vertex_texture_fetch",
         Scope.SHADER,
         "GL_MAX_VERTEX_TEXTURE_IMAGE_UNITS = 0",
-        "compile or link failure on the device; emulate records it and renders anyway",
+        "compile or link failure on the device; " + _RENDERS_ANYWAY,
     )
     FRAGMENT_HIGHP = (
         "fragment_highp",
         Scope.SHADER,
         "GLSL ES 1.00 §4.5.4 (highp optional in fragment shaders); profile precision",
-        "compile failure on the device; emulate records it and renders anyway",
+        "compile failure on the device; " + _RENDERS_ANYWAY,
     )
     EXTENSION_UNSUPPORTED = (
         "extension_unsupported",
         Scope.SHADER,
         "GLSL ES 1.00 §3.4 (#extension ... : require); profile extensions",
-        "compile failure on the device; emulate records it and renders anyway",
+        "compile failure on the device; " + _RENDERS_ANYWAY,
     )
 
     # --- the GLSL ES 1.00 language (validator) ------------------------------------------------

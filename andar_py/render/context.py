@@ -93,17 +93,19 @@ class RenderContext:
         return hit[1]
 
     def _dynamic_geometry(self, label: str, arrays: dict[str, np.ndarray]) -> Any:
-        """Geometry whose contents change every frame: buffers are rewritten, not recreated."""
+        """Geometry whose contents change every frame: buffers are rewritten, not recreated.
+
+        The rewrite goes through ``DeviceContext.update_geometry`` on every frame, the first
+        included, so each frame's trace holds the same vertex upload (what the device app
+        pays per frame for triangles it computes on the CPU).
+        """
         n = len(next(iter(arrays.values())))
         key = (label, n)
         geom = self._dynamic.get(key)
         if geom is None:
             geom = self.device.geometry(label, arrays)
             self._dynamic[key] = geom
-            return geom
-        for name, arr in arrays.items():
-            buf, _k = geom.arrays[name]
-            buf.write(np.ascontiguousarray(arr, dtype=np.float32).tobytes())
+        self.device.update_geometry(geom, arrays)
         return geom
 
     def _fullscreen_quad(self) -> Any:

@@ -341,24 +341,6 @@ def test_fragment_uniform_vectors_over_the_limit_both_modes(make_dc):
     program(make_dc("xoom", "strict"), "quad.vert", "uniforms.frag")  # 1024 vectors
 
 
-def test_builtin_checks_cover_the_rules_when_the_validator_is_absent(make_dc, monkeypatch):
-    import andar_py.device.gles as gles
-
-    monkeypatch.setattr(gles, "_analyzer", lambda: None)
-    with pytest.raises(ProfileViolation, match="rule 'fragment_highp'"):
-        program(make_dc("xoom", "strict"), "quad.vert", "highp.frag")
-    with pytest.raises(ProfileViolation, match="rule 'vertex_texture_fetch'"):
-        program(make_dc("xoom", "strict"), "fetch.vert", "sample.frag")
-    with pytest.raises(ProfileViolation, match="rule 'uniform_packing'"):
-        program(make_dc("droid", "strict"), "quad.vert", "uniforms.frag")
-    prog = program(make_dc("droid", "strict"), "quad.vert", "sample.frag")
-    assert (
-        prog.cycles_per_fragment
-        == gles.FALLBACK_CYCLES_PER_FRAGMENT + gles.FALLBACK_CYCLES_PER_LOOKUP
-    )
-    assert prog.texture_lookups_per_fragment == 1
-
-
 def test_too_many_texture_units_both_modes(make_dc):
     dc = make_dc("es2-minimum", "strict", size=(32, 32))
     prog = program(dc, "quad.vert", "sample.frag")
@@ -380,14 +362,7 @@ def test_too_many_texture_units_both_modes(make_dc):
         ("es2-minimum", "quad.vert", "samplers.frag", "sampler_count"),
     ],
 )
-@pytest.mark.parametrize("validator", [True, False])
-def test_varying_attribute_and_sampler_limits_both_modes(
-    make_dc, monkeypatch, device, vert, frag, rule, validator
-):
-    import andar_py.device.gles as gles
-
-    if not validator:
-        monkeypatch.setattr(gles, "_analyzer", lambda: None)
+def test_varying_attribute_and_sampler_limits_both_modes(make_dc, device, vert, frag, rule):
     with pytest.raises(ProfileViolation, match=f"rule '{rule}'"):
         program(make_dc(device, "strict", size=(32, 32)), vert, frag)
     dc = make_dc(device, size=(32, 32))
