@@ -13,6 +13,7 @@ __all__ = [
     "MAX_CONFIG_FILE_BYTES",
     "MAX_NESTING_DEPTH",
     "MAX_PATTERN_FILE_BYTES",
+    "MAX_RENDER_SIZE_PX",
     "MAX_SHADER_FILE_BYTES",
     "MAX_STRUCTURE_VALUES",
     "MAX_TRACE_FILE_BYTES",
@@ -30,3 +31,5 @@ MAX_SHADER_FILE_BYTES = 2**20  # bytes
 MAX_NESTING_DEPTH = 64  # levels (real files use at most 6)
 #: Values (scalars, lists and mappings) a YAML file holds once its aliases are expanded.
 MAX_STRUCTURE_VALUES = 200_000  # values (a 500-object scene holds about 15,000)
+#: Width and height of a Renderer's screen (an 8192 x 8192 RGBA8 target is 256 MiB).
+MAX_RENDER_SIZE_PX = 8192  # px per side

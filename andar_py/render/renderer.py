@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from .. import limits
+from .._io import brief
+from ..camera import CameraParams
 from ..errors import ConfigError, RenderError
 from ..scene import Scene
 from .constants import RENDER_SIZE
@@ -51,12 +55,59 @@ class Frame:
 
 def _size(size: Any) -> tuple[int, int]:
     try:
-        w, h = (int(v) for v in size)
+        w, h = size
     except (TypeError, ValueError):
-        raise ConfigError(f"size must be (width, height), got {size!r}") from None
-    if not (2 <= w <= 8192 and 2 <= h <= 8192) or tuple(size) != (w, h):
-        raise ConfigError(f"size must be two integers in [2, 8192], got {size!r}")
-    return w, h
+        raise ConfigError(
+            f"size must be (width, height), got {brief(size)}", key="size", value=size
+        ) from None
+    limit = limits.MAX_RENDER_SIZE_PX
+    if not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in (w, h)):
+        raise ConfigError(f"size must be two integers, got {brief(size)}", key="size", value=size)
+    if not (2 <= w <= limit and 2 <= h <= limit):
+        raise ConfigError(
+            f"size must be two integers in [2, {limit}] (andar_py.limits.MAX_RENDER_SIZE_PX), "
+            f"got {brief(size)}",
+            key="size",
+            value=size,
+        )
+    return int(w), int(h)
+
+
+def _check_device(device: Any) -> None:
+    from ..profiles import DeviceProfile
+
+    if not isinstance(device, (str, os.PathLike, DeviceProfile)):
+        raise ConfigError(
+            "device must be a profile name ('droid', 'harmony', 'xoom', 'es2-minimum', "
+            f"'desktop'), a profile YAML path or a DeviceProfile, got {brief(device)}",
+            key="device",
+            value=device,
+        )
+
+
+def _check_scene(scene: Any) -> None:
+    if not isinstance(scene, Scene):
+        raise ConfigError(
+            f"scene must be a Scene, got {type(scene).__name__}", key="scene", value=scene
+        )
+
+
+def _check_camera(camera: Any, name: str) -> None:
+    if camera is not None and not isinstance(camera, CameraParams):
+        raise ConfigError(
+            f"{name} must be a CameraParams or None, got {brief(camera)}", key=name, value=camera
+        )
+
+
+def _check_tracking(tracking: Any) -> None:
+    if tracking is not None and not callable(getattr(tracking, "get", None)):
+        raise ConfigError(
+            "tracking must be a TrackingResult (anything whose get(marker) returns a pose with "
+            f".modelview) or None, got {brief(tracking)}",
+            key="tracking",
+            value=tracking,
+        )
+    _check_camera(getattr(tracking, "camera", None), "tracking.camera")
 
 
 class Renderer:
@@ -73,6 +124,19 @@ class Renderer:
         strict raises ProfileViolation instead.
     ctx : moderngl.Context, optional
         Share an existing context (tests); default a new headless EGL context.
+
+    Raises
+    ------
+    ConfigError
+        A wrong argument (type or value), naming it; raised before any GL context exists.
+    ProfileError
+        ``device`` names no known profile.
+    RenderError
+        No EGL context could be created (the message holds what the driver said and how to
+        fix it).
+
+    A renderer holds GL objects until :meth:`close` (or the end of a ``with`` block);
+    closing is idempotent, and :meth:`render` after it raises RenderError.
 
     Examples
     --------
@@ -92,8 +156,11 @@ class Renderer:
     ) -> None:
         from ..device import DeviceContext, load_profile
 
+        self._closed = False
         self.size = _size(size)
+        _check_device(device)
         self.profile = load_profile(device)
+        # DeviceContext checks mode and ctx before it creates a GL context
         self.device = DeviceContext(self.profile, mode, size=self.size, ctx=ctx)
         self.gpu = RenderContext(self.device)
 
@@ -101,8 +168,19 @@ class Renderer:
     def mode(self) -> str:
         return str(self.device.mode.value)
 
+    @property
+    def closed(self) -> bool:
+        """True once :meth:`close` ran (the renderer can no longer render)."""
+        return self._closed
+
     def close(self) -> None:
-        """Release the GL objects (and the context, if this renderer created it)."""
+        """Release the GL objects (and the context, if this renderer created it).
+
+        Closing twice, or inside a ``with`` block that closes again, does nothing.
+        """
+        if self._closed:
+            return
+        self._closed = True
         self.device.release()
 
     def __enter__(self) -> Renderer:
@@ -111,15 +189,22 @@ class Renderer:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+    def _check_open(self, call: str) -> None:
+        if self._closed:
+            raise RenderError(
+                f"{call}: this Renderer ({self.profile.name!r}) was closed; create a new "
+                "Renderer to render again"
+            )
+
     def _camera(self, camera: Any, tracking: Any, scene: Scene) -> Any:
+        _check_camera(camera, "camera")
+        _check_tracking(tracking)
         cam = camera if camera is not None else getattr(tracking, "camera", None)
         if cam is None:
             if scene.objects:
                 raise RenderError(
                     "render: no camera (pass camera=CameraParams or a TrackingResult with .camera)"
                 )
-            from ..camera import CameraParams
-
             return CameraParams.from_fov(self.size[0], self.size[1], 60.0)
         if (cam.width, cam.height) != self.size:
             cam = cam.resized(*self.size)
@@ -127,6 +212,7 @@ class Renderer:
 
     def plan(self, scene: Scene, tracking: Any, *, camera: Any = None) -> list[Any]:
         """The passes :meth:`render` would run (see :func:`andar_py.render.plan.plan`)."""
+        _check_scene(scene)
         cam = self._camera(camera, tracking, scene)
         proj = cam.gl_projection(viewport_exact=True)
         return plan(scene, tracking, cam, self.profile, self.size, projection=proj)
@@ -161,11 +247,24 @@ class Renderer:
         Returns
         -------
         Frame
+
+        Raises
+        ------
+        ConfigError
+            A wrong argument (``scene``, ``frame``, ``tracking``, ``camera``...), naming it.
+        RenderError
+            The renderer was closed, or the scene has objects and no camera is known.
         """
         from ..camera import FAR_MM, NEAR_MM
 
-        if not isinstance(scene, Scene):
-            raise ConfigError(f"scene must be a Scene, got {type(scene).__name__}")
+        self._check_open("render()")
+        _check_scene(scene)
+        if not isinstance(keep_intermediates, bool):
+            raise ConfigError(
+                f"keep_intermediates must be True or False, got {brief(keep_intermediates)}",
+                key="keep_intermediates",
+                value=keep_intermediates,
+            )
         frame = check_frame(frame)
         cam = self._camera(camera, tracking, scene)
         proj = cam.gl_projection(NEAR_MM, FAR_MM, viewport_exact=True)
