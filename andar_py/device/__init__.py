@@ -1,7 +1,8 @@
 """Device profiles, the profile-guarded GLES context, frame traces and the cost model.
 
 ``profile``  re-exported from :mod:`andar_py.profiles` (the data layer below this one);
-``gles``     :class:`DeviceContext`, the only way the renderer creates GL objects and draws;
+``gles``     :class:`DeviceContext`, the only way the renderer creates GL objects and draws
+             (a package: resources, textures, framebuffers, programs, draws, frames);
 ``trace``    :class:`FrameTrace`, the ordered record of a frame's GL events;
 ``cost``     :func:`estimate`, a trace × a profile → :class:`FrameCost` (pure arithmetic).
 

@@ -132,8 +132,5 @@ class FrameMixin(DeviceBase):
         self._released = True
         self.ctx = _ReleasedContext(f"DeviceContext({self.profile.name!r})")
 
-    def __enter__(self) -> Any:
-        return self
-
     def __exit__(self, *exc: object) -> None:
         self.release()
