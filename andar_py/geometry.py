@@ -29,7 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from .camera import _as_points, _float_array
+from ._io import brief
+from .camera._checks import as_points as _as_points
+from .camera._checks import float_array as _float_array
 from .errors import ConfigError
 
 __all__ = [
@@ -54,9 +56,9 @@ _BOX_EDGES = np.array(
 def _matrix(m: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
     arr = _float_array(m, name)
     if arr.shape != shape:
-        raise ConfigError(f"{name} must have shape {shape!r}, got {np.shape(m)!r}")
+        raise ConfigError(f"{name} must have shape {shape!r}, got {np.shape(arr)!r}", key=name)
     if not np.all(np.isfinite(arr)):
-        raise ConfigError(f"{name} contains non-finite values")
+        raise ConfigError(f"{name} contains non-finite values", key=name)
     return arr
 
 
@@ -64,10 +66,14 @@ def _size(size: Any) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in size)
         ok = (w, h) == tuple(size) and w > 0 and h > 0
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
-        raise ConfigError(f"size must be (width, height) positive integers, got {size!r}")
+        raise ConfigError(
+            f"size must be (width, height) positive integers, got {brief(size)}",
+            key="size",
+            value=size,
+        )
     return w, h
 
 
@@ -101,10 +107,12 @@ def modelview_from_pose(rotation: Any, translation: Any, *, scale: float = 1.0) 
     )
     try:
         k = float(scale)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         k = math.nan
     if not math.isfinite(k):
-        raise ConfigError(f"scale must be a finite number, got {scale!r}")
+        raise ConfigError(
+            f"scale must be a finite number, got {brief(scale)}", key="scale", value=scale
+        )
     M = np.eye(4)
     M[:3, :3] = R
     M[:3, 3] = t * k
@@ -144,7 +152,7 @@ def window_from_clip(clip: Any, size: Any) -> np.ndarray:
         between the near and far planes (GL's default depth range).
     """
     w_px, h_px = _size(size)
-    c = np.asarray(clip, dtype=np.float64)
+    c = _float_array(clip, "clip")
     if c.ndim != 2 or c.shape[1] != 4:
         raise ConfigError(f"clip must have shape (N, 4), got {np.shape(clip)!r}")
     if not np.all(np.isfinite(c)):
@@ -208,9 +216,7 @@ class Aabb:
         lo = _matrix(np.reshape(self.lo, -1) if np.size(self.lo) == 3 else self.lo, "Aabb.lo", (3,))
         hi = _matrix(np.reshape(self.hi, -1) if np.size(self.hi) == 3 else self.hi, "Aabb.hi", (3,))
         if np.any(lo > hi):
-            raise ConfigError(
-                f"Aabb needs lo <= hi per axis, got lo={lo.tolist()!r} hi={hi.tolist()!r}"
-            )
+            raise ConfigError(f"Aabb needs lo <= hi per axis, got lo={brief(lo)} hi={brief(hi)}")
         lo = lo.copy()
         hi = hi.copy()
         lo.setflags(write=False)

@@ -13,6 +13,7 @@ __all__ = [
     "MAX_CONFIG_FILE_BYTES",
     "MAX_NESTING_DEPTH",
     "MAX_PATTERN_FILE_BYTES",
+    "MAX_POINT_PX",
     "MAX_SHADER_FILE_BYTES",
     "MAX_STRUCTURE_VALUES",
     "MAX_TRACE_FILE_BYTES",
@@ -30,3 +31,13 @@ MAX_SHADER_FILE_BYTES = 2**20  # bytes
 MAX_NESTING_DEPTH = 64  # levels (real files use at most 6)
 #: Values (scalars, lists and mappings) a YAML file holds once its aliases are expanded.
 MAX_STRUCTURE_VALUES = 200_000  # values (a 500-object scene holds about 15,000)
+
+# ---------------------------------------------------------------------------------------------
+# camera
+
+#: Largest pixel coordinate (either axis, ideal or observed) the lens models take: 150,000 times
+#: a 640-pixel image. Below it every polynomial model andar_py reads evaluates to a finite
+#: number for any plausible factors (``|factor| <= 1e9``, focal length >= 1e-3 px); beyond it
+#: the squared radius can overflow. ``ideal_to_observed`` and ``observed_to_ideal`` both
+#: refuse points past it.
+MAX_POINT_PX = 1e8  # px

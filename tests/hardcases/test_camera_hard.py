@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 from andar_py.camera import CameraParams
 from andar_py.data import data_path
 from andar_py.errors import ConfigError
+from andar_py.limits import MAX_POINT_PX
 
 ROUND_TRIP_TOL_PX = 1e-6
 
@@ -253,3 +254,59 @@ def test_save_and_load_round_trip_the_mapping_at_extreme_sizes(kind, size, suffi
         # .dat (v1 for v1 models, else v4): the pinhole part is exact
         np.testing.assert_allclose(back.K, cam.K, rtol=1e-12)
         assert np.all(np.isfinite(back.ideal_to_observed(pts)))
+
+
+# ------------------------------------------------------------- the representable range of points
+
+_FACTOR = st.floats(-1e9, 1e9)
+_SCALE = st.floats(1e-6, 1e9)
+_FOCAL = st.floats(1e-3, 1e9)
+_COORD = st.floats(-MAX_POINT_PX, MAX_POINT_PX)
+
+
+def _factors(version: int, draw) -> tuple[float, ...]:
+    if version == 1:
+        return (draw(_FACTOR), draw(_FACTOR), draw(_FACTOR), draw(_SCALE))
+    if version == 2:
+        return (draw(_FACTOR), draw(_FACTOR), draw(_SCALE), draw(_FACTOR), draw(_FACTOR))
+    if version == 3:
+        return (
+            draw(_FACTOR),
+            draw(_FACTOR),
+            draw(_SCALE),
+            draw(_SCALE),
+            draw(_FACTOR),
+            draw(_FACTOR),
+        )
+    ks = tuple(draw(_FACTOR) for _ in range(4))
+    return (*ks, draw(_FOCAL), draw(_FOCAL), draw(_FACTOR), draw(_FACTOR), draw(_SCALE))
+
+
+@given(st.integers(1, 4), st.data(), st.tuples(_COORD, _COORD))
+def test_polynomial_lens_models_stay_finite_everywhere_below_max_point_px(version, data, point):
+    # The claim behind andar_py.limits.MAX_POINT_PX: with factors anywhere in the plausible
+    # range, the polynomial models (v1-v4) cannot overflow for a point inside it.
+    f = _factors(version, data.draw)
+    cam = CameraParams(
+        640, 480, np.eye(3) * [[1e3], [1e3], [1]], np.zeros(5), f"artoolkit-v{version}", f
+    )
+    out = cam.ideal_to_observed([point])
+    assert np.all(np.isfinite(out))
+
+
+@given(st.tuples(_COORD, _COORD), st.floats(-0.5, 0.5), st.floats(-0.5, 0.5))
+def test_opencv_model_stays_finite_everywhere_below_max_point_px(point, k1, k3):
+    cam = CameraParams(640, 480, [[1e-3, 1e9, 0], [0, 1e-3, 0], [0, 0, 1]], [k1, 1e9, 1, 1, k3])
+    assert np.all(np.isfinite(cam.ideal_to_observed([point])))
+    assert np.all(np.isfinite(cam.observed_to_ideal([point])))
+
+
+@given(st.floats(MAX_POINT_PX, 1e308, exclude_min=True), st.booleans())
+def test_points_past_max_point_px_are_refused_by_both_directions_alike(coord, negative):
+    p = [[-coord if negative else coord, 0.0]]
+    messages = []
+    for direction in (BUNDLED.ideal_to_observed, BUNDLED.observed_to_ideal):
+        with pytest.raises(ConfigError, match=r"lies beyond \+-1e\+08 px") as info:
+            direction(p)
+        messages.append(str(info.value).split(":", 1)[1])
+    assert messages[0] == messages[1]  # the same words, only the function's name differs
