@@ -11,12 +11,23 @@ from __future__ import annotations
 
 __all__ = [
     "MAX_CONFIG_FILE_BYTES",
+    "MAX_COORDINATE",
+    "MAX_DIFFUSE_TRIANGLES",
     "MAX_NESTING_DEPTH",
+    "MAX_OBJ_BYTES",
+    "MAX_OBJ_FACES",
+    "MAX_OBJ_VERTICES",
     "MAX_PATTERN_FILE_BYTES",
     "MAX_POINT_PX",
+    "MAX_REFLECTION_TRIANGLES",
+    "MAX_REFRACTION_TRIANGLES",
+    "MAX_ROTATION_DEG",
+    "MAX_SCALE",
     "MAX_SHADER_FILE_BYTES",
     "MAX_STRUCTURE_VALUES",
     "MAX_TRACE_FILE_BYTES",
+    "MAX_TRANSLATION_MM",
+    "MIN_SCALE",
 ]
 
 #: Camera YAML/JSON, scene, device-profile, shader-manifest and bundle-manifest files.
@@ -41,3 +52,39 @@ MAX_STRUCTURE_VALUES = 200_000  # values (a 500-object scene holds about 15,000)
 #: the squared radius can overflow. ``ideal_to_observed`` and ``observed_to_ideal`` both
 #: refuse points past it.
 MAX_POINT_PX = 1e8  # px
+
+# ---------------------------------------------------------------------------------------------
+# meshes and scenes
+
+#: Largest coordinate of a mesh, a primitive's size and a placed object's reach from its
+#: marker, mm (or an OBJ file's own units): float32 vertex buffers keep 1 mm steps up to
+#: 2**24 = 1.7e7, and squared lengths stay finite in fp32.
+MAX_COORDINATE = 1e7  # mm
+#: ``transform.translate`` of a scene object, per axis: an object a kilometre from its marker
+#: is far beyond any GL far plane (ARToolKit's default is 5 m).
+MAX_TRANSLATION_MM = 1e6  # mm
+#: ``transform.rotate`` Euler angles, per axis.
+MAX_ROTATION_DEG = 360.0  # degrees
+#: ``transform.scale``, per axis (magnitude; a negative scale mirrors).
+MIN_SCALE = 1e-6  # unitless
+#: ``transform.scale``, per axis (magnitude).
+MAX_SCALE = 1e6  # unitless
+
+#: Wavefront OBJ files (the Stanford bunny is 3 MB, a 1M-triangle scan about 80 MB).
+MAX_OBJ_BYTES = 64 * 1024 * 1024  # bytes
+#: Unique ``(v, vt, vn)`` corners of one OBJ mesh.
+MAX_OBJ_VERTICES = 2_000_000  # vertices
+#: Triangles of one OBJ mesh, after polygons are fanned into triangles.
+MAX_OBJ_FACES = 4_000_000  # triangles
+
+# Triangles of one scene object's mesh, by material (checked when the scene is read, before any
+# rendering). Diffuse and reflective meshes only fill vertex buffers (2M-triangle primitives,
+# the largest ``sphere``/``torus`` a scene can ask for, are well inside). A refractive mesh also
+# needs d_N, Wyman's per-vertex thickness, ray cast through a BVH before its first frame: about
+# 2-4 s per 65k triangles on a two-core machine, so the cap keeps that under a minute there.
+#: Triangles of a mesh with a ``diffuse`` material.
+MAX_DIFFUSE_TRIANGLES = 4_000_000  # triangles
+#: Triangles of a mesh with a ``reflection`` material.
+MAX_REFLECTION_TRIANGLES = 4_000_000  # triangles
+#: Triangles of a mesh with a ``refraction`` material (8x the Stanford bunny).
+MAX_REFRACTION_TRIANGLES = 500_000  # triangles

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+# The size limits are documented with the package's other limits; re-exported here.
+from ..limits import MAX_COORDINATE, MAX_OBJ_BYTES, MAX_OBJ_FACES, MAX_OBJ_VERTICES
+
 __all__ = [
     "CUBE_FACE_PX",
     "DEFAULT_ETA",
@@ -24,9 +27,3 @@ FRONT_TRIANGLES = 32
 DEFAULT_ETA = 1.2  # index of refraction of refractive materials (the paper's value)
 DEFAULT_MARKER = "hiro"  # marker known to every scene: bundled patt.hiro
 DEFAULT_MARKER_SIZE_MM = 80.0  # mm, edge of the bundled Hiro marker's black square
-# Largest coordinate or primitive size accepted (mm, or the OBJ file's own units): float32 vertex
-# buffers keep 1 mm resolution up to 2**24 = 1.7e7, and squared lengths stay finite in fp32.
-MAX_COORDINATE = 1e7
-MAX_OBJ_BYTES = 64 * 1024 * 1024  # bytes; larger OBJ files are refused
-MAX_OBJ_VERTICES = 2_000_000  # unique (v, vt, vn) corners per OBJ mesh
-MAX_OBJ_FACES = 4_000_000  # triangles per OBJ mesh, after triangulation

@@ -7,16 +7,20 @@ a mesh's origin at the marker's centre. Triangles wind counter-clockwise seen fr
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, NoReturn
 
 import numpy as np
 
+from .._io import brief, read_limited
 from ..errors import ConfigError, FormatError
 from .constants import MAX_COORDINATE, MAX_OBJ_BYTES, MAX_OBJ_FACES, MAX_OBJ_VERTICES
+from .thickness import thickness_along_normals
 
 __all__ = [
     "Mesh",
@@ -96,7 +100,11 @@ class Mesh:
         return self._cache["aabb"]
 
     def thickness_n(self) -> np.ndarray:
-        """Wyman's d_N per vertex, (N,) float32 mm (cached): see :func:`thickness_along_normals`."""
+        """Wyman's d_N per vertex, (N,) float32 mm, read-only: see :func:`thickness_along_normals`.
+
+        Kept on the mesh, and shared by every mesh of identical content (the same primitive in
+        many objects is computed once).
+        """
         if "dn" not in self._cache:
             self._cache["dn"] = thickness_along_normals(self)
         return self._cache["dn"]
@@ -144,6 +152,155 @@ def _make(positions, normals, faces, texcoords=None, name="mesh") -> Mesh:
 
 
 _INDEX = re.compile(r"^(-?\d+)(?:/(-?\d*))?(?:/(-?\d*))?$")
+#: Statements read and ignored (grouping, materials, smoothing, lines, points, free-form).
+_IGNORED = frozenset({"o", "g", "s", "usemtl", "mtllib", "l", "p", "vp", "cstype", "deg"})
+
+
+class _ObjReader:
+    """The state of one OBJ file being read: its elements so far and their unique corners.
+
+    Each ``v`` / ``vt`` / ``vn`` / ``f`` line goes to the method of that name; corners
+    ``(v, vt, vn)`` are deduplicated into vertices as faces arrive.
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.lineno = 0
+        self.vs: list[list[float]] = []
+        self.vts: list[list[float]] = []
+        self.vns: list[list[float]] = []
+        self.corners: dict[tuple[int, int, int], int] = {}
+        self.corner_list: list[tuple[int, int, int]] = []
+        self.tris: list[tuple[int, int, int]] = []
+
+    def fail(self, message: str, value: Any = None) -> NoReturn:
+        raise FormatError(
+            f"{self.path}:{self.lineno}: {message}", path=self.path, key="obj", value=value
+        )
+
+    def floats(self, parts: list[str], lo: int, hi: int) -> list[float]:
+        if not lo <= len(parts) <= hi:
+            self.fail(f"expected {lo}..{hi} numbers, got {len(parts)}: {brief(parts)}")
+        try:
+            vals = [float(x) for x in parts]
+        except ValueError:
+            self.fail(f"not a number in {brief(parts)}")
+        if not all(math.isfinite(v) for v in vals):
+            self.fail(f"non-finite value in {brief(parts)}")
+        if any(abs(v) > MAX_COORDINATE for v in vals):
+            self.fail(
+                f"value beyond +-{MAX_COORDINATE:g} in {brief(parts)} "
+                "(no float32 vertex buffer holds it usefully)"
+            )
+        return vals
+
+    def v(self, args: list[str]) -> None:
+        vals = self.floats(args, 3, 4)
+        w = vals[3] if len(vals) == 4 else 1.0
+        if w == 0.0:
+            self.fail(f"vertex with w = 0: {brief(args)}")
+        self.vs.append([vals[0] / w, vals[1] / w, vals[2] / w])
+
+    def vt(self, args: list[str]) -> None:
+        vals = self.floats(args, 1, 3)
+        self.vts.append([vals[0], vals[1] if len(vals) > 1 else 0.0])
+
+    def vn(self, args: list[str]) -> None:
+        self.vns.append(self.floats(args, 3, 3))
+
+    def _index(self, tok: str, count: int, what: str) -> int:
+        """0-based index of the 1-based (or negative, relative) OBJ index ``tok``."""
+        k = int(tok)
+        idx = k - 1 if k > 0 else count + k
+        if k == 0 or not 0 <= idx < count:
+            self.fail(f"{what} index {tok!r} out of range (have {count})")
+        return idx
+
+    def _corner(self, tok: str) -> int:
+        m = _INDEX.match(tok)
+        if m is None:
+            self.fail(f"malformed face corner {brief(tok)}")
+        vi = self._index(m.group(1), len(self.vs), "vertex")
+        ti = self._index(m.group(2), len(self.vts), "texcoord") if m.group(2) else -1
+        ni = self._index(m.group(3), len(self.vns), "normal") if m.group(3) else -1
+        key = (vi, ti, ni)
+        idx = self.corners.get(key)
+        if idx is None:
+            idx = len(self.corner_list)
+            if idx >= MAX_OBJ_VERTICES:
+                raise FormatError(
+                    f"{self.path}: more than {MAX_OBJ_VERTICES} vertices "
+                    "(andar_py.limits.MAX_OBJ_VERTICES)",
+                    path=self.path,
+                    key="MAX_OBJ_VERTICES",
+                )
+            self.corners[key] = idx
+            self.corner_list.append(key)
+        return idx
+
+    def f(self, args: list[str]) -> None:
+        if len(args) < 3:
+            self.fail(f"a face needs 3 corners, got {brief(args)}")
+        ids = [self._corner(tok) for tok in args]
+        # A fan from the first corner: exact for the convex polygons OBJ exporters write.
+        self.tris.extend((ids[0], ids[k], ids[k + 1]) for k in range(1, len(ids) - 1))
+        if len(self.tris) > MAX_OBJ_FACES:
+            raise FormatError(
+                f"{self.path}: more than {MAX_OBJ_FACES} triangles (andar_py.limits.MAX_OBJ_FACES)",
+                path=self.path,
+                key="MAX_OBJ_FACES",
+            )
+
+    def read(self, text: str) -> None:
+        statements = {"v": self.v, "vt": self.vt, "vn": self.vn, "f": self.f}
+        for lineno, raw in enumerate(text.splitlines(), start=1):
+            self.lineno = lineno
+            parts = raw.split("#", 1)[0].split()
+            if not parts:
+                continue
+            handle = statements.get(parts[0])
+            if handle is not None:
+                handle(parts[1:])
+            elif parts[0] not in _IGNORED:
+                self.fail(f"unknown OBJ statement {brief(parts[0])}")
+
+    def mesh(self) -> Mesh:
+        """The triangles read so far as a Mesh (FormatError when there are none)."""
+        if not self.tris:
+            raise FormatError(f"{str(self.path)!r}: OBJ file has no faces", path=self.path)
+        c = np.asarray(self.corner_list, dtype=np.int64)
+        pos_all = np.asarray(self.vs, dtype=np.float64)
+        positions = pos_all[c[:, 0]]
+        faces = np.asarray(self.tris, dtype=np.int32)
+        texcoords = None
+        if self.vts and bool(np.all(c[:, 1] >= 0)):
+            texcoords = np.asarray(self.vts, dtype=np.float64)[c[:, 1]]
+        has_n = c[:, 2] >= 0
+        normals = np.zeros_like(positions)
+        if self.vns:
+            normals[has_n] = np.asarray(self.vns, dtype=np.float64)[c[has_n, 2]]
+        normals = _normalized(normals).astype(np.float64)
+        if not has_n.all():
+            # Smooth normals over *positions* (not corners), so split texcoords don't crease.
+            smooth = _vertex_normals(pos_all, c[:, 0][faces])
+            normals[~has_n] = smooth[c[~has_n, 0]]
+        return _make(positions, normals, faces, texcoords, name=self.path.name)
+
+
+def _read_obj_text(path: Path) -> str:
+    """The text of an OBJ file, read at most MAX_OBJ_BYTES (undecodable bytes replaced)."""
+    try:
+        data = read_limited(path, what="OBJ file", limit=MAX_OBJ_BYTES, limit_name="MAX_OBJ_BYTES")
+    except FormatError as exc:
+        if exc.key != "MAX_OBJ_BYTES":
+            raise
+        raise FormatError(
+            f"{str(path)!r}: OBJ file exceeds {MAX_OBJ_BYTES} bytes "
+            "(andar_py.limits.MAX_OBJ_BYTES)",
+            path=path,
+            key="MAX_OBJ_BYTES",
+        ) from None
+    return data.decode("utf-8", errors="replace")
 
 
 def load_obj(path: str | os.PathLike[str]) -> Mesh:
@@ -169,122 +326,23 @@ def load_obj(path: str | os.PathLike[str]) -> Mesh:
     ------
     FormatError
         Missing or unreadable file, a malformed line or index (message ``file:line``),
-        no faces, or more than MAX_OBJ_BYTES / MAX_OBJ_VERTICES / MAX_OBJ_FACES.
+        no faces, or more than ``andar_py.limits`` MAX_OBJ_BYTES / MAX_OBJ_VERTICES /
+        MAX_OBJ_FACES.
+    ConfigError
+        ``path`` is not a path.
     """
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if not isinstance(path, (str, os.PathLike)):
+        raise ConfigError(
+            f"OBJ file must be a file path (str or os.PathLike), got {type(path).__name__}",
+            key="path",
+            value=path,
+        )
     p = Path(path)
-    try:
-        size = p.stat().st_size
-    except OSError as exc:
-        raise FormatError(f"{str(p)!r}: cannot read OBJ file ({exc.strerror})") from None
-    if size > MAX_OBJ_BYTES:
-        raise FormatError(f"{str(p)!r}: OBJ file of {size} bytes exceeds {MAX_OBJ_BYTES}")
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise FormatError(f"{str(p)!r}: cannot read OBJ file ({exc.strerror})") from None
-
-    vs: list[list[float]] = []
-    vts: list[list[float]] = []
-    vns: list[list[float]] = []
-    corners: dict[tuple[int, int, int], int] = {}
-    corner_list: list[tuple[int, int, int]] = []
-    tris: list[tuple[int, int, int]] = []
-
-    def where(lineno: int) -> str:
-        return f"{p}:{lineno}"
-
-    def floats(parts: list[str], lineno: int, lo: int, hi: int) -> list[float]:
-        if not lo <= len(parts) <= hi:
-            raise FormatError(
-                f"{where(lineno)}: expected {lo}..{hi} numbers, got {len(parts)}: {parts!r}"
-            )
-        try:
-            vals = [float(x) for x in parts]
-        except ValueError:
-            raise FormatError(f"{where(lineno)}: not a number in {parts!r}") from None
-        if not all(np.isfinite(vals)):
-            raise FormatError(f"{where(lineno)}: non-finite value in {parts!r}")
-        if any(abs(v) > MAX_COORDINATE for v in vals):
-            raise FormatError(
-                f"{where(lineno)}: value beyond +-{MAX_COORDINATE:g} in {parts!r} "
-                "(no float32 vertex buffer holds it usefully)"
-            )
-        return vals
-
-    def resolve(tok: str, count: int, lineno: int, what: str) -> int:
-        k = int(tok)
-        idx = k - 1 if k > 0 else count + k
-        if k == 0 or not 0 <= idx < count:
-            raise FormatError(f"{where(lineno)}: {what} index {tok!r} out of range (have {count})")
-        return idx
-
-    for lineno, raw in enumerate(text.splitlines(), start=1):
-        line = raw.split("#", 1)[0].strip()
-        if not line:
-            continue
-        parts = line.split()
-        key, args = parts[0], parts[1:]
-        if key == "v":
-            vals = floats(args, lineno, 3, 4)
-            w = vals[3] if len(vals) == 4 else 1.0
-            if w == 0.0:
-                raise FormatError(f"{where(lineno)}: vertex with w = 0: {args!r}")
-            vs.append([vals[0] / w, vals[1] / w, vals[2] / w])
-        elif key == "vt":
-            vals = floats(args, lineno, 1, 3)
-            vts.append([vals[0], vals[1] if len(vals) > 1 else 0.0])
-        elif key == "vn":
-            vns.append(floats(args, lineno, 3, 3))
-        elif key == "f":
-            if len(args) < 3:
-                raise FormatError(f"{where(lineno)}: a face needs 3 corners, got {args!r}")
-            ids = []
-            for tok in args:
-                m = _INDEX.match(tok)
-                if m is None:
-                    raise FormatError(f"{where(lineno)}: malformed face corner {tok!r}")
-                vi = resolve(m.group(1), len(vs), lineno, "vertex")
-                ti = resolve(m.group(2), len(vts), lineno, "texcoord") if m.group(2) else -1
-                ni = resolve(m.group(3), len(vns), lineno, "normal") if m.group(3) else -1
-                key3 = (vi, ti, ni)
-                idx = corners.get(key3)
-                if idx is None:
-                    idx = len(corner_list)
-                    if idx >= MAX_OBJ_VERTICES:
-                        raise FormatError(f"{p}: more than {MAX_OBJ_VERTICES} vertices")
-                    corners[key3] = idx
-                    corner_list.append(key3)
-                ids.append(idx)
-            for k in range(1, len(ids) - 1):
-                tris.append((ids[0], ids[k], ids[k + 1]))
-            if len(tris) > MAX_OBJ_FACES:
-                raise FormatError(f"{p}: more than {MAX_OBJ_FACES} triangles")
-        elif key in ("o", "g", "s", "usemtl", "mtllib", "l", "p", "vp", "cstype", "deg"):
-            continue
-        else:
-            raise FormatError(f"{where(lineno)}: unknown OBJ statement {key!r}")
-
-    if not tris:
-        raise FormatError(f"{str(p)!r}: OBJ file has no faces")
-    c = np.asarray(corner_list, dtype=np.int64)
-    pos_all = np.asarray(vs, dtype=np.float64)
-    positions = pos_all[c[:, 0]]
-    faces = np.asarray(tris, dtype=np.int32)
-    has_t = c[:, 1] >= 0
-    texcoords = None
-    if vts and has_t.all():
-        texcoords = np.asarray(vts, dtype=np.float64)[c[:, 1]]
-    has_n = c[:, 2] >= 0
-    normals = np.zeros_like(positions)
-    if vns:
-        normals[has_n] = np.asarray(vns, dtype=np.float64)[c[has_n, 2]]
-    normals = _normalized(normals).astype(np.float64)
-    if not has_n.all():
-        # Smooth normals over *positions* (not corners), so split texcoords don't crease.
-        pos_faces = c[:, 0][faces]
-        smooth = _vertex_normals(pos_all, pos_faces)
-        normals[~has_n] = smooth[c[~has_n, 0]]
-    return _make(positions, normals, faces, texcoords, name=p.name)
+    reader = _ObjReader(p)
+    reader.read(_read_obj_text(p))
+    return reader.mesh()
 
 
 # --------------------------------------------------------------------- primitives
@@ -422,48 +480,3 @@ def primitive_parameters(kind: str) -> tuple[str, ...]:
 
 
 PRIMITIVE_NAMES = tuple(_PRIMITIVES)
-
-
-# ------------------------------------------------------------------ thickness d_N
-
-
-def thickness_along_normals(mesh: Mesh, *, chunk: int = 256) -> np.ndarray:
-    """Wyman's d_N: distance from each vertex to the mesh's far side along -N.
-
-    A ray from each vertex (nudged inward by 1e-4 of the mesh size) along its inward
-    normal is intersected with every triangle (Möller–Trumbore); the nearest hit is
-    kept. Vertices whose ray hits nothing (open meshes, zero normals) get 0.
-
-    Returns
-    -------
-    (N,) float32, mm
-    """
-    p = mesh.positions.astype(np.float64)
-    nrm = -mesh.normals.astype(np.float64)
-    lo, hi = mesh.bounds
-    eps = 1e-4 * max(float(np.max(hi - lo)), 1e-6)
-    f = mesh.faces
-    out = np.zeros(len(p))
-    if len(f) == 0 or len(p) == 0:
-        return out.astype(np.float32)
-    a = p[f[:, 0]]
-    e1 = p[f[:, 1]] - a
-    e2 = p[f[:, 2]] - a
-    for s in range(0, len(p), chunk):
-        o = p[s : s + chunk, None, :] + eps * nrm[s : s + chunk, None, :]
-        d = nrm[s : s + chunk, None, :]
-        h = np.cross(d, e2[None])
-        det = np.einsum("ijk,jk->ij", h, e1)
-        ok = np.abs(det) > 1e-12
-        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
-        sv = o - a[None]
-        u = np.einsum("ijk,ijk->ij", sv, h) * inv
-        q = np.cross(sv, e1[None])
-        v = np.einsum("ijk,ijk->ij", d, q) * inv
-        t = np.einsum("jk,ijk->ij", e2, q) * inv
-        tol = 1e-7  # accept hits on shared edges and vertices (e.g. a pole)
-        hit = ok & (u >= -tol) & (v >= -tol) & (u + v <= 1 + tol) & (t > eps)
-        t = np.where(hit, t, np.inf)
-        best = t.min(axis=1)
-        out[s : s + chunk] = np.where(np.isfinite(best), best + eps, 0.0)
-    return out.astype(np.float32)
