@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from .._io import brief
 from ..errors import SceneError
 from .scene import Scene
 
@@ -73,7 +74,11 @@ BUNDLED_SCENES: dict[str, dict[str, Any]] = {
 
 def bundled_scene(name: str) -> Scene:
     """One of :data:`BUNDLED_SCENES` as a Scene."""
-    d = BUNDLED_SCENES.get(name)
+    d = BUNDLED_SCENES.get(name) if isinstance(name, str) else None
     if d is None:
-        raise SceneError(f"unknown bundled scene {name!r} (known: {sorted(BUNDLED_SCENES)})")
+        raise SceneError(
+            f"unknown bundled scene {brief(name)} (known: {sorted(BUNDLED_SCENES)})",
+            key="name",
+            value=name,
+        )
     return Scene.from_dict(d, source=f"<bundled:{name}>")

@@ -45,12 +45,14 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 import numpy as np
 
-from .._io import is_file, load_yaml
-from ..errors import AndarError, SceneError
+from .. import limits
+from .._io import brief, is_file, load_yaml
+from ..errors import AndarError, ConfigError, SceneError
+from ._reader import Reader, tname
 from .constants import (
     CUBE_FACE_PX,
     DEFAULT_ETA,
@@ -166,121 +168,21 @@ def euler_matrix(degrees_xyz: tuple[float, float, float]) -> np.ndarray:
     return rz @ ry @ rx
 
 
-# ------------------------------------------------------------------ schema reader
+# ------------------------------------------------------------------ schema
 
 
-class _Reader:
-    """Typed access to a mapping that reports errors by key path and rejects unknown keys."""
-
-    def __init__(self, data: Any, path: str, source: str) -> None:
-        self.path = path
-        self.source = source
-        if not isinstance(data, Mapping):
-            self.fail(f"expected a mapping, got {_tname(data)} {data!r}")
-        self.data = data
-        self.used: set[str] = set()
-
-    def key(self, k: str) -> str:
-        return f"{self.path}.{k}" if self.path else k
-
-    def fail(self, msg: str, key: str | None = None) -> NoReturn:
-        where = self.key(key) if key is not None else (self.path or "<top>")
-        raise SceneError(f"{self.source}: {where}: {msg}")
-
-    def get(self, k: str, default: Any = None) -> Any:
-        self.used.add(k)
-        return self.data.get(k, default)
-
-    def has(self, k: str) -> bool:
-        return k in self.data
-
-    def number(self, k: str, default: float, *, lo: float | None = None, lo_open=False) -> float:
-        v = self.get(k, default)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            self.fail(f"expected a finite number, got {_tname(v)} {v!r}", k)
-        if lo is not None and (v < lo or (lo_open and v == lo)):
-            self.fail(f"expected a number {'>' if lo_open else '>='} {lo}, got {v!r}", k)
-        return float(v)
-
-    def integer(self, k: str, default: int, lo: int, hi: int) -> int:
-        v = self.get(k, default)
-        if isinstance(v, bool) or not isinstance(v, int):
-            self.fail(f"expected an integer, got {_tname(v)} {v!r}", k)
-        if not lo <= v <= hi:
-            self.fail(f"expected an integer in [{lo}, {hi}], got {v!r}", k)
-        return int(v)
-
-    def boolean(self, k: str, default: bool) -> bool:
-        v = self.get(k, default)
-        if not isinstance(v, bool):
-            self.fail(f"expected true or false, got {_tname(v)} {v!r}", k)
-        return bool(v)
-
-    def string(self, k: str, default: str | None = None) -> str:
-        v = self.get(k, default)
-        if not isinstance(v, str) or not v:
-            self.fail(f"expected a non-empty string, got {_tname(v)} {v!r}", k)
-        return str(v)
-
-    def choice(self, k: str, enum_type: type[enum.Enum], default: enum.Enum) -> Any:
-        v = self.get(k, default.value)
-        for member in enum_type:
-            if member.value == v:
-                return member
-        self.fail(f"expected one of {[m.value for m in enum_type]}, got {v!r}", k)
-
-    def vector(self, k: str, default: tuple[float, ...], n: int = 3) -> tuple[float, ...]:
-        v = self.get(k, default)
-        if isinstance(v, (int, float)) and not isinstance(v, bool) and n == 3 and k == "scale":
-            v = [v, v, v]
-        if (
-            not isinstance(v, (list, tuple))
-            or len(v) != n
-            or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
-            or not all(math.isfinite(x) for x in v)
-        ):
-            self.fail(f"expected a list of {n} finite numbers, got {v!r}", k)
-        return tuple(float(x) for x in v)
-
-    def color(self, k: str, default: tuple[float, float, float]) -> tuple[float, float, float]:
-        v = self.get(k, default)
-        if isinstance(v, str) and len(v) == 7 and v.startswith("#"):
-            try:
-                return tuple(int(v[i : i + 2], 16) / 255.0 for i in (1, 3, 5))  # type: ignore[return-value]
-            except ValueError:
-                pass
-        if (
-            isinstance(v, (list, tuple))
-            and len(v) == 3
-            and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
-            and all(0.0 <= x <= 1.0 for x in v)
-        ):
-            return (float(v[0]), float(v[1]), float(v[2]))
-        self.fail(f"expected [r, g, b] in 0..1 or '#rrggbb', got {v!r}", k)
-
-    def child(self, k: str) -> _Reader:
-        return _Reader(self.get(k, {}), self.key(k), self.source)
-
-    def done(self) -> None:
-        extra = sorted(set(map(str, self.data)) - self.used)
-        if extra:
-            self.fail(f"unknown key {extra[0]!r} (known: {sorted(self.used)})", extra[0])
-
-
-def _tname(v: Any) -> str:
-    return type(v).__name__
-
-
-def _multiple_of_4(r: _Reader, n: int) -> int:
+def _multiple_of_4(r: Reader, n: int) -> int:
     if n % 4:
-        r.fail(f"expected a multiple of 4 (a sector per face edge), got {n!r}", "front_triangles")
+        r.fail(
+            f"expected a multiple of 4 (a sector per face edge), got {n!r}", "front_triangles", n
+        )
     return n
 
 
-def _read_options(r: _Reader) -> RenderOptions:
+def _read_options(r: Reader) -> RenderOptions:
     face = r.integer("cube_face", CUBE_FACE_PX, 16, 2048)
     if face & (face - 1):
-        r.fail(f"expected a power of two, got {face!r}", "cube_face")
+        r.fail(f"expected a power of two, got {face!r}", "cube_face", face)
     opts = RenderOptions(
         cube_face=face,
         ssbb=r.choice("ssbb", SsbbMode, SsbbMode.APPROXIMATE),
@@ -299,11 +201,11 @@ def _read_options(r: _Reader) -> RenderOptions:
 _RENAMED_TYPES = {"reflective": MaterialKind.REFLECTION, "refractive": MaterialKind.REFRACTION}
 
 
-def _read_material(r: _Reader) -> Material:
+def _read_material(r: Reader) -> Material:
     old = r.get("type")
     if isinstance(old, str) and old in _RENAMED_TYPES:
         new = _RENAMED_TYPES[old].value
-        r.fail(f"material type {old!r} is now called {new!r}: write 'type: {new}'", "type")
+        r.fail(f"material type {old!r} is now called {new!r}: write 'type: {new}'", "type", old)
     kind = r.choice("type", MaterialKind, MaterialKind.DIFFUSE)
     if not r.has("type"):
         kinds = " | ".join(m.value for m in MaterialKind)
@@ -335,48 +237,115 @@ def _read_material(r: _Reader) -> Material:
     return mat
 
 
-def _read_mesh(spec: Any, key: str, source: str, base_dir: Path) -> Mesh:
+#: Cache key of a primitive: its kind and parameters.
+_PrimitiveKey = tuple[str, tuple[tuple[str, float], ...]]
+
+
+def _read_primitive(r: Reader, shared: dict[_PrimitiveKey, Mesh]) -> Mesh:
+    kind = r.string("primitive")
+    if kind not in PRIMITIVE_NAMES:
+        r.fail(
+            f"unknown primitive {brief(kind)} (known: {list(PRIMITIVE_NAMES)})", "primitive", kind
+        )
+    params: dict[str, Any] = {}
+    for name in primitive_parameters(kind):
+        if r.has(name):
+            if name in ("segments", "rings", "sides"):
+                params[name] = r.integer(name, 0, 3 if name != "rings" else 2, 1024)
+            else:
+                params[name] = r.number(name, 0.0, lo=0.0)
+    r.done()
+    # Identical primitives in one scene are one Mesh: built once, one d_N, one vertex buffer.
+    key = (kind, tuple(sorted(params.items())))
+    mesh = shared.get(key)
+    if mesh is None:
+        mesh = shared[key] = primitive(kind, **params)
+    return mesh
+
+
+def _read_mesh(
+    spec: Any, parent: Reader, base_dir: Path, shared: dict[_PrimitiveKey, Mesh]
+) -> Mesh:
     if isinstance(spec, str):
         spec = {"obj": spec}
-    r = _Reader(spec, key, source)
+    r = parent.child_reader(spec, "mesh")
     if r.has("obj") == r.has("primitive"):
         r.fail("expected exactly one of 'primitive' or 'obj'")
     try:
-        if r.has("obj"):
-            rel = r.string("obj")
-            path = (base_dir / rel) if not os.path.isabs(rel) else Path(rel)
-            if not is_file(path):
-                r.fail(f"OBJ file {str(path)!r} not found", "obj")
-            r.done()
-            return load_obj(path)
-        kind = r.string("primitive")
-        if kind not in PRIMITIVE_NAMES:
-            r.fail(f"unknown primitive {kind!r} (known: {list(PRIMITIVE_NAMES)})", "primitive")
-        params: dict[str, Any] = {}
-        for name in primitive_parameters(kind):
-            if r.has(name):
-                if name in ("segments", "rings", "sides"):
-                    params[name] = r.integer(name, 0, 3 if name != "rings" else 2, 1024)
-                else:
-                    params[name] = r.number(name, 0.0, lo=0.0)
+        if r.has("primitive"):
+            return _read_primitive(r, shared)
+        rel = r.string("obj")
+        path = (base_dir / rel) if not os.path.isabs(rel) else Path(rel)
+        if not is_file(path):
+            r.fail(f"OBJ file {str(path)!r} not found", "obj", rel)
         r.done()
-        return primitive(kind, **params)
+        return load_obj(path)
     except SceneError:
         raise
     except AndarError as exc:  # FormatError from the OBJ, ConfigError from a primitive
-        raise SceneError(f"{source}: {key}: {exc}") from exc
+        raise r.error(str(exc), value=exc.value) from exc
 
 
-def _read_transform(r: _Reader) -> np.ndarray:
+#: Triangle cap per material, with the name of its limit (andar_py.limits).
+_TRIANGLE_LIMITS = {
+    MaterialKind.DIFFUSE: "MAX_DIFFUSE_TRIANGLES",
+    MaterialKind.REFLECTION: "MAX_REFLECTION_TRIANGLES",
+    MaterialKind.REFRACTION: "MAX_REFRACTION_TRIANGLES",
+}
+
+
+def _check_mesh_size(r: Reader, mesh: Mesh, kind: MaterialKind) -> None:
+    name = _TRIANGLE_LIMITS[kind]
+    cap = getattr(limits, name)
+    if mesh.triangle_count > cap:
+        r.fail(
+            f"{mesh.triangle_count} triangles: a {kind.value} mesh may have at most {cap} "
+            f"(andar_py.limits.{name}); decimate it or use fewer segments",
+            "mesh",
+            mesh.triangle_count,
+        )
+
+
+def _bounded(
+    r: Reader, k: str, values: tuple[float, ...], hi: float, limit: str, unit: str
+) -> None:
+    for v in values:
+        if abs(v) > hi:
+            r.fail(
+                f"expected |value| <= {hi:g} {unit} (andar_py.limits.{limit}), got {brief(v)}",
+                k,
+                list(values),
+            )
+
+
+def _read_transform(r: Reader, mesh: Mesh) -> np.ndarray:
+    """The (4, 4) object → marker matrix, every part inside the documented physical ranges."""
     t = r.vector("translate", (0.0, 0.0, 0.0))
     rot = r.vector("rotate", (0.0, 0.0, 0.0))
     s = r.vector("scale", (1.0, 1.0, 1.0))
+    _bounded(r, "translate", t, limits.MAX_TRANSLATION_MM, "MAX_TRANSLATION_MM", "mm")
+    _bounded(r, "rotate", rot, limits.MAX_ROTATION_DEG, "MAX_ROTATION_DEG", "degrees")
     if any(abs(x) < 1e-9 for x in s):
-        r.fail(f"scale must not be zero, got {list(s)!r}", "scale")
+        r.fail(f"scale must not be zero, got {brief(list(s))}", "scale", list(s))
+    if any(not limits.MIN_SCALE <= abs(x) <= limits.MAX_SCALE for x in s):
+        r.fail(
+            f"expected |scale| in [{limits.MIN_SCALE:g}, {limits.MAX_SCALE:g}] per axis "
+            f"(andar_py.limits.MIN_SCALE, MAX_SCALE), got {brief(list(s))}",
+            "scale",
+            list(s),
+        )
     r.done()
     m = np.eye(4)
     m[:3, :3] = euler_matrix((rot[0], rot[1], rot[2])) @ np.diag(s)
     m[:3, 3] = t
+    # The placed mesh must stay where float32 vertex buffers are meaningful (1 mm steps).
+    reach = float(np.abs(mesh.aabb.corners() @ m[:3, :3].T + m[:3, 3]).max())
+    if reach > limits.MAX_COORDINATE:
+        r.fail(
+            f"places the mesh {reach:.3g} mm from the marker, beyond "
+            f"{limits.MAX_COORDINATE:g} mm (andar_py.limits.MAX_COORDINATE)",
+            value=reach,
+        )
     return m
 
 
@@ -386,6 +355,51 @@ def _default_markers() -> dict[str, MarkerRef]:
     return {
         DEFAULT_MARKER: MarkerRef(DEFAULT_MARKER, data_path("patt.hiro"), DEFAULT_MARKER_SIZE_MM)
     }
+
+
+def _read_markers(mr: Reader, base: Path) -> dict[str, MarkerRef]:
+    """The ``markers:`` mapping, on top of the default Hiro marker."""
+    markers = _default_markers()
+    for name in mr.data:
+        mr.used.add(name)
+        r = mr.child_reader(mr.data[name], str(name))
+        pat = r.string("pattern")
+        ppath = base / pat if not os.path.isabs(pat) else Path(pat)
+        if not is_file(ppath):
+            from ..data import data_path
+
+            bundled = data_path(pat)
+            if not is_file(bundled):
+                r.fail(f"pattern file {str(ppath)!r} not found", "pattern", pat)
+            ppath = bundled
+        size = r.number("size_mm", DEFAULT_MARKER_SIZE_MM, lo=0.0, lo_open=True)
+        r.done()
+        markers[str(name)] = MarkerRef(str(name), ppath, size)
+    return markers
+
+
+def _read_object(
+    r: Reader,
+    i: int,
+    markers: Mapping[str, MarkerRef],
+    base: Path,
+    shared: dict[_PrimitiveKey, Mesh],
+) -> SceneObject:
+    """Object ``i`` of ``objects:`` (its name's uniqueness is the caller's check)."""
+    name = r.string("name", f"object{i}")
+    marker = r.string("marker", DEFAULT_MARKER)
+    if marker not in markers:
+        r.fail(f"unknown marker {brief(marker)} (known: {sorted(markers)})", "marker", marker)
+    if not r.has("mesh"):
+        r.fail("missing required key 'mesh'", "mesh")
+    mesh = _read_mesh(r.get("mesh"), r, base, shared)
+    if not r.has("material"):
+        r.fail("missing required key 'material'", "material")
+    material = _read_material(r.child("material"))
+    _check_mesh_size(r, mesh, material.kind)
+    transform = _read_transform(r.child("transform"), mesh)
+    r.done()
+    return SceneObject(name, marker, mesh, material, transform)
 
 
 # ------------------------------------------------------------------------- Scene
@@ -410,12 +424,24 @@ class Scene:
         Raises
         ------
         SceneError
-            Missing file, bad YAML, unknown key, wrong type, missing OBJ/pattern file,
-            unknown marker; the message names the file and the key path.
+            Missing file, bad YAML, unknown key, wrong type, a value outside its documented
+            range (:mod:`andar_py.limits`), missing OBJ/pattern file, unknown marker; the
+            message names the file and the key path, and the error's ``path``, ``key`` and
+            ``value`` fields carry the same.
+        ConfigError
+            ``path`` is not a path.
         """
+        if isinstance(path, bytes):
+            path = os.fsdecode(path)
+        if not isinstance(path, (str, os.PathLike)):
+            raise ConfigError(
+                f"scene file must be a file path (str or os.PathLike), got {tname(path)}",
+                key="path",
+                value=path,
+            )
         p = Path(path)
         data = load_yaml(p, what="scene file", error=SceneError)
-        return cls.from_dict(data if data is not None else {}, source=str(p), base_dir=p.parent)
+        return cls._build(data if data is not None else {}, str(p), p.parent, str(p))
 
     @classmethod
     def from_dict(
@@ -427,54 +453,50 @@ class Scene:
     ) -> Scene:
         """Build a scene from the YAML structure (see the module docstring).
 
-        ``{"objects": []}`` (or ``{}``) is a valid, empty scene.
-        """
-        base = Path(base_dir) if base_dir is not None else Path.cwd()
-        top = _Reader(d, "", source)
-        markers = _default_markers()
-        mr = top.child("markers")
-        for name in mr.data:
-            mr.used.add(name)
-            r = _Reader(mr.data[name], mr.key(str(name)), source)
-            pat = r.string("pattern")
-            ppath = base / pat if not os.path.isabs(pat) else Path(pat)
-            if not is_file(ppath):
-                from ..data import data_path
+        ``{"objects": []}`` (or ``{}``) is a valid, empty scene. ``source`` starts every error
+        message; OBJ and pattern paths are relative to ``base_dir`` (default: the working
+        folder).
 
-                bundled = data_path(pat)
-                if not is_file(bundled):
-                    r.fail(f"pattern file {str(ppath)!r} not found", "pattern")
-                ppath = bundled
-            size = r.number("size_mm", DEFAULT_MARKER_SIZE_MM, lo=0.0, lo_open=True)
-            r.done()
-            markers[str(name)] = MarkerRef(str(name), ppath, size)
+        Raises
+        ------
+        SceneError
+            As :meth:`load` (with no ``path`` field: the scene is not a file).
+        ConfigError
+            ``source`` is not a string or ``base_dir`` not a path.
+        """
+        if not isinstance(source, str):
+            raise ConfigError(f"source must be a string, got {tname(source)}", key="source")
+        if base_dir is not None and not isinstance(base_dir, (str, os.PathLike)):
+            raise ConfigError(
+                f"base_dir must be a folder path, got {tname(base_dir)}", key="base_dir"
+            )
+        return cls._build(d, source, Path(base_dir) if base_dir is not None else Path.cwd(), None)
+
+    @classmethod
+    def _build(cls, d: Any, source: str, base: Path, file: str | None) -> Scene:
+        top = Reader(d, "", source, file)
+        markers = _read_markers(top.child("markers"), base)
         options = _read_options(top.child("render"))
         raw_objects = top.get("objects", [])
         if raw_objects is None:
             raw_objects = []
         if not isinstance(raw_objects, list):
-            top.fail(f"expected a list, got {_tname(raw_objects)} {raw_objects!r}", "objects")
-        objects = []
+            top.fail(
+                f"expected a list, got {tname(raw_objects)} {brief(raw_objects)}",
+                "objects",
+                raw_objects,
+            )
+        objects: list[SceneObject] = []
         names: set[str] = set()
+        shared: dict[_PrimitiveKey, Mesh] = {}
         for i, raw in enumerate(raw_objects):
-            key = f"objects[{i}]"
-            r = _Reader(raw, key, source)
-            name = r.string("name", f"object{i}")
-            if name in names:
-                r.fail(f"duplicate object name {name!r}", "name")
-            names.add(name)
-            marker = r.string("marker", DEFAULT_MARKER)
-            if marker not in markers:
-                r.fail(f"unknown marker {marker!r} (known: {sorted(markers)})", "marker")
-            if not r.has("mesh"):
-                r.fail("missing required key 'mesh'", "mesh")
-            mesh = _read_mesh(r.get("mesh"), r.key("mesh"), source, base)
-            if not r.has("material"):
-                r.fail("missing required key 'material'", "material")
-            material = _read_material(r.child("material"))
-            transform = _read_transform(r.child("transform"))
-            r.done()
-            objects.append(SceneObject(name, marker, mesh, material, transform))
+            obj = _read_object(top.child_reader(raw, f"objects[{i}]"), i, markers, base, shared)
+            if obj.name in names:
+                raise top.error(
+                    f"duplicate object name {brief(obj.name)}", f"objects[{i}].name", obj.name
+                )
+            names.add(obj.name)
+            objects.append(obj)
         top.done()
         return cls(tuple(objects), markers, options, source)
 
@@ -491,12 +513,16 @@ class Scene:
         known = {f.name for f in fields(RenderOptions)}
         bad = sorted(set(changes) - known)
         if bad:
-            raise SceneError(f"{self.source}: render.{bad[0]}: unknown render option")
+            raise SceneError(
+                f"{self.source}: render.{bad[0]}: unknown render option",
+                key=f"render.{bad[0]}",
+                value=changes[bad[0]],
+            )
         # Checked as the YAML ``render:`` mapping is, so a wrong value is a SceneError naming
         # the option, not a silently ignored string or a KeyError at render time.
         merged = {**{f: getattr(self.options, f) for f in known}, **changes}
         raw = {k: v.value if isinstance(v, enum.Enum) else v for k, v in merged.items()}
-        opts = _read_options(_Reader(raw, "render", self.source))
+        opts = _read_options(Reader(raw, "render", self.source))
         return Scene(self.objects, self.markers, opts, self.source)
 
     @property

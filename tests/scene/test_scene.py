@@ -185,3 +185,126 @@ def test_with_options_checks_values_as_the_scene_file_does():
 def test_bundled_scenes_load(name):
     s = bundled_scene(name)
     assert s.objects and all(o.marker == "hiro" for o in s.objects)
+
+
+# ------------------------------------------------------------------ error fields and bounds
+
+
+def test_scene_file_errors_fill_path_key_and_value(tmp_path: Path):
+    p = tmp_path / "s.yaml"
+    p.write_text(
+        "objects:\n"
+        "  - {name: a, mesh: {primitive: cube}, material: {type: diffuse}}\n"
+        "  - {name: b, mesh: {primitive: cube}, material: {type: refraction, eta: glass}}\n"
+    )
+    with pytest.raises(SceneError, match=r"s\.yaml: objects\[1\]\.material\.eta: expected") as info:
+        Scene.load(p)
+    err = info.value
+    assert (err.path, err.key, err.value) == (str(p), "objects[1].material.eta", "glass")
+    assert err.fields() == {"path": str(p), "key": "objects[1].material.eta", "value": "'glass'"}
+
+
+def test_scene_dict_errors_have_a_key_and_no_path():
+    with pytest.raises(SceneError, match=r"objects\[0\]\.marker: unknown marker") as info:
+        Scene.from_dict({"objects": [_obj(marker="kanji")]})
+    assert (info.value.path, info.value.key, info.value.value) == (
+        None,
+        "objects[0].marker",
+        "kanji",
+    )
+
+
+def test_scene_messages_quote_numpy_values_as_plain_numbers():
+    d = {"objects": [_obj(material={"type": "refraction", "eta": np.float64(-700.0)})]}
+    with pytest.raises(SceneError, match=r"eta: expected a number > 0\.0, got -700\.0$") as info:
+        Scene.from_dict(d)
+    assert "np." not in str(info.value)
+
+
+def test_an_alias_graph_under_the_expansion_limit_gives_a_short_error_quickly(tmp_path: Path):
+    # 7 levels of 4 aliases: ~29,000 values once expanded (under MAX_STRUCTURE_VALUES), 21,845 of
+    # them where a mapping is expected: the message quotes a bounded prefix, not the expansion.
+    lines = ["a0: &a0 [1, 2, 3, 4]"]
+    lines += [f"a{i}: &a{i} [*a{i - 1}, *a{i - 1}, *a{i - 1}, *a{i - 1}]" for i in range(1, 7)]
+    p = tmp_path / "bomb.yaml"
+    p.write_text("x:\n" + "".join(f"  {line}\n" for line in lines) + "objects: [*a6]\n")
+    with pytest.raises(SceneError, match=r"bomb\.yaml: objects\[0\]: expected a mapping") as info:
+        Scene.load(p)
+    assert len(str(info.value)) < 300 and len(info.value.fields()["value"]) <= 160
+
+
+@pytest.mark.parametrize(
+    ("transform", "key", "match"),
+    [
+        (
+            {"scale": 1e308},
+            "scale",
+            r"\|scale\| in \[1e-06, 1e\+06\] .*got \[1e\+308, 1e\+308, 1e\+308\]",
+        ),
+        ({"scale": [1, 1, -1e-7]}, "scale", r"\|scale\| in \[1e-06, 1e\+06\]"),
+        ({"scale": [1, 0, 1]}, "scale", r"scale must not be zero"),
+        ({"translate": [0, 0, 1e308]}, "translate", r"<= 1e\+06 mm .*MAX_TRANSLATION_MM.*1e\+308"),
+        ({"rotate": [0, -1e308, 0]}, "rotate", r"<= 360 degrees .*MAX_ROTATION_DEG"),
+        (
+            {"scale": 1e6, "translate": [0, 0, 30]},
+            None,
+            r"places the mesh 2e\+07 mm .*MAX_COORDINATE",
+        ),
+    ],
+)
+def test_absurd_transforms_are_refused_naming_the_key(transform, key, match):
+    d = {"objects": [_obj(transform=transform)]}
+    with pytest.raises(SceneError, match=match) as info:
+        Scene.from_dict(d)
+    expected = "objects[0].transform" + (f".{key}" if key else "")
+    assert info.value.key == expected
+
+
+def test_transforms_inside_the_ranges_are_accepted_without_warnings():
+    import warnings
+
+    d = {"objects": [_obj(transform={"scale": [1e-6, 2.0, -3.0], "rotate": [360, -360, 90]})]}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        m = Scene.from_dict(d).objects[0].transform
+    assert np.all(np.isfinite(m)) and m[3, 3] == 1.0
+
+
+def test_a_refractive_mesh_past_its_limit_is_refused_when_the_scene_is_read(monkeypatch):
+    from andar_py import limits
+    from andar_py.scene import thickness
+
+    monkeypatch.setattr(thickness.TriangleBvh, "build", None)  # no ray is cast to find out
+    big = {"primitive": "sphere", "radius": 30, "segments": 1024, "rings": 512}
+    d = {"objects": [_obj(mesh=big, material={"type": "refraction"})]}
+    with pytest.raises(
+        SceneError,
+        match=r"objects\[0\]\.mesh: 1046528 triangles: a refraction mesh may have at "
+        r"most 500000 \(andar_py\.limits\.MAX_REFRACTION_TRIANGLES\)",
+    ) as info:
+        Scene.from_dict(d)
+    assert info.value.value == 1046528
+    monkeypatch.setattr(limits, "MAX_DIFFUSE_TRIANGLES", 100)
+    with pytest.raises(SceneError, match=r"a diffuse mesh may have at most 100 .*MAX_DIFFUSE"):
+        Scene.from_dict({"objects": [_obj()]})
+
+
+def test_identical_primitives_in_a_scene_share_one_mesh_and_one_thickness():
+    objs = [
+        _obj(name=f"ball{i}", material={"type": "refraction"}, transform={"translate": [i, 0, 0]})
+        for i in range(500)
+    ]
+    objs.append(_obj(name="other", mesh={"primitive": "sphere", "radius": 21}))
+    scene = Scene.from_dict({"objects": objs})
+    meshes = {id(o.mesh) for o in scene.objects}
+    assert len(meshes) == 2
+    first = scene.objects[0].mesh.thickness_n()
+    assert all(o.mesh.thickness_n() is first for o in scene.objects[:500])
+
+
+@pytest.mark.parametrize("bad", [None, 5, ["s.yaml"]])
+def test_scene_load_refuses_what_is_not_a_path(bad):
+    from andar_py.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="scene file must be a file path"):
+        Scene.load(bad)
