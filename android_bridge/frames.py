@@ -41,6 +41,7 @@ import cv2
 import numpy as np
 from numpy.lib.stride_tricks import as_strided
 
+from andar_py._io import brief
 from andar_py.errors import FormatError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -91,7 +92,11 @@ class YuvFormat(str, enum.Enum):
             return cls(str(value).lower())
         except ValueError:
             names = ", ".join(repr(f.value) for f in cls)
-            raise FormatError(f"unknown YUV format {value!r}: expected one of {names}") from None
+            raise FormatError(
+                f"unknown YUV format {brief(value)}: expected one of {names}",
+                key="fmt",
+                value=value,
+            ) from None
 
 
 # OpenCV codes for two-plane conversion, by the order of the interleaved chroma bytes.
@@ -121,7 +126,7 @@ def _align(n: int, a: int) -> int:
 def _check_size(width: Any, height: Any) -> tuple[int, int]:
     for name, v in (("width", width), ("height", height)):
         if isinstance(v, bool) or not isinstance(v, int | np.integer):
-            raise FormatError(f"YUV frame {name} must be an int, got {v!r}")
+            raise FormatError(f"YUV frame {name} must be an int, got {brief(v)}", key=name, value=v)
         if v <= 0:
             raise FormatError(f"YUV frame {name} must be positive, got {int(v)!r}")
         if v % 2:
@@ -375,7 +380,7 @@ def _plane_from(plane: Plane | tuple[Any, ...], name: str, rows: int, cols: int)
     for what, val in (("row_stride", rs), ("pixel_stride", ps)):
         if isinstance(val, bool) or not isinstance(val, int | np.integer) or val <= 0:
             raise FormatError(
-                f"YUV_420_888 {name} plane {what} must be a positive int, got {val!r}"
+                f"YUV_420_888 {name} plane {what} must be a positive int, got {brief(val)}"
             )
     rs, ps = int(rs), int(ps)
     row_bytes = ps * (cols - 1) + 1
@@ -421,6 +426,7 @@ def from_planes(planes: Sequence[Plane | tuple[Any, ...]], width: int, height: i
     if n != 3:
         got = type(planes).__name__ if n is None else n
         raise FormatError(f"YUV_420_888 needs 3 planes (Y, U, V), got {got!r}")
+    planes = list(planes)
     y = _plane_from(planes[0], "Y", h, w)
     if y.strides[1] != 1:
         raise FormatError(

@@ -54,7 +54,9 @@ from typing import Any
 import cv2
 import numpy as np
 
+from andar_py._io import brief
 from andar_py.camera import FAR_MM, NEAR_MM, CameraParams
+from andar_py.camera._checks import float_array
 from andar_py.errors import ConfigError
 
 __all__ = [
@@ -81,22 +83,36 @@ class Facing(str, enum.Enum):
 
 def _angle(name: str, value: Any) -> float:
     try:
+        if isinstance(value, bool | str | bytes):
+            raise TypeError(name)  # float() would take "54.8" or True
         v = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{name} must be a number of degrees, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ConfigError(
+            f"{name} must be a number of degrees, got {brief(value)}", key=name, value=value
+        ) from None
     if not (math.isfinite(v) and 0.0 < v < 180.0):
-        raise ConfigError(f"{name} must be in (0, 180) degrees, got {value!r}")
+        raise ConfigError(
+            f"{name} must be in (0, 180) degrees, got {brief(value)}", key=name, value=value
+        )
     return v
 
 
 def _positive_size(name: str, value: Any) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in value)
-        ok = all(int(v) == v for v in value) and w > 0 and h > 0
-    except (TypeError, ValueError):
+        ok = (
+            all(int(v) == v and not isinstance(v, bool | str | bytes) for v in value)
+            and w > 0
+            and h > 0
+        )
+    except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
-        raise ConfigError(f"{name} must be (width, height) positive integers, got {value!r}")
+        raise ConfigError(
+            f"{name} must be (width, height) positive integers, got {brief(value)}",
+            key=name,
+            value=value,
+        )
     return w, h
 
 
@@ -166,15 +182,38 @@ def display_orientation(
     """
     o = _rotation("sensor_orientation", sensor_orientation)
     d = _rotation("display_rotation", display_rotation)
-    side = Facing(facing)
+    side = _facing(facing)
     if side is Facing.FRONT:
         return (360 - (o + d) % 360) % 360
     return (o - d) % 360
 
 
+def _facing(value: Any) -> Facing:
+    """``value`` as a Facing (the member or ``"back"`` / ``"front"``); ConfigError otherwise."""
+    try:
+        return Facing(value)
+    except (ValueError, TypeError):
+        names = ", ".join(repr(f.value) for f in Facing)
+        raise ConfigError(
+            f"facing must be one of {names}, got {brief(value)}", key="facing", value=value
+        ) from None
+
+
+def _camera_arg(camera: Any) -> CameraParams:
+    if not isinstance(camera, CameraParams):
+        raise ConfigError(
+            f"camera must be a CameraParams, got {type(camera).__name__!r}", key="camera"
+        )
+    return camera
+
+
 def _rotation(name: str, value: Any) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value not in ROTATIONS:
-        raise ConfigError(f"{name} must be one of {ROTATIONS!r} degrees, got {value!r}")
+        raise ConfigError(
+            f"{name} must be one of {ROTATIONS!r} degrees, got {brief(value)}",
+            key=name,
+            value=value,
+        )
     return int(value)
 
 
@@ -185,6 +224,10 @@ _ROT_LINEAR = {
     180: -np.eye(2),
     270: np.array([[0.0, 1.0], [-1.0, 0.0]]),
 }
+#: Sample types cv2.flip / cv2.rotate take.
+_CV_DTYPES = frozenset(
+    np.dtype(t) for t in (np.uint8, np.int8, np.uint16, np.int16, np.int32, np.float32, np.float64)
+)
 _CV_ROTATE = {
     90: cv2.ROTATE_90_CLOCKWISE,
     180: cv2.ROTATE_180,
@@ -216,7 +259,9 @@ class DisplayTransform:
         _positive_size("DisplayTransform size", (self.width, self.height))
         _rotation("rotation", self.rotation)
         if not isinstance(self.mirror, bool | np.bool_):
-            raise ConfigError(f"mirror must be a bool, got {self.mirror!r}")
+            raise ConfigError(
+                f"mirror must be a bool, got {brief(self.mirror)}", key="mirror", value=self.mirror
+            )
 
     @classmethod
     def for_camera(
@@ -229,7 +274,7 @@ class DisplayTransform:
         facing: Facing | str = Facing.BACK,
     ) -> DisplayTransform:
         """The transform Android applies for this camera and display (see display_orientation)."""
-        side = Facing(facing)
+        side = _facing(facing)
         rot = display_orientation(sensor_orientation, display_rotation, side)
         return cls(width, height, rot, side is Facing.FRONT)
 
@@ -286,7 +331,14 @@ class DisplayTransform:
 
     def apply_image(self, image: np.ndarray) -> np.ndarray:
         """The displayed image ((H', W'[, C]) uint8) of a camera image ((H, W[, C]))."""
-        img = np.asarray(image)
+        img = np.asarray(image) if isinstance(image, np.ndarray) else None
+        if img is None or img.dtype not in _CV_DTYPES:
+            raise ConfigError(
+                "image must be a numpy array of one of the dtypes OpenCV flips and rotates "
+                f"({', '.join(sorted(d.name for d in _CV_DTYPES))}), got "
+                + (type(image).__name__ if img is None else f"dtype {img.dtype.name}"),
+                key="image",
+            )
         if img.ndim not in (2, 3) or img.shape[:2] != (self.height, self.width):
             raise ConfigError(
                 f"image must be ({self.height}, {self.width}[, C]) for this transform, "
@@ -303,8 +355,8 @@ class DisplayTransform:
         Returns ``(M @ rotation, M @ translation)``; with ``mirror`` the rotation part is an
         improper (det -1) matrix, since the displayed camera frame is left-handed.
         """
-        R = np.asarray(rotation, dtype=np.float64)
-        t = np.asarray(translation, dtype=np.float64).reshape(-1)
+        R = float_array(rotation, "apply_pose: rotation")
+        t = float_array(translation, "apply_pose: translation").reshape(-1)
         if R.shape != (3, 3) or t.shape != (3,):
             raise ConfigError(
                 f"pose must be rotation (3, 3) and translation (3,), got {R.shape!r}, {t.shape!r}"
@@ -321,7 +373,7 @@ class DisplayTransform:
 
     def apply_modelview(self, modelview: Any) -> np.ndarray:
         """(4, 4) float64 modelview for the displayed camera (pair with :meth:`apply_camera`)."""
-        mv = np.asarray(modelview, dtype=np.float64)
+        mv = float_array(modelview, "apply_modelview: modelview")
         if mv.shape != (4, 4):
             raise ConfigError(f"modelview must have shape (4, 4), got {mv.shape!r}")
         return self.eye_matrix @ mv
@@ -342,6 +394,7 @@ class DisplayTransform:
             camera with skew (the rotated ``K`` would not be upper triangular) or with a v3
             aspect factor ``ar != 1`` (not expressible by v3's factors).
         """
+        camera = _camera_arg(camera)
         if camera.size != (self.width, self.height):
             raise ConfigError(
                 f"camera is {camera.width}x{camera.height} but the transform is for "
@@ -354,7 +407,7 @@ class DisplayTransform:
         if abs(K2[1, 0]) > 0.0:
             if abs(K2[1, 0]) > 1e-12 * abs(K2[0, 0]):
                 raise ConfigError(
-                    f"cannot rotate a camera with skew {float(camera.K[0, 1])!r} by "
+                    f"cannot rotate a camera with skew {brief(float(camera.K[0, 1]))} by "
                     f"{self.rotation} degrees (the intrinsics would not be upper triangular)"
                 )
             K2[1, 0] = 0.0
@@ -376,7 +429,7 @@ class DisplayTransform:
         if version in (1, 2, 3):
             if version == 3 and f[3] != 1.0 and self.rotation in (90, 270):
                 raise ConfigError(
-                    f"cannot rotate an ARToolKit v3 camera with aspect factor ar={f[3]!r} by "
+                    f"cannot rotate an ARToolKit v3 camera with aspect factor ar={brief(f[3])} by "
                     f"{self.rotation} degrees"
                 )
             c = m @ np.array([f[0], f[1]])
@@ -405,7 +458,7 @@ class DisplayTransform:
         mirrored), derived from the pixel map so that it honours ``gl_projection``'s pixel
         convention (``viewport_exact``) exactly.
         """
-        Ns = _ndc_to_pixel(camera, viewport_exact)
+        Ns = _ndc_to_pixel(_camera_arg(camera), viewport_exact)
         Nd = _ndc_to_pixel(self.apply_camera(camera), viewport_exact)
         C3 = np.linalg.solve(Nd, self.pixel_matrix @ Ns)
         # Exact in theory (a signed permutation for both pixel conventions); drop the rounding.
@@ -429,7 +482,7 @@ class DisplayTransform:
         modelviews project onto the displayed image. Row-major; see
         :func:`andar_py.geometry.gl_column_major` for GL.
         """
-        P = camera.gl_projection(near, far, viewport_exact=viewport_exact)
+        P = _camera_arg(camera).gl_projection(near, far, viewport_exact=viewport_exact)
         return self.clip_matrix(camera, viewport_exact=viewport_exact) @ P
 
     def inverse_points(self, points: Any) -> np.ndarray:
@@ -444,9 +497,11 @@ def _points(points: Any) -> np.ndarray:
     try:
         p = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ConfigError(f"points must be (N, 2) numbers, got {points!r}") from None
+        raise ConfigError(
+            f"points must be (N, 2) numbers, got {brief(points)}", key="points", value=points
+        ) from None
     if p.ndim != 2 or p.shape[1] != 2:
-        raise ConfigError(f"points must have shape (N, 2), got {np.shape(points)!r}")
+        raise ConfigError(f"points must have shape (N, 2), got {p.shape!r}", key="points")
     return p
 
 

@@ -1,14 +1,4 @@
-"""Live camera frames as AndAR handled them, and the flat entry points a JNI caller wants.
-
-AndAR (``CameraPreviewHandler``) handed each ``onPreviewFrame`` buffer to a worker only if the
-worker was idle, so a slow detector never built a queue and the matrices always described a
-recent frame. :class:`LatestFrameProcessor` does the same with a worker thread and a
-*one-slot mailbox*: :meth:`~LatestFrameProcessor.submit` (cheap, callable from the camera's
-callback thread) puts the frame in the slot, replacing (dropping) a frame still waiting there;
-the worker always takes the newest frame. Nothing is ever queued, and every frame ends up
-counted exactly once in :class:`LiveStats`: ``received = processed + failed + dropped +
-pending`` (``pending`` is 0 or 1). The difference from AndAR, which dropped the *newcomer*, is
-deliberate: the frame processed next is the newest one, never a stale one.
+"""The flat entry points a JNI caller wants, over live camera frames.
 
 :class:`Bridge` is the flat face for an embedded Python or a JNI shim: configure it once with
 the camera and markers, then ``process_nv21(buffer, width, height)`` returns
@@ -17,28 +7,32 @@ and :attr:`Bridge.projection` the column-major float32[16] projection to load be
 what AndAR's ``glLoadMatrixf(glCameraMatrix)`` / ``glLoadMatrixf(glMatrix)`` took. The
 module-level :func:`configure` / :func:`process_nv21` / :func:`projection` use one shared
 bridge (AndAR's defaults until configured: the bundled ``camera_para.dat``, Hiro at 80 mm).
+:meth:`Bridge.live` runs a bridge on a camera thread's frames through a
+:class:`~android_bridge.latest_frame.LatestFrameProcessor` (AndAR's drop-never-queue worker;
+also importable from here).
 """
 
 from __future__ import annotations
 
+import inspect
+import math
 import os
 import threading
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from types import TracebackType
-from typing import Any, Generic, TypeVar
+from typing import Any
 
 import numpy as np
 
-from andar_py._io import is_file
+from andar_py._io import brief, is_file
 from andar_py.camera import FAR_MM, NEAR_MM, CameraParams
-from andar_py.errors import ConfigError
+from andar_py.errors import AndarError, ConfigError, FormatError
 from andar_py.geometry import gl_column_major
 from andar_py.tracking import MarkerSpec, Pattern, Tracker, TrackingResult
 
 from .frames import Buffer, Plane, YuvFormat, from_planes, parse
 from .intrinsics import DisplayTransform
+from .latest_frame import LatestFrameProcessor, LiveStats
 
 __all__ = [
     "DEFAULT_MARKER_SIZE_MM",
@@ -53,201 +47,6 @@ __all__ = [
 ]
 
 DEFAULT_MARKER_SIZE_MM = 80.0  # mm, AndAR's samples (ARObject markerWidth)
-STOP_TIMEOUT_S = 5.0  # s, how long stop() waits for the frame in progress by default
-
-F = TypeVar("F")
-R = TypeVar("R")
-
-
-@dataclass(frozen=True)
-class LiveStats:
-    """Frame counts of a :class:`LatestFrameProcessor`.
-
-    ``received = processed + failed + dropped + pending`` at every instant.
-    """
-
-    received: int = 0
-    processed: int = 0
-    failed: int = 0
-    dropped: int = 0
-    pending: int = 0
-    busy: bool = False
-
-
-class LatestFrameProcessor(Generic[F, R]):
-    """Process the newest frame on a worker thread; drop (and count) the ones it cannot take.
-
-    Parameters
-    ----------
-    process : callable ``frame -> result``
-        Runs on the worker thread, one frame at a time.
-    on_result : callable ``result -> None``, optional
-        Called on the worker thread after each successful frame (e.g. to hand the matrices to
-        the GL thread and request a render).
-    on_error : callable ``exception -> None``, optional
-        Called on the worker thread when ``process`` raises; the worker carries on. The last
-        error is also kept in :attr:`last_error`.
-    prepare : callable ``frame -> frame``, optional
-        Runs in :meth:`submit`, on the caller's thread, before the frame enters the mailbox —
-        e.g. a copy, because Android reuses its preview callback buffers.
-    name : str
-        The worker thread's name.
-
-    Use as a context manager (``with LatestFrameProcessor(fn) as proc: ...``) or call
-    :meth:`start` / :meth:`stop`. Every method is thread-safe.
-    """
-
-    def __init__(
-        self,
-        process: Callable[[F], R],
-        *,
-        on_result: Callable[[R], None] | None = None,
-        on_error: Callable[[BaseException], None] | None = None,
-        prepare: Callable[[F], F] | None = None,
-        name: str = "andar-live",
-    ) -> None:
-        if not callable(process):
-            raise ConfigError(f"process must be callable, got {type(process).__name__!r}")
-        self._process = process
-        self._on_result = on_result
-        self._on_error = on_error
-        self._prepare = prepare
-        self._name = name
-        self._cond = threading.Condition()
-        self._slot: list[F] = []  # the one-slot mailbox: empty or one frame
-        self._busy = False
-        self._stopping = False
-        self._thread: threading.Thread | None = None
-        self._received = self._processed = self._failed = self._dropped = 0
-        self._latest: R | None = None
-        self.last_error: BaseException | None = None
-
-    # ---------------------------------------------------------------- lifecycle
-    def start(self) -> LatestFrameProcessor[F, R]:
-        """Start the worker thread (idempotent while running). Returns self."""
-        with self._cond:
-            if self._thread is not None and self._thread.is_alive():
-                return self
-            self._stopping = False
-            self._thread = threading.Thread(target=self._run, name=self._name, daemon=True)
-            self._thread.start()
-        return self
-
-    def stop(self, timeout: float | None = STOP_TIMEOUT_S) -> bool:
-        """Stop the worker: a frame waiting in the mailbox is dropped; the one in progress is
-        finished. Returns False if the worker was still busy after ``timeout`` seconds."""
-        with self._cond:
-            self._stopping = True
-            if self._slot:
-                self._slot.clear()
-                self._dropped += 1
-            self._cond.notify_all()
-            thread = self._thread
-        if thread is None or thread is threading.current_thread():
-            return True
-        thread.join(timeout)
-        return not thread.is_alive()
-
-    @property
-    def running(self) -> bool:
-        """True between :meth:`start` and :meth:`stop`."""
-        with self._cond:
-            return self._thread is not None and self._thread.is_alive() and not self._stopping
-
-    def __enter__(self) -> LatestFrameProcessor[F, R]:
-        return self.start()
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.stop()
-
-    # ---------------------------------------------------------------- frames
-    def submit(self, frame: F) -> bool:
-        """Hand over a frame; never blocks on the processing.
-
-        Returns True if the frame went into the mailbox (replacing, and dropping, one that was
-        waiting there), False if the processor is stopped (the frame is dropped).
-        """
-        if self._prepare is not None:
-            frame = self._prepare(frame)
-        with self._cond:
-            self._received += 1
-            if self._stopping:
-                self._dropped += 1
-                return False
-            if self._slot:
-                self._dropped += 1  # the older waiting frame is never processed
-                self._slot[0] = frame
-            else:
-                self._slot.append(frame)
-            self._cond.notify_all()
-            return True
-
-    @property
-    def stats(self) -> LiveStats:
-        """A consistent snapshot of the counters."""
-        with self._cond:
-            return LiveStats(
-                self._received,
-                self._processed,
-                self._failed,
-                self._dropped,
-                len(self._slot),
-                self._busy,
-            )
-
-    @property
-    def latest(self) -> R | None:
-        """The most recent successful result, or None."""
-        with self._cond:
-            return self._latest
-
-    def wait_idle(self, timeout: float | None = None) -> bool:
-        """Block until the mailbox is empty and no frame is in progress (or ``timeout`` s).
-
-        Returns True when idle. With the worker stopped and a frame waiting, returns False at
-        the timeout.
-        """
-        with self._cond:
-            return self._cond.wait_for(lambda: not self._slot and not self._busy, timeout)
-
-    # ---------------------------------------------------------------- worker
-    def _run(self) -> None:
-        while True:
-            with self._cond:
-                self._cond.wait_for(lambda: self._stopping or bool(self._slot))
-                if self._stopping:
-                    return
-                frame = self._slot.pop()
-                self._busy = True
-            try:
-                result = self._process(frame)
-            except Exception as exc:  # keep the camera thread's pipeline alive
-                with self._cond:
-                    self.last_error = exc
-                if self._on_error is not None:
-                    self._on_error(exc)
-                with self._cond:
-                    self._failed += 1
-                    self._busy = False
-                    self._cond.notify_all()
-                continue
-            if self._on_result is not None:
-                try:
-                    self._on_result(result)
-                except Exception as exc:
-                    with self._cond:
-                        self.last_error = exc
-            with self._cond:
-                self._latest = result
-                self._processed += 1
-                self._busy = False
-                self._cond.notify_all()
-
 
 # ------------------------------------------------------------------------------- the bridge
 
@@ -274,7 +73,7 @@ def _specs(markers: Any) -> tuple[MarkerSpec, ...]:
                 pattern = Pattern.load(_pattern_path(value))
             else:
                 raise ConfigError(
-                    f"marker {name!r}: pattern must be a Pattern or a pattern file path, "
+                    f"marker {brief(name)}: pattern must be a Pattern or a pattern file path, "
                     f"got {type(value).__name__!r}"
                 )
             out.append(MarkerSpec(str(name), pattern, size))
@@ -300,12 +99,22 @@ def marker_value(name: Any, value: Any) -> tuple[Any, float]:
     if not isinstance(value, tuple):
         return value, DEFAULT_MARKER_SIZE_MM
     if len(value) != 2:
-        raise ConfigError(f"marker {name!r}: expected pattern or (pattern, size_mm), got {value!r}")
+        raise ConfigError(
+            f"marker {brief(name)}: expected pattern or (pattern, size_mm), got {brief(value)}",
+            key=f"markers.{name}",
+            value=value,
+        )
     pattern, size = value
+    if isinstance(size, bool | str | bytes):
+        size = None  # float() would take "80" or True
     try:
         return pattern, float(size)
-    except (TypeError, ValueError):
-        raise ConfigError(f"marker {name!r}: size_mm must be a number, got {size!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ConfigError(
+            f"marker {brief(name)}: size_mm must be a number, got {brief(value[1])}",
+            key=f"markers.{name}",
+            value=value[1],
+        ) from None
 
 
 def _pattern_path(value: str | os.PathLike[str]) -> Path:
@@ -327,8 +136,8 @@ def _camera(camera: Any) -> CameraParams:
         return CameraParams.load(data_path("camera_para.dat"))
     if isinstance(camera, CameraParams):
         return camera
-    if isinstance(camera, str | os.PathLike):
-        return CameraParams.load(Path(camera))
+    if isinstance(camera, str | bytes | os.PathLike):
+        return CameraParams.load(camera)
     raise ConfigError(
         f"camera must be a CameraParams or a camera file path, got {type(camera).__name__!r}"
     )
@@ -341,6 +150,8 @@ def _matrices(result: TrackingResult) -> dict[str, np.ndarray]:
 
 def _copy_if_mutable(item: tuple[Any, ...]) -> tuple[Any, ...]:
     """Copy a buffer the caller may overwrite (Android recycles preview callback buffers)."""
+    if not isinstance(item, tuple) or not item:
+        return item  # not a frame: the worker fails it with a FormatError
     buf = item[0]
     if isinstance(buf, bytearray):
         return (bytes(buf), *item[1:])
@@ -349,6 +160,66 @@ def _copy_if_mutable(item: tuple[Any, ...]) -> tuple[Any, ...]:
     if isinstance(buf, memoryview) and not buf.readonly:
         return (buf.tobytes(), *item[1:])
     return item
+
+
+#: Bridge's own keyword options; every other keyword goes to the Tracker.
+_BRIDGE_OPTIONS = ("display", "near", "far", "resize")
+#: AndAR ran ARToolKit continuously (arGetTransMatCont) with a fixed threshold of 100.
+_ANDAR_TRACKER_DEFAULTS: Mapping[str, Any] = {"continuous": True, "threshold": 100}
+
+
+def _tracker_option_names() -> tuple[str, ...]:
+    """The keyword-only options :class:`~andar_py.tracking.Tracker` takes."""
+    params = inspect.signature(Tracker.__init__).parameters.values()
+    return tuple(p.name for p in params if p.kind is inspect.Parameter.KEYWORD_ONLY)
+
+
+def _tracker_options(options: Mapping[str, Any]) -> dict[str, Any]:
+    """AndAR's defaults updated with ``options``; ConfigError naming an unknown option."""
+    known = _tracker_option_names()
+    for name in options:
+        if name not in known:
+            raise ConfigError(
+                f"Bridge: unknown option {brief(name)} (Bridge takes {', '.join(_BRIDGE_OPTIONS)}"
+                f" and the Tracker options {', '.join(sorted(known))})",
+                key=name,
+                value=options[name],
+            )
+    return {**_ANDAR_TRACKER_DEFAULTS, **options}
+
+
+def _clip_planes(near: Any, far: Any) -> tuple[float, float]:
+    """(near, far) in mm, finite, ``0 < near < far``; ConfigError naming the plane."""
+    planes = {}
+    for name, value in (("near", near), ("far", far)):
+        ok = not isinstance(value, bool) and isinstance(
+            value, int | float | np.integer | np.floating
+        )
+        v = float(value) if ok else math.nan
+        if not math.isfinite(v):
+            raise ConfigError(
+                f"Bridge: {name} must be a finite number of mm, got {brief(value)}",
+                key=name,
+                value=value,
+            )
+        planes[name] = v
+    if not planes["near"] > 0.0:
+        raise ConfigError(f"Bridge: near must be > 0 mm, got {brief(near)}", key="near", value=near)
+    if not planes["far"] > planes["near"]:
+        raise ConfigError(
+            f"Bridge: far ({brief(far)}) must be > near ({brief(near)})", key="far", value=far
+        )
+    return planes["near"], planes["far"]
+
+
+def _buffer_size(width: Any, height: Any) -> tuple[int, int]:
+    """(width, height) of a buffer as positive ints; ConfigError otherwise."""
+    for name, v in (("width", width), ("height", height)):
+        if isinstance(v, bool) or not isinstance(v, int | np.integer) or v <= 0:
+            raise ConfigError(
+                f"buffer {name} must be a positive integer, got {brief(v)}", key=name, value=v
+            )
+    return int(width), int(height)
 
 
 class Bridge:
@@ -388,24 +259,32 @@ class Bridge:
     ) -> None:
         self.camera = _camera(camera)
         self.specs = _specs(markers)
-        if resize not in ("exact", "artoolkit"):
-            raise ConfigError(f"resize must be 'exact' or 'artoolkit', got {resize!r}")
+        if not isinstance(resize, str) or resize not in ("exact", "artoolkit"):
+            raise ConfigError(
+                f"resize must be 'exact' or 'artoolkit', got {brief(resize)}",
+                key="resize",
+                value=resize,
+            )
         self.resize = resize
+        if display is not None and not isinstance(display, DisplayTransform):
+            raise ConfigError(
+                f"display must be a DisplayTransform or None, got {type(display).__name__!r}",
+                key="display",
+                value=display,
+            )
         self.display = display
-        self.near, self.far = float(near), float(far)
-        self.camera.gl_projection(self.near, self.far)  # validate the planes now
-        opts: dict[str, Any] = {"continuous": True, "threshold": 100}
-        opts.update(tracker_options)
-        self.tracker_options = opts
+        self.near, self.far = _clip_planes(near, far)
+        self.tracker_options = _tracker_options(tracker_options)
         self._lock = threading.Lock()  # one frame at a time (continuous mode keeps state)
         self._proj_lock = threading.Lock()
         self._trackers: dict[tuple[int, int], Tracker] = {}
         self._projections: dict[tuple[int, int], np.ndarray] = {}
-        self.tracker_for(self.camera.width, self.camera.height)  # fail early on bad options
+        self.tracker_for(self.camera.width, self.camera.height)  # option values checked now
 
     # ---------------------------------------------------------------- per size
     def camera_for(self, width: int, height: int) -> CameraParams:
         """The calibration for ``width`` x ``height`` buffers."""
+        width, height = _buffer_size(width, height)
         if (width, height) == self.camera.size:
             return self.camera
         if self.resize == "artoolkit":
@@ -414,10 +293,19 @@ class Bridge:
 
     def tracker_for(self, width: int, height: int) -> Tracker:
         """The (cached) tracker for ``width`` x ``height`` buffers."""
-        key = (int(width), int(height))
+        key = _buffer_size(width, height)
         tracker = self._trackers.get(key)
         if tracker is None:
-            tracker = Tracker(self.camera_for(*key), self.specs, **self.tracker_options)
+            camera = self.camera_for(*key)
+            try:
+                tracker = Tracker(camera, self.specs, **self.tracker_options)
+            except AndarError:
+                raise
+            except (TypeError, ValueError) as exc:  # a value Tracker does not check itself
+                raise ConfigError(
+                    f"Bridge: tracker options {brief(self.tracker_options)}: {exc}",
+                    key="tracker_options",
+                ) from None
             self._trackers[key] = tracker
         return tracker
 
@@ -431,8 +319,10 @@ class Bridge:
 
     def projection_matrix(self, width: int | None = None, height: int | None = None) -> np.ndarray:
         """(4, 4) float64 row-major projection for buffers of this size (display applied)."""
-        w = self.camera.width if width is None else int(width)
-        h = self.camera.height if height is None else int(height)
+        w, h = _buffer_size(
+            self.camera.width if width is None else width,
+            self.camera.height if height is None else height,
+        )
         cam = self.camera_for(w, h)
         d = self._display_for(w, h)
         if d is None:
@@ -441,7 +331,7 @@ class Bridge:
 
     def projection_for(self, width: int, height: int) -> np.ndarray:
         """(16,) float32 column-major projection for ``width`` x ``height`` buffers."""
-        key = (int(width), int(height))
+        key = _buffer_size(width, height)
         with self._proj_lock:
             p = self._projections.get(key)
             if p is None:
@@ -495,21 +385,33 @@ class Bridge:
         *,
         fmt: str | YuvFormat = YuvFormat.NV21,
         copy: bool = True,
-        **kwargs: Any,
+        on_error: Callable[[BaseException], None] | None = None,
+        name: str = "andar-live",
     ) -> LatestFrameProcessor[tuple[Any, int, int], dict[str, np.ndarray]]:
         """A :class:`LatestFrameProcessor` over this bridge; submit ``(buffer, width, height)``.
 
         ``copy=True`` copies writable buffers at submission (Android reuses callback buffers);
-        read-only ones (``bytes``) are taken as they are.
+        read-only ones (``bytes``) are taken as they are. ``on_error`` and ``name`` are passed
+        to the processor. A submitted item that is not ``(buffer, width, height)`` fails its
+        frame with a FormatError (counted, and handed to ``on_error``).
         """
         f = YuvFormat.parse(fmt)
+        if not isinstance(copy, bool):
+            raise ConfigError(f"copy must be True or False, got {brief(copy)}", key="copy")
 
         def run(item: tuple[Any, int, int]) -> dict[str, np.ndarray]:
+            if not isinstance(item, tuple) or len(item) != 3:
+                raise FormatError(
+                    f"a live frame must be (buffer, width, height), got {type(item).__name__}",
+                    key="frame",
+                )
             buffer, width, height = item
             return self.process(buffer, width, height, f)
 
         prepare = _copy_if_mutable if copy else None
-        return LatestFrameProcessor(run, on_result=on_result, prepare=prepare, **kwargs)
+        return LatestFrameProcessor(
+            run, on_result=on_result, on_error=on_error, prepare=prepare, name=name
+        )
 
 
 # ------------------------------------------------------------------ module-level convenience

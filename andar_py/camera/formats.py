@@ -87,7 +87,7 @@ def _path_arg(path: Any, what: str) -> Path:
         raise ConfigError(f"{what} must be a file path, got {brief(path)}", key="path") from None
 
 
-def load(path: str | os.PathLike[str]) -> CameraParams:
+def load(path: str | bytes | os.PathLike[str]) -> CameraParams:
     """Load a ``camera_para.dat`` (v1–v5 by length), ``.yaml`` / ``.yml`` or ``.json`` file.
 
     Raises

@@ -598,7 +598,7 @@ class CameraParams:
 
     # ----------------------------------------------------------------------------- files
     @classmethod
-    def load(cls, path: str | os.PathLike[str]) -> CameraParams:
+    def load(cls, path: str | bytes | os.PathLike[str]) -> CameraParams:
         """Load a ``camera_para.dat`` (v1–v5 by length), ``.yaml`` / ``.yml`` or ``.json`` file.
 
         See :mod:`andar_py.camera.formats` for the layouts.

@@ -309,3 +309,180 @@ def test_process_planes_tracks_a_strided_yuv_420_888_image(hiro_nv21) -> None:
     bridge.reset()
     ref = bridge.process_nv21(data, 640, 480)
     np.testing.assert_array_equal(got["hiro"], ref["hiro"])
+
+
+# ------------------------------------------------------------------ failures never go silent
+
+
+def _balanced(s: live.LiveStats) -> bool:
+    return s.received == s.processed + s.failed + s.dropped + s.pending + s.in_progress
+
+
+def test_an_on_error_that_raises_is_counted_and_the_worker_carries_on() -> None:
+    def fragile(x: int) -> int:
+        if x == 1:
+            raise ValueError("bad frame")
+        return x
+
+    def broken_handler(exc: BaseException) -> None:
+        raise RuntimeError("handler bug")
+
+    with LatestFrameProcessor(fragile, on_error=broken_handler) as proc:
+        proc.submit(1)
+        assert proc.wait_idle(WAIT_S)
+        assert proc.running
+        assert isinstance(proc.last_error, RuntimeError)
+        proc.submit(2)
+        assert proc.wait_idle(WAIT_S)
+        s = proc.stats
+    assert (s.processed, s.failed, s.callback_errors, s.busy) == (1, 1, 1, False)
+    assert _balanced(s) and proc.latest == 2
+
+
+def test_an_on_result_that_raises_keeps_the_frame_processed() -> None:
+    def broken(result: int) -> None:
+        raise ValueError("consumer bug")
+
+    with LatestFrameProcessor(lambda x: x, on_result=broken) as proc:
+        proc.submit(7)
+        assert proc.wait_idle(WAIT_S)
+        s = proc.stats
+        assert proc.running
+    assert (s.processed, s.failed, s.callback_errors) == (1, 0, 1) and _balanced(s)
+    assert isinstance(proc.last_error, ValueError) and proc.latest == 7
+
+
+@pytest.mark.parametrize("fatal", [SystemExit, KeyboardInterrupt])
+@pytest.mark.parametrize("where", ["process", "on_error", "on_result"])
+def test_a_fatal_exception_ends_the_worker_with_the_counts_intact(fatal, where) -> None:
+    gate = _Gate()
+    errors: list[BaseException] = []
+
+    def process(x: int) -> int:
+        gate(x)
+        if x == 1 and where in ("process", "on_error"):
+            raise fatal() if where == "process" else ValueError("bad frame")
+        return x
+
+    def on_error(exc: BaseException) -> None:
+        errors.append(exc)
+        if where == "on_error":
+            raise fatal()
+
+    def on_result(x: int) -> None:
+        if where == "on_result":
+            raise fatal()
+
+    proc = LatestFrameProcessor(process, on_error=on_error, on_result=on_result).start()
+    proc.submit(1)
+    assert gate.started.wait(WAIT_S)
+    proc.submit(2)  # waits in the mailbox while frame 1 is processed
+    gate.release.set()
+    assert proc.wait_idle(WAIT_S)  # the worker ended: nothing pending, nothing in progress
+    assert not proc.running
+    s = proc.stats
+    assert (s.received, s.pending, s.busy, s.dropped) == (2, 0, False, 1)
+    assert s.processed + s.failed == 1 and _balanced(s)
+    assert isinstance(proc.fatal_error, fatal)
+    assert proc.submit(3) is False and _balanced(proc.stats)  # dropped, counted
+    assert proc.stop(WAIT_S)
+    proc.start()  # a new worker; the fatal error is cleared
+    assert proc.running and proc.fatal_error is None
+    proc.submit(4)
+    assert proc.wait_idle(WAIT_S)
+    assert 4 in gate.seen and _balanced(proc.stats)
+    proc.stop(WAIT_S)
+
+
+def test_counts_stay_balanced_whatever_the_callbacks_raise() -> None:
+    rng = np.random.default_rng(15)
+    kinds = [None, ValueError, SystemExit, KeyboardInterrupt]
+    for _trial in range(20):
+        plan = {i: kinds[k] for i, k in enumerate(rng.integers(0, 4, size=3))}
+
+        def process(x: int, plan=plan) -> int:
+            if plan[0] is not None and x % 3 == 0:
+                raise plan[0]()
+            return x
+
+        def on_error(exc: BaseException, plan=plan) -> None:
+            if plan[1] is not None:
+                raise plan[1]()
+
+        def on_result(x: int, plan=plan) -> None:
+            if plan[2] is not None and x % 2:
+                raise plan[2]()
+
+        proc = LatestFrameProcessor(process, on_error=on_error, on_result=on_result).start()
+        for i in range(30):
+            proc.submit(i)
+            assert _balanced(proc.stats)
+        assert proc.wait_idle(WAIT_S)
+        proc.stop(WAIT_S)
+        s = proc.stats
+        assert _balanced(s) and s.received == 30 and not s.busy and s.pending == 0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"on_result": 5}, r"on_result must be callable or None, got 'int'"),
+        ({"on_error": "log"}, r"on_error must be callable or None, got 'str'"),
+        ({"prepare": [1]}, r"prepare must be callable or None"),
+        ({"name": 3}, r"name must be a string"),
+    ],
+)
+def test_processor_options_are_checked_at_construction(kwargs, match) -> None:
+    with pytest.raises(ConfigError, match=match):
+        LatestFrameProcessor(lambda x: x, **kwargs)
+
+
+@pytest.mark.parametrize("timeout", ["1", -1.0, float("nan"), [1]])
+def test_bad_timeouts_raise_config_error(timeout) -> None:
+    proc = LatestFrameProcessor(lambda x: x)
+    with pytest.raises(ConfigError, match="timeout must be"):
+        proc.stop(timeout)
+    with pytest.raises(ConfigError, match="timeout must be"):
+        proc.wait_idle(timeout)
+
+
+def test_a_live_item_that_is_not_a_frame_fails_as_a_format_error() -> None:
+    errors: list[BaseException] = []
+    with Bridge().live(on_error=errors.append) as proc:
+        proc.submit("not a frame")  # type: ignore[arg-type]
+        assert proc.wait_idle(WAIT_S)
+    assert proc.stats.failed == 1
+    assert isinstance(errors[0], frames.FormatError)
+    assert "must be (buffer, width, height)" in str(errors[0])
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "key", "match"),
+    [
+        ({"near": "x"}, "near", r"Bridge: near must be a finite number of mm, got 'x'"),
+        ({"far": np.float64(-700.0)}, "far", r"Bridge: far \(-700\.0\) must be > near \(50\.0\)"),
+        ({"near": 0}, "near", r"Bridge: near must be > 0 mm"),
+        ({"far": float("inf")}, "far", r"far must be a finite number"),
+        ({"bogus": 1}, "bogus", r"Bridge: unknown option 'bogus' \(Bridge takes display, near"),
+        ({"display": (640, 480)}, "display", r"display must be a DisplayTransform or None"),
+        ({"resize": ["exact"]}, "resize", r"resize must be 'exact' or 'artoolkit'"),
+    ],
+)
+def test_bridge_options_are_checked_at_construction_naming_the_option(kwargs, key, match) -> None:
+    with pytest.raises(ConfigError, match=match) as info:
+        Bridge(**kwargs)
+    assert info.value.key == key
+
+
+def test_tracker_options_reach_the_tracker_and_bad_values_fail_at_construction() -> None:
+    assert Bridge(min_confidence=0.7).tracker_for(640, 480).min_confidence == 0.7
+    with pytest.raises(ConfigError):
+        Bridge(estimator="nonsense")
+
+
+@pytest.mark.parametrize("size", [("640", 480), (640.0, 480), (0, 480), (None, 1), (True, 480)])
+def test_bridge_per_size_calls_refuse_sizes_that_are_not_positive_ints(size) -> None:
+    bridge = Bridge()
+    for call in (bridge.tracker_for, bridge.projection_for, bridge.camera_for):
+        with pytest.raises(ConfigError, match=r"buffer (width|height) must be a positive integer"):
+            call(*size)
