@@ -54,7 +54,10 @@ _BOX_EDGES = np.array(
 
 
 def _matrix(m: Any, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    """``m`` as a finite float64 array of ``shape``; a (3,) vector may come as any 3 numbers."""
     arr = _float_array(m, name)
+    if shape == (3,) and arr.size == 3:
+        arr = arr.reshape(3)
     if arr.shape != shape:
         raise ConfigError(f"{name} must have shape {shape!r}, got {np.shape(arr)!r}", key=name)
     if not np.all(np.isfinite(arr)):
@@ -101,7 +104,7 @@ def modelview_from_pose(rotation: Any, translation: Any, *, scale: float = 1.0) 
     """
     R = _matrix(rotation, "rotation", (3, 3))
     t = _matrix(
-        np.reshape(translation, -1) if np.size(translation) == 3 else translation,
+        translation,
         "translation",
         (3,),
     )
@@ -113,9 +116,15 @@ def modelview_from_pose(rotation: Any, translation: Any, *, scale: float = 1.0) 
         raise ConfigError(
             f"scale must be a finite number, got {brief(scale)}", key="scale", value=scale
         )
+    with np.errstate(over="ignore", under="ignore"):
+        scaled = t * k
+    if not np.all(np.isfinite(scaled)):
+        raise ConfigError(
+            f"scale {brief(scale)} times translation {brief(t)} overflows", key="scale", value=k
+        )
     M = np.eye(4)
     M[:3, :3] = R
-    M[:3, 3] = t * k
+    M[:3, 3] = scaled
     M[1:3, :] *= -1.0
     return M
 
@@ -213,8 +222,8 @@ class Aabb:
     hi: np.ndarray
 
     def __post_init__(self) -> None:
-        lo = _matrix(np.reshape(self.lo, -1) if np.size(self.lo) == 3 else self.lo, "Aabb.lo", (3,))
-        hi = _matrix(np.reshape(self.hi, -1) if np.size(self.hi) == 3 else self.hi, "Aabb.hi", (3,))
+        lo = _matrix(self.lo, "Aabb.lo", (3,))
+        hi = _matrix(self.hi, "Aabb.hi", (3,))
         if np.any(lo > hi):
             raise ConfigError(f"Aabb needs lo <= hi per axis, got lo={brief(lo)} hi={brief(hi)}")
         lo = lo.copy()
@@ -399,7 +408,12 @@ def ssbb_exact(
         None when every triangle lies behind the near plane or the extent misses the image.
     """
     V = _as_points(vertices, "vertices", dim=3)
-    F = np.asarray(faces)
+    try:
+        F = np.asarray(faces)
+    except (TypeError, ValueError):
+        raise ConfigError(
+            f"faces must be (M, 3) integers, got {brief(faces)}", key="faces"
+        ) from None
     if F.ndim != 2 or F.shape[1] != 3 or (F.size and not np.issubdtype(F.dtype, np.integer)):
         raise ConfigError(f"faces must be (M, 3) integers, got shape {F.shape!r} dtype {F.dtype}")
     if F.size and (F.min() < 0 or F.max() >= len(V)):

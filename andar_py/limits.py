@@ -10,6 +10,7 @@ instead of running the machine out of memory.
 from __future__ import annotations
 
 __all__ = [
+    "MAX_CLIP_MM",
     "MAX_CONFIG_FILE_BYTES",
     "MAX_COORDINATE",
     "MAX_DIFFUSE_TRIANGLES",
@@ -52,6 +53,10 @@ MAX_STRUCTURE_VALUES = 200_000  # values (a 500-object scene holds about 15,000)
 #: the squared radius can overflow. ``ideal_to_observed`` and ``observed_to_ideal`` both
 #: refuse points past it.
 MAX_POINT_PX = 1e8  # px
+#: GL near and far clip distances (1e9 km): far beyond anything a depth buffer resolves, and
+#: small enough that every entry of the projection matrix stays finite (``2·far·near`` at most
+#: 2e30, where ``far = 1e308`` overflowed to infinity).
+MAX_CLIP_MM = 1e15  # mm
 
 # ---------------------------------------------------------------------------------------------
 # meshes and scenes

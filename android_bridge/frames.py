@@ -42,6 +42,7 @@ import numpy as np
 from numpy.lib.stride_tricks import as_strided
 
 from andar_py._io import brief
+from andar_py.camera.constants import MAX_IMAGE_SIDE_PX
 from andar_py.errors import FormatError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -128,7 +129,14 @@ def _check_size(width: Any, height: Any) -> tuple[int, int]:
         if isinstance(v, bool) or not isinstance(v, int | np.integer):
             raise FormatError(f"YUV frame {name} must be an int, got {brief(v)}", key=name, value=v)
         if v <= 0:
-            raise FormatError(f"YUV frame {name} must be positive, got {int(v)!r}")
+            raise FormatError(f"YUV frame {name} must be positive, got {brief(v)}", key=name)
+        if v > MAX_IMAGE_SIDE_PX:  # no camera is that large: refuse before sizing buffers
+            raise FormatError(
+                f"YUV frame {name} must be at most {MAX_IMAGE_SIDE_PX} px (the largest image "
+                f"side a camera may have), got {brief(v)}",
+                key=name,
+                value=v,
+            )
         if v % 2:
             raise FormatError(
                 f"YUV 4:2:0 frame {name} must be even (one chroma sample per 2x2 pixels), "
@@ -164,6 +172,8 @@ def yv12_strides(width: int) -> tuple[int, int]:
     smallest such stride). For widths that are multiples of 32 they equal the packed
     ``(width, width / 2)``.
     """
+    if isinstance(width, bool) or not isinstance(width, int | np.integer) or width <= 0:
+        raise FormatError(f"YV12 width must be a positive int, got {brief(width)}", key="width")
     y_stride = _align(int(width), ANDROID_YV12_ALIGN)
     return y_stride, _align(y_stride // 2, ANDROID_YV12_ALIGN)
 
@@ -537,11 +547,14 @@ def encode_bgr(bgr: np.ndarray, fmt: str | YuvFormat = "nv21") -> np.ndarray:
     the bridge with synthetic preview frames.
     """
     f = YuvFormat.parse(fmt)
-    arr = np.asarray(bgr)
+    if not isinstance(bgr, np.ndarray):
+        raise FormatError(f"encode_bgr needs a numpy array, got {type(bgr).__name__}", key="bgr")
+    arr = bgr
     if arr.dtype != np.uint8 or arr.ndim != 3 or arr.shape[2] != 3:
         raise FormatError(
             f"encode_bgr needs (H, W, 3) uint8 BGR, got shape {arr.shape!r} "
-            f"dtype {arr.dtype.name!r}"
+            f"dtype {arr.dtype.name!r}",
+            key="bgr",
         )
     h, w = arr.shape[:2]
     _check_size(w, h)

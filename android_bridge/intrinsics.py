@@ -57,6 +57,7 @@ import numpy as np
 from andar_py._io import brief
 from andar_py.camera import FAR_MM, NEAR_MM, CameraParams
 from andar_py.camera._checks import float_array
+from andar_py.camera.constants import MAX_IMAGE_SIDE_PX
 from andar_py.errors import ConfigError
 
 __all__ = [
@@ -102,14 +103,15 @@ def _positive_size(name: str, value: Any) -> tuple[int, int]:
         w, h = (int(v) for v in value)
         ok = (
             all(int(v) == v and not isinstance(v, bool | str | bytes) for v in value)
-            and w > 0
-            and h > 0
+            and 0 < w <= MAX_IMAGE_SIDE_PX
+            and 0 < h <= MAX_IMAGE_SIDE_PX
         )
     except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
         raise ConfigError(
-            f"{name} must be (width, height) positive integers, got {brief(value)}",
+            f"{name} must be (width, height) integers in [1, {MAX_IMAGE_SIDE_PX}], "
+            f"got {brief(value)}",
             key=name,
             value=value,
         )
@@ -496,7 +498,7 @@ def _points(points: Any) -> np.ndarray:
     """``points`` as (N, 2) float64; ConfigError naming the shape or value otherwise."""
     try:
         p = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ConfigError(
             f"points must be (N, 2) numbers, got {brief(points)}", key="points", value=points
         ) from None

@@ -195,7 +195,10 @@ def _clip_planes(near: Any, far: Any) -> tuple[float, float]:
         ok = not isinstance(value, bool) and isinstance(
             value, int | float | np.integer | np.floating
         )
-        v = float(value) if ok else math.nan
+        try:
+            v = float(value) if ok else math.nan
+        except OverflowError:  # an int past float's range
+            v = math.nan
         if not math.isfinite(v):
             raise ConfigError(
                 f"Bridge: {name} must be a finite number of mm, got {brief(value)}",

@@ -147,3 +147,18 @@ def test_distorting_at_a_pole_of_the_rational_model_is_refused_not_nan() -> None
         ConfigError, match=r"artoolkit-v5 lens model has no finite value at point 1"
     ):
         cam.ideal_to_observed([[320.0, 240.0], [820.0, 240.0]])  # l = 1 exactly: the pole
+
+
+@pytest.mark.parametrize(("near", "far"), [(50.0, 1e308), (1e16, 1e17)])
+def test_clip_planes_past_max_clip_mm_are_refused_instead_of_giving_an_infinite_matrix(near, far):
+    cam = CameraParams.from_fov(640, 480, 60.0)
+    with pytest.raises(
+        ConfigError, match=r"must be at most 1e\+15 mm \(andar_py\.limits\.MAX_CLIP"
+    ):
+        cam.gl_projection(near, far)
+    assert np.all(np.isfinite(cam.gl_projection(1e-6, 1e15)))
+
+
+def test_viewport_exact_must_be_a_bool() -> None:
+    with pytest.raises(ConfigError, match="viewport_exact must be True or False"):
+        CameraParams.from_fov(640, 480, 60.0).gl_projection(viewport_exact=np.ones(2))

@@ -112,6 +112,8 @@ def load(path: str | bytes | os.PathLike[str]) -> CameraParams:
 
 def from_dat_bytes(data: bytes, *, source: str = "<bytes>") -> CameraParams:
     """Parse the bytes of a ``camera_para.dat`` (see the module docstring for the layout)."""
+    if not isinstance(source, str):
+        raise ConfigError(f"source must be a str, got {type(source).__name__}", key="source")
     if not isinstance(data, (bytes, bytearray, memoryview)):
         raise ConfigError(
             f"camera_para.dat contents must be bytes, got {type(data).__name__}", key="data"
@@ -194,7 +196,7 @@ def to_dat_bytes(cam: CameraParams, version: int | None = None) -> bytes:
     """``cam`` as ``camera_para.dat`` v1 or v4 bytes (see :meth:`CameraParams.to_dat_bytes`)."""
     if version is None:
         version = 1 if cam.model is DistortionModel.ARTOOLKIT_V1 else 4
-    if isinstance(version, bool) or version not in (1, 4):
+    if isinstance(version, bool) or not isinstance(version, int) or version not in (1, 4):
         raise ConfigError(
             f"can write camera_para.dat version 1 or 4 only, not {brief(version)}",
             key="version",
@@ -295,6 +297,8 @@ def _artoolkit_model(
 
 def from_dict(d: Any, *, source: str = "<dict>") -> CameraParams:
     """Build from the YAML/JSON form (see :func:`to_dict`); FormatError names the key."""
+    if not isinstance(source, str):
+        raise ConfigError(f"source must be a str, got {type(source).__name__}", key="source")
     if not isinstance(d, Mapping):
         raise _fail(source, f"expected a mapping at the top level, got {type(d).__name__}")
     d = _normalise_opencv_storage(d)

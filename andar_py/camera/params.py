@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import limits
 from .._io import brief
 from ..errors import ConfigError, FormatError
 from ._checks import as_image_points, as_points, check_size, float_array
@@ -48,6 +49,14 @@ from .distortion import (
 __all__ = ["CameraParams"]
 
 _FIT_GRID = (21, 16)  # samples across × down the image for the OpenCV approximation fit
+
+
+def _check_source(source: Any) -> None:
+    if source is not None and not isinstance(source, str):
+        raise ConfigError(
+            f"source must be a file name (str) or None, got {type(source).__name__}",
+            key="source",
+        )
 
 
 def _finite_number(value: Any) -> float | None:
@@ -99,6 +108,7 @@ class CameraParams:
     source: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
+        _check_source(self.source)
         where = repr(self.source) if self.source else "CameraParams"
         w, h = check_size(self.width, self.height, where, ConfigError)
         K = float_array(self.K, f"{where}: K")
@@ -266,6 +276,7 @@ class CameraParams:
 
         ``dist`` is fitted to the native model (see the class docstring).
         """
+        _check_source(source)
         where = repr(source) if source else "CameraParams.from_artoolkit"
         m = float_array(mat, f"{where}: mat")
         if m.shape == (3, 4):
@@ -470,7 +481,8 @@ class CameraParams:
         Parameters
         ----------
         near, far : float
-            Clip distances in mm, ``0 < near < far``, finite.
+            Clip distances in mm, ``0 < near < far <=``
+            :data:`andar_py.limits.MAX_CLIP_MM`.
 
         Returns
         -------
@@ -484,6 +496,18 @@ class CameraParams:
                     key=name,
                     value=v,
                 )
+            if abs(float(v)) > limits.MAX_CLIP_MM:
+                raise ConfigError(
+                    f"gl_projection: {name} must be at most {limits.MAX_CLIP_MM:g} mm "
+                    f"(andar_py.limits.MAX_CLIP_MM), got {brief(v)}",
+                    key=name,
+                    value=v,
+                )
+        if not isinstance(viewport_exact, (bool, np.bool_)):
+            raise ConfigError(
+                f"gl_projection: viewport_exact must be True or False, got {brief(viewport_exact)}",
+                key="viewport_exact",
+            )
         n, f = float(near), float(far)
         if not n > 0.0:
             raise ConfigError(

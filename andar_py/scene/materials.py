@@ -8,8 +8,12 @@ Colours are linear RGB triples in [0, 1].
 from __future__ import annotations
 
 import enum
+import numbers
+import sys
 from dataclasses import dataclass
 
+from .._io import brief
+from ..errors import ConfigError
 from .constants import DEFAULT_ETA
 
 __all__ = [
@@ -33,8 +37,20 @@ class MaterialKind(enum.Enum):
 
 
 def schlick_f0(eta: float) -> float:
-    """Reflectance at normal incidence, ((eta - 1) / (eta + 1))^2, for an interface with air."""
-    return ((eta - 1.0) / (eta + 1.0)) ** 2
+    """Reflectance at normal incidence, ((eta - 1) / (eta + 1))^2, for an interface with air.
+
+    ``eta`` is a finite index of refraction > 0; anything else is a ConfigError.
+    """
+    if (
+        isinstance(eta, bool)
+        or not isinstance(eta, numbers.Real)
+        or not 0.0 < eta <= sys.float_info.max
+    ):
+        raise ConfigError(
+            f"eta must be a finite number > 0, got {brief(eta)}", key="eta", value=eta
+        )
+    n = float(eta)
+    return ((n - 1.0) / (n + 1.0)) ** 2
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,7 @@ a mesh's origin at the marker's centre. Triangles wind counter-clockwise seen fr
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import re
@@ -349,17 +350,26 @@ def load_obj(path: str | os.PathLike[str]) -> Mesh:
 
 
 def _positive(name: str, value: float) -> float:
-    v = float(value)
-    if not np.isfinite(v) or v < 0 or v > MAX_COORDINATE:
+    """A size in mm: a real number in [0, MAX_COORDINATE]; ConfigError naming ``name``."""
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+    v = math.nan
+    if ok:
+        with contextlib.suppress(OverflowError):
+            v = float(value)
+    if not math.isfinite(v) or v < 0 or v > MAX_COORDINATE:
         raise ConfigError(
-            f"{name} must be a finite number in [0, {MAX_COORDINATE:g}] mm, got {value!r}"
+            f"{name} must be a finite number in [0, {MAX_COORDINATE:g}] mm, got {brief(value)}",
+            key=name,
+            value=value,
         )
     return v
 
 
 def _count(name: str, value: int, lo: int, hi: int = 1024) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
-        raise ConfigError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
+        raise ConfigError(
+            f"{name} must be an integer in [{lo}, {hi}], got {brief(value)}", key=name, value=value
+        )
     return int(value)
 
 
@@ -466,9 +476,20 @@ _PRIMITIVES: dict[str, Callable[..., Mesh]] = {
 
 def primitive(kind: str, **params: float) -> Mesh:
     """Build a primitive by name (sphere, cube, torus, plane) with its parameters."""
-    fn = _PRIMITIVES.get(kind)
+    fn = _PRIMITIVES.get(kind) if isinstance(kind, str) else None
     if fn is None:
-        raise ConfigError(f"unknown primitive {kind!r} (known: {sorted(_PRIMITIVES)})")
+        raise ConfigError(
+            f"unknown primitive {brief(kind)} (known: {sorted(_PRIMITIVES)})",
+            key="kind",
+            value=kind,
+        )
+    unknown = sorted(set(params) - set(primitive_parameters(kind)))
+    if unknown:
+        raise ConfigError(
+            f"primitive {kind!r} takes {', '.join(primitive_parameters(kind))}, "
+            f"not {brief(unknown[0])}",
+            key=unknown[0],
+        )
     return fn(**params)
 
 

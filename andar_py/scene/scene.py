@@ -152,8 +152,23 @@ class SceneObject:
 
 
 def euler_matrix(degrees_xyz: tuple[float, float, float]) -> np.ndarray:
-    """R = Rz @ Ry @ Rx for XYZ Euler angles in degrees; (3, 3) float64."""
-    ax, ay, az = (math.radians(a) for a in degrees_xyz)
+    """R = Rz @ Ry @ Rx for XYZ Euler angles in degrees; (3, 3) float64.
+
+    Raises ConfigError unless ``degrees_xyz`` is three finite numbers.
+    """
+    try:
+        angles = [float(a) for a in degrees_xyz]
+        if len(angles) != 3 or any(isinstance(a, str | bytes | bool) for a in degrees_xyz):
+            raise ValueError(degrees_xyz)
+    except (TypeError, ValueError, OverflowError):
+        angles = [math.nan]
+    if len(angles) != 3 or not all(math.isfinite(a) for a in angles):
+        raise ConfigError(
+            f"degrees_xyz must be three finite numbers, got {brief(degrees_xyz)}",
+            key="degrees_xyz",
+            value=degrees_xyz,
+        )
+    ax, ay, az = (math.radians(a) for a in angles)
     cx, sx, cy, sy, cz, sz = (
         math.cos(ax),
         math.sin(ax),

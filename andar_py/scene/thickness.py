@@ -277,6 +277,10 @@ def _rays(mesh: Mesh) -> tuple[np.ndarray, np.ndarray, float]:
 
 
 def _check_size(mesh: Mesh) -> None:
+    from .meshes import Mesh  # at run time only: meshes imports this module
+
+    if not isinstance(mesh, Mesh):
+        raise ConfigError(f"mesh must be a Mesh, got {type(mesh).__name__}", key="mesh")
     if mesh.triangle_count > limits.MAX_REFRACTION_TRIANGLES:
         raise ConfigError(
             f"mesh {mesh.name!r} has {mesh.triangle_count} triangles; refraction's d_N "
@@ -365,6 +369,8 @@ def thickness_along_normals(mesh: Mesh, *, cache: bool = True) -> np.ndarray:
         More than :data:`andar_py.limits.MAX_REFRACTION_TRIANGLES` triangles.
     """
     _check_size(mesh)
+    if not isinstance(cache, bool):
+        raise ConfigError(f"cache must be True or False, got {type(cache).__name__}", key="cache")
     key = _digest(mesh) if cache else b""
     hit = _CACHE.get(key) if cache else None
     if hit is not None:
