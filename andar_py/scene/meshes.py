@@ -211,10 +211,10 @@ class _ObjReader:
 
     def _index(self, tok: str, count: int, what: str) -> int:
         """0-based index of the 1-based (or negative, relative) OBJ index ``tok``."""
-        k = int(tok)
+        k = int(tok) if len(tok) <= 20 else 0  # more digits than any index (int() refuses 4300+)
         idx = k - 1 if k > 0 else count + k
         if k == 0 or not 0 <= idx < count:
-            self.fail(f"{what} index {tok!r} out of range (have {count})")
+            self.fail(f"{what} index {brief(tok)} out of range (have {count})")
         return idx
 
     def _corner(self, tok: str) -> int:

@@ -142,3 +142,18 @@ def test_obj_degenerate_faces_give_zero_not_nan_normals(tmp_path: Path):
     p.write_text("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")
     m = load_obj(p)
     assert np.all(np.isfinite(m.normals)) and np.all(m.normals == 0)
+
+
+def test_an_obj_index_with_thousands_of_digits_is_out_of_range_not_a_value_error(tmp_path: Path):
+    p = tmp_path / "huge.obj"
+    p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 " + "9" * 5000 + "\n")
+    with pytest.raises(FormatError, match=r"huge\.obj:4: vertex index '9999.*' out of range") as e:
+        load_obj(p)
+    assert len(str(e.value)) < 300
+
+
+def test_obj_from_a_device_is_refused_at_the_size_limit(monkeypatch):
+    # /dev/zero reports size 0 to stat(): the read itself must stop at the limit.
+    monkeypatch.setattr(meshes_mod, "MAX_OBJ_BYTES", 1000)
+    with pytest.raises(FormatError, match=r"OBJ file exceeds 1000 bytes .*MAX_OBJ_BYTES"):
+        load_obj("/dev/zero")

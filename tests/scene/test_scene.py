@@ -308,3 +308,19 @@ def test_scene_load_refuses_what_is_not_a_path(bad):
 
     with pytest.raises(ConfigError, match="scene file must be a file path"):
         Scene.load(bad)
+
+
+def test_a_400_byte_alias_bomb_scene_is_refused_at_once_in_one_short_line(tmp_path: Path):
+    import time
+
+    lines = ["l0: &l0 [x, x, x, x, x, x, x, x, x]"]
+    lines += [f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 9)}]" for i in range(1, 9)]
+    text = "defs:\n" + "".join(f"  {line}\n" for line in lines) + "objects: [*l8]\n"
+    assert len(text) < 600  # 9**9 = 387 million values once expanded
+    p = tmp_path / "bomb.yaml"
+    p.write_text(text)
+    start = time.perf_counter()
+    with pytest.raises(SceneError, match=r"bomb\.yaml: holds more than 200000 values") as info:
+        Scene.load(p)
+    assert time.perf_counter() - start < 5.0
+    assert "\n" not in str(info.value) and len(str(info.value)) < 400
