@@ -17,9 +17,11 @@ are cast through a bounding-volume hierarchy instead:
   (:func:`thickness_reference`), and the nearest hit per ray is kept. Pairs are processed in
   slices of at most :data:`MAX_PAIRS` so memory stays bounded whatever the mesh.
 
-Node boxes are padded by more than the hit test's tolerance, so the tree never culls a triangle
-the brute force would hit: both give the same hits, and the values agree to float32 rounding
-(tested against the brute force on small meshes and against the analytic sphere).
+Node boxes are padded by more than the hit test's barycentric slack (an accepted hit lies at
+most 3 × slack × the longest edge outside its triangle; the pad is 8 ×), so the tree never culls
+a triangle the brute force would hit: both find the same nearest hit with the same float64
+arithmetic, and return identical float32 values (tested for equality against the brute force on
+primitives and random meshes, and against the analytic sphere).
 
 Results are cached by mesh *content* (:func:`thickness_along_normals`), so identical meshes
 (the same primitive in 500 objects, the same OBJ loaded twice) are computed once.
