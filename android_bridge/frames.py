@@ -41,6 +41,8 @@ import cv2
 import numpy as np
 from numpy.lib.stride_tricks import as_strided
 
+from andar_py._io import brief
+from andar_py.camera.constants import MAX_IMAGE_SIDE_PX
 from andar_py.errors import FormatError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -91,7 +93,11 @@ class YuvFormat(str, enum.Enum):
             return cls(str(value).lower())
         except ValueError:
             names = ", ".join(repr(f.value) for f in cls)
-            raise FormatError(f"unknown YUV format {value!r}: expected one of {names}") from None
+            raise FormatError(
+                f"unknown YUV format {brief(value)}: expected one of {names}",
+                key="fmt",
+                value=value,
+            ) from None
 
 
 # OpenCV codes for two-plane conversion, by the order of the interleaved chroma bytes.
@@ -121,9 +127,16 @@ def _align(n: int, a: int) -> int:
 def _check_size(width: Any, height: Any) -> tuple[int, int]:
     for name, v in (("width", width), ("height", height)):
         if isinstance(v, bool) or not isinstance(v, int | np.integer):
-            raise FormatError(f"YUV frame {name} must be an int, got {v!r}")
+            raise FormatError(f"YUV frame {name} must be an int, got {brief(v)}", key=name, value=v)
         if v <= 0:
-            raise FormatError(f"YUV frame {name} must be positive, got {int(v)!r}")
+            raise FormatError(f"YUV frame {name} must be positive, got {brief(v)}", key=name)
+        if v > MAX_IMAGE_SIDE_PX:  # no camera is that large: refuse before sizing buffers
+            raise FormatError(
+                f"YUV frame {name} must be at most {MAX_IMAGE_SIDE_PX} px (the largest image "
+                f"side a camera may have), got {brief(v)}",
+                key=name,
+                value=v,
+            )
         if v % 2:
             raise FormatError(
                 f"YUV 4:2:0 frame {name} must be even (one chroma sample per 2x2 pixels), "
@@ -159,6 +172,8 @@ def yv12_strides(width: int) -> tuple[int, int]:
     smallest such stride). For widths that are multiples of 32 they equal the packed
     ``(width, width / 2)``.
     """
+    if isinstance(width, bool) or not isinstance(width, int | np.integer) or width <= 0:
+        raise FormatError(f"YV12 width must be a positive int, got {brief(width)}", key="width")
     y_stride = _align(int(width), ANDROID_YV12_ALIGN)
     return y_stride, _align(y_stride // 2, ANDROID_YV12_ALIGN)
 
@@ -375,7 +390,7 @@ def _plane_from(plane: Plane | tuple[Any, ...], name: str, rows: int, cols: int)
     for what, val in (("row_stride", rs), ("pixel_stride", ps)):
         if isinstance(val, bool) or not isinstance(val, int | np.integer) or val <= 0:
             raise FormatError(
-                f"YUV_420_888 {name} plane {what} must be a positive int, got {val!r}"
+                f"YUV_420_888 {name} plane {what} must be a positive int, got {brief(val)}"
             )
     rs, ps = int(rs), int(ps)
     row_bytes = ps * (cols - 1) + 1
@@ -421,6 +436,7 @@ def from_planes(planes: Sequence[Plane | tuple[Any, ...]], width: int, height: i
     if n != 3:
         got = type(planes).__name__ if n is None else n
         raise FormatError(f"YUV_420_888 needs 3 planes (Y, U, V), got {got!r}")
+    planes = list(planes)
     y = _plane_from(planes[0], "Y", h, w)
     if y.strides[1] != 1:
         raise FormatError(
@@ -531,11 +547,14 @@ def encode_bgr(bgr: np.ndarray, fmt: str | YuvFormat = "nv21") -> np.ndarray:
     the bridge with synthetic preview frames.
     """
     f = YuvFormat.parse(fmt)
-    arr = np.asarray(bgr)
+    if not isinstance(bgr, np.ndarray):
+        raise FormatError(f"encode_bgr needs a numpy array, got {type(bgr).__name__}", key="bgr")
+    arr = bgr
     if arr.dtype != np.uint8 or arr.ndim != 3 or arr.shape[2] != 3:
         raise FormatError(
             f"encode_bgr needs (H, W, 3) uint8 BGR, got shape {arr.shape!r} "
-            f"dtype {arr.dtype.name!r}"
+            f"dtype {arr.dtype.name!r}",
+            key="bgr",
         )
     h, w = arr.shape[:2]
     _check_size(w, h)
