@@ -6,11 +6,16 @@ first) are the one YAML and the one JSON reader: safe types only, duplicate keys
 nesting and alias expansion bounded, every error naming the file and line. :func:`brief` is
 the bounded ``repr`` that error messages quote values with.
 
-Output: every file andar_py writes goes to a temporary name and is renamed. A failure (an
+Paths: :func:`as_path` turns what a caller passed as a file name into a ``Path`` or raises a
+:class:`~andar_py.errors.ConfigError` (None, a number, a NUL byte), so no reader hands ``open``
+a file descriptor by mistake.
+
+Output: every file andar_py writes goes to a temporary name and is renamed; output folders are
+built beside their destination and swapped in whole, replacing only a previous andar output
+(:mod:`andar_py._atomic`, whose names are re-exported here: :func:`atomic_open`,
+:func:`atomic_dir`, :func:`check_output_dir`, :func:`check_output_file`). A failure (an
 exception, a kill) midway leaves the previous file intact and no half-written file under the
-final name. ``os.replace`` is atomic on POSIX and Windows when source and destination are on
-the same file system, which is why the temporary file is created in the destination's own
-folder.
+final name.
 """
 
 from __future__ import annotations
@@ -19,25 +24,38 @@ import contextlib
 import json
 import os
 import reprlib
-import shutil
-import tempfile
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
-from typing import Any, BinaryIO
+from typing import Any
 
 from . import limits
-from .errors import AndarError, FileAccessError, FormatError
+from ._atomic import (
+    OUTPUT_MARKER,
+    atomic_dir,
+    atomic_open,
+    check_output_dir,
+    check_output_file,
+    commit_section,
+    raise_after_commit,
+)
+from .errors import AndarError, ConfigError, FormatError
 
 __all__ = [
+    "OUTPUT_MARKER",
+    "as_path",
     "atomic_dir",
     "atomic_open",
     "brief",
+    "check_output_dir",
+    "check_output_file",
+    "commit_section",
     "is_dir",
     "is_file",
     "load_json",
     "load_yaml",
     "parse_json",
     "parse_yaml",
+    "raise_after_commit",
     "read_limited",
     "write_bytes_atomic",
     "write_json_atomic",
@@ -114,6 +132,51 @@ def _path_text(path: str | os.PathLike[str]) -> str:
     return os.fsencode(path).decode("utf-8", "backslashreplace")
 
 
+def as_path(value: Any, *, what: str = "path", key: str | None = None) -> Path:
+    """``value`` as a :class:`~pathlib.Path`, or a ConfigError saying what was passed instead.
+
+    Accepts ``str``, ``bytes`` (decoded as the OS does, so non-UTF-8 names survive) and
+    ``os.PathLike``. Refuses everything else — ``None``, numbers (``open`` would take an
+    ``int`` as a file descriptor and close it afterwards), lists — and names that no file can
+    have: the empty string and names holding a NUL byte.
+
+    Parameters
+    ----------
+    value : Any
+        What the caller passed as a file name.
+    what : str
+        What the file is, for the message (``"camera file"``).
+    key : str, optional
+        The argument's name, recorded in the error's ``key`` field.
+
+    Raises
+    ------
+    ConfigError
+        With ``key`` and ``value`` set.
+    """
+    if isinstance(value, (str, bytes, os.PathLike)):
+        try:
+            text = os.fsdecode(value)
+        except TypeError:  # an os.PathLike whose __fspath__ returns neither str nor bytes
+            text = None
+        if isinstance(text, str):
+            if "\0" in text:
+                raise ConfigError(
+                    f"{what} {brief(text)} holds a NUL byte, which no file name can",
+                    key=key,
+                    value=text,
+                )
+            if not text:
+                raise ConfigError(f"{what} is an empty name; give a file name", key=key, value=text)
+            return Path(text)
+    raise ConfigError(
+        f"{what} must be a path (str, bytes or os.PathLike), got {type(value).__name__} "
+        f"{brief(value)}",
+        key=key,
+        value=value,
+    )
+
+
 def read_limited(
     path: str | os.PathLike[str],
     *,
@@ -139,9 +202,10 @@ def read_limited(
     error : AndarError subclass
         Raised for a file that cannot be read or is too large.
     """
-    name = _path_text(path)
+    p = as_path(path, what=what)
+    name = _path_text(p)
     try:
-        with open(path, "rb") as fh:
+        with open(p, "rb") as fh:
             data = fh.read(limit + 1)
     except IsADirectoryError:
         raise error(f"cannot read {what} {name!r}: it is a folder, not a file", path=name) from None
@@ -156,6 +220,11 @@ def read_limited(
             key=limit_name,
         )
     return data
+
+
+def _key_text(key: Any) -> str:
+    """A mapping key for an error's ``key`` field: itself when short text, else bounded."""
+    return key if isinstance(key, str) and len(key) <= 80 else brief(key)
 
 
 def _decode(data: bytes, source: str, what: str, error: type[AndarError]) -> str:
@@ -187,7 +256,8 @@ def _yaml_loader(
                     mark = self.peek_event().start_mark
                     raise error(
                         f"{source}:{mark.line + 1}: nested deeper than {max_depth} levels "
-                        "(andar_py.limits.MAX_NESTING_DEPTH)"
+                        "(andar_py.limits.MAX_NESTING_DEPTH)",
+                        key="MAX_NESTING_DEPTH",
                     )
                 return super().compose_node(parent, index)
             finally:
@@ -206,12 +276,14 @@ def _yaml_loader(
                     except TypeError:
                         raise error(
                             f"{source}:{line}: a mapping key must be a plain value, "
-                            f"got {brief(key)}"
+                            f"got {brief(key)}",
+                            value=key,
                         ) from None
                     if first is not None:
                         raise error(
                             f"{source}:{line}: duplicate key {brief(key)} "
-                            f"(first given on line {first}); each key may appear once"
+                            f"(first given on line {first}); each key may appear once",
+                            key=_key_text(key),
                         )
                     seen[key] = line
             return super().construct_mapping(node, deep)
@@ -318,7 +390,8 @@ def parse_yaml(
         if values > max_values:
             raise error(
                 f"{source}: holds more than {max_values} values once its aliases are expanded "
-                "(andar_py.limits.MAX_STRUCTURE_VALUES); a YAML alias bomb?"
+                "(andar_py.limits.MAX_STRUCTURE_VALUES); a YAML alias bomb?",
+                key="MAX_STRUCTURE_VALUES",
             )
         return loader.construct_document(node)
     except yaml.MarkedYAMLError as exc:
@@ -329,7 +402,8 @@ def parse_yaml(
         raise error(f"{source}: invalid YAML ({exc}) in this {what}") from None
     except RecursionError:
         raise error(
-            f"{source}: nested too deeply (andar_py.limits.MAX_NESTING_DEPTH = {max_depth})"
+            f"{source}: nested too deeply (andar_py.limits.MAX_NESTING_DEPTH = {max_depth})",
+            key="MAX_NESTING_DEPTH",
         ) from None
     finally:
         if loader is not None:
@@ -373,13 +447,16 @@ def parse_json(
         for k, v in items:
             if k in out:
                 raise error(
-                    f"{source}: duplicate key {brief(k)} in {what}; each key may appear once"
+                    f"{source}: duplicate key {brief(k)} in {what}; each key may appear once",
+                    key=_key_text(k),
                 )
             out[k] = v
         return out
 
     def constant(name: str) -> Any:
-        raise error(f"{source}: {name} is not JSON (non-finite numbers are not allowed)")
+        raise error(
+            f"{source}: {name} is not JSON (non-finite numbers are not allowed)", value=name
+        )
 
     try:
         obj = json.loads(text, object_pairs_hook=pairs, parse_constant=constant)
@@ -394,7 +471,8 @@ def parse_json(
         depth = _json_depth(obj, max_depth)
     if depth > max_depth:
         raise error(
-            f"{source}: nested deeper than {max_depth} levels (andar_py.limits.MAX_NESTING_DEPTH)"
+            f"{source}: nested deeper than {max_depth} levels (andar_py.limits.MAX_NESTING_DEPTH)",
+            key="MAX_NESTING_DEPTH",
         )
     return obj
 
@@ -411,13 +489,14 @@ def load_yaml(
     """Read (at most ``limit`` bytes of) ``path`` and :func:`parse_yaml` it."""
     data = read_limited(path, what=what, limit=limit, limit_name=limit_name, error=error)
     source = _path_text(path)
-    return parse_yaml(
-        _decode(data, source, what, error),
-        source,
-        what=what,
-        error=error,
-        constructors=constructors,
-    )
+    with _about_file(source):
+        return parse_yaml(
+            _decode(data, source, what, error),
+            source,
+            what=what,
+            error=error,
+            constructors=constructors,
+        )
 
 
 def load_json(
@@ -431,51 +510,23 @@ def load_json(
     """Read (at most ``limit`` bytes of) ``path`` and :func:`parse_json` it."""
     data = read_limited(path, what=what, limit=limit, limit_name=limit_name, error=error)
     source = _path_text(path)
-    return parse_json(_decode(data, source, what, error), source, what=what, error=error)
-
-
-# ---------------------------------------------------------------------------------------------
-# writing
-
-
-def _cannot_write(dest: Path, exc: Exception) -> FileAccessError:
-    return FileAccessError(f"cannot write {str(dest)!r}: {getattr(exc, 'strerror', None) or exc}")
-
-
-def _umask() -> int:
-    """The process umask (read without changing it for longer than the call)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    with _about_file(source):
+        return parse_json(_decode(data, source, what, error), source, what=what, error=error)
 
 
 @contextlib.contextmanager
-def atomic_open(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
-    """Open a temporary file beside ``path`` for binary writing; rename it over ``path`` on success.
-
-    On any exception the temporary file is removed and ``path`` is untouched. The file gets
-    the permissions a plain ``open(path, "wb")`` would (0666 less the umask), not
-    ``mkstemp``'s private 0600.
-    """
-    dest = Path(path)
+def _about_file(source: str) -> Iterator[None]:
+    """Fill the ``path`` field of the errors raised while parsing the file ``source``."""
     try:
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
-    except (OSError, ValueError) as exc:
-        raise _cannot_write(dest, exc) from None
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            yield fh
-            fh.flush()
-            os.fchmod(fh.fileno(), 0o666 & ~_umask())
-            os.fsync(fh.fileno())
-        os.replace(tmp, dest)
-    except BaseException as exc:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        if isinstance(exc, OSError):
-            raise _cannot_write(dest, exc) from exc
+        yield
+    except AndarError as exc:
+        if exc.path is None:
+            exc.path = source
         raise
+
+
+# ---------------------------------------------------------------------------------------------
+# writing (the atomic primitives live in andar_py._atomic)
 
 
 def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
@@ -514,70 +565,3 @@ def write_png_atomic(path: str | os.PathLike[str], image: Any) -> Path:
     if not ok:
         raise FormatError(f"OpenCV could not encode {str(path)!r} as PNG")
     return write_bytes_atomic(path, buf.tobytes())
-
-
-def _non_empty(folder: Path) -> bool:
-    try:
-        return any(folder.iterdir())
-    except OSError as exc:
-        raise _cannot_write(folder, exc) from None
-
-
-@contextlib.contextmanager
-def atomic_dir(path: str | os.PathLike[str], *, marker: str | None = None) -> Iterator[Path]:
-    """Yield a temporary folder beside ``path``; on success it replaces ``path`` whole.
-
-    An existing ``path`` is moved aside and deleted only after the new folder is in
-    place, so a failure at any point leaves either the old folder or the new one, and no
-    temporary folder. The folder gets a plain ``mkdir``'s permissions (0777 less the umask).
-
-    Parameters
-    ----------
-    path : path-like
-        The output folder.
-    marker : str, optional
-        A file every output of this kind holds (e.g. ``"manifest.json"``). An existing
-        non-empty ``path`` without it is not a previous output and is refused, so that
-        ``--out ~/Documents`` by mistake cannot replace a user's folder.
-
-    Raises
-    ------
-    FileAccessError
-        ``path`` exists and is not a folder, is a folder that is not a previous output,
-        or cannot be written.
-    """
-    dest = Path(path)
-    if os.path.lexists(dest) and not is_dir(dest):
-        raise FileAccessError(f"cannot write {str(dest)!r}: exists and is not a folder")
-    if marker is not None and is_dir(dest) and _non_empty(dest):
-        if not is_file(dest / marker):
-            raise FileAccessError(
-                f"refusing to replace {str(dest)!r}: a non-empty folder that is not a previous "
-                f"output (it has no {marker!r}); choose an empty or new folder"
-            )
-    try:
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
-    except (OSError, ValueError) as exc:
-        raise _cannot_write(dest, exc) from None
-    try:
-        yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    old: Path | None = None
-    try:
-        os.chmod(tmp, 0o777 & ~_umask())
-        if dest.exists():
-            old = dest.with_name(f".{dest.name}.old.{os.getpid()}")
-            os.replace(dest, old)
-        os.replace(tmp, dest)
-    except BaseException as exc:
-        if old is not None:
-            os.replace(old, dest)
-        shutil.rmtree(tmp, ignore_errors=True)
-        if isinstance(exc, OSError):
-            raise _cannot_write(dest, exc) from exc
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)

@@ -27,7 +27,10 @@ the bundle carries a time stamp, so the same inputs give byte-identical bundles.
 The bundle is built in a temporary folder beside ``DIR`` and renamed over it
 (:func:`andar_py._io.atomic_dir`): if any shader fails validation on the device, or anything
 else goes wrong, :class:`~andar_py.errors.ShaderError` (or another AndarError) is raised,
-nothing is left half-written and a previous bundle at ``DIR`` is untouched.
+nothing is left half-written and a previous bundle at ``DIR`` is untouched. ``DIR`` is checked
+before any work: it is replaced only if it is new, empty or an unchanged previous bundle —
+one whose ``.andar-output.json`` (the signed list of the files andar wrote, which Android's
+asset packager leaves out as a hidden file) still matches it; any other folder is refused.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ import hashlib
 import json
 import os
 import re
+import stat
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,7 +48,16 @@ from typing import Any
 import yaml
 
 from andar_py import __version__
-from andar_py._io import atomic_dir, load_json, load_yaml, write_bytes_atomic
+from andar_py._io import (
+    OUTPUT_MARKER,
+    as_path,
+    atomic_dir,
+    brief,
+    check_output_dir,
+    load_json,
+    load_yaml,
+    write_bytes_atomic,
+)
 from andar_py.camera import CameraParams
 from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
 from andar_py.glsl.source import MANIFEST_PATH, ShaderSource, load_manifest, load_source
@@ -67,6 +80,7 @@ __all__ = [
 BUNDLE_FORMAT = "andar-bundle"
 BUNDLE_FORMAT_VERSION = 1
 MANIFEST_NAME = "manifest.json"
+OUTPUT_KIND = "bundle"  # recorded in the bundle folder's signed marker
 _NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*\Z")
 
 
@@ -377,7 +391,8 @@ def build_bundle(
     Parameters
     ----------
     out : path
-        The bundle folder; replaced whole on success, untouched on failure.
+        The bundle folder; replaced whole on success, untouched on failure. It must be new,
+        empty or an unchanged previous bundle (checked before any work).
     device : str or DeviceProfile
         A profile name (``droid``, ``harmony``, ``xoom``, ...), a profile file or a profile.
     scene : path, optional
@@ -395,9 +410,14 @@ def build_bundle(
         A shader variant fails validation on the device (every failure is named).
     ProfileError, FormatError, SceneError, ConfigError
         Unknown device, unreadable camera / pattern, bad scene, bad marker argument.
+    FileAccessError
+        ``out`` cannot be written or is a folder that is not a previous bundle
+        (:func:`andar_py._io.check_output_dir` says which).
     """
     from andar_py.glsl.validate import resolve_profile
 
+    dest = as_path(out, what="bundle folder", key="out")
+    check_output_dir(dest, kind=OUTPUT_KIND)  # before any validation or copying
     profile = resolve_profile(device)
     cam = camera if isinstance(camera, CameraParams) else _load_camera(camera)
     entries: dict[str, MarkerEntry] = {}
@@ -406,8 +426,7 @@ def build_bundle(
         if m.name in entries:
             raise ConfigError(f"marker {m.name!r} given twice")
         entries[m.name] = m
-    dest = Path(out)
-    with atomic_dir(dest, marker="manifest.json") as tmp:
+    with atomic_dir(dest, kind=OUTPUT_KIND) as tmp:
         w = _Writer(tmp)
         n_prog, n_var, n_skip = _shader_files(
             w, profile, Path(programs) if programs is not None else None
@@ -462,49 +481,105 @@ def _load_camera(camera: str | os.PathLike[str] | None) -> CameraParams:
     return CameraParams.load(camera)
 
 
+def _bundle_file(root: Path, rel: str, mpath: str, i: int) -> Path:
+    """The file a manifest entry names, refusing names that leave the bundle."""
+    parts = rel.split("/")
+    if (
+        not rel
+        or rel.startswith("/")
+        or "\\" in rel
+        or "\0" in rel
+        or any(part in ("", ".", "..") for part in parts)
+        or os.path.isabs(rel)
+    ):
+        raise FormatError(
+            f"{mpath!r}: files[{i}].path {brief(rel)} is not a relative '/'-separated path "
+            "inside the bundle",
+            path=mpath,
+            key=f"files[{i}].path",
+            value=rel,
+        )
+    return root.joinpath(*parts)
+
+
+def _check_entry(root: Path, real_root: str, p: Path, f: dict[str, Any]) -> str | None:
+    """What is wrong with the bundle file ``p`` (manifest entry ``f``), or None."""
+    rel = f["path"]
+    try:
+        st = os.lstat(p)
+    except OSError:
+        return f"{rel!r} is missing"
+    real = os.path.realpath(p)
+    if not real.startswith(real_root.rstrip(os.sep) + os.sep):
+        return f"{rel!r} leads outside the bundle"
+    if stat.S_ISLNK(st.st_mode) or not stat.S_ISREG(st.st_mode):
+        return f"{rel!r} is not a regular file"
+    size = f.get("size")
+    if not isinstance(size, int) or isinstance(size, bool) or size < 0:
+        return f"{rel!r}: manifest size {brief(size)} is not a byte count"
+    if st.st_size != size:
+        return f"{rel!r} is {st.st_size} bytes, manifest says {size}"
+    with open(p, "rb") as fh:
+        data = fh.read(size + 1)
+    if _sha256(data) != f.get("sha256"):
+        return f"{rel!r} sha256 {_sha256(data)} != manifest {brief(f.get('sha256'))}"
+    return None
+
+
 def verify_bundle(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Check a bundle against its ``manifest.json``; return the manifest.
 
+    Only files inside the bundle are read: a manifest entry whose path is absolute, holds
+    ``..`` or leads outside the bundle through a link is refused, and links and special files
+    (pipes, devices) are never read.
+
     Raises
     ------
+    ConfigError
+        ``path`` is not a path.
     FormatError
-        Missing or unreadable manifest, a listed file missing, a size or sha256 mismatch, or a
-        file present that the manifest does not list (each problem named).
+        Missing or unreadable manifest, an entry naming a file outside the bundle, a listed
+        file missing or not a regular file, a size or sha256 mismatch, or a file present that
+        the manifest does not list (each problem named).
     """
-    root = Path(path)
+    root = as_path(path, what="bundle folder", key="path")
     mpath = root / MANIFEST_NAME
+    where = str(mpath)
     manifest = load_json(mpath, what=f"bundle {MANIFEST_NAME}")
     if not isinstance(manifest, dict) or manifest.get("format") != BUNDLE_FORMAT:
-        raise FormatError(f"{str(mpath)!r} is not an {BUNDLE_FORMAT!r} manifest")
+        raise FormatError(f"{where!r} is not an {BUNDLE_FORMAT!r} manifest", path=where)
     entries = manifest.get("files", [])
     if not isinstance(entries, list):
-        raise FormatError(f"{str(mpath)!r}: 'files' must be a list, got {entries!r}")
+        raise FormatError(
+            f"{where!r}: 'files' must be a list, got {brief(entries)}",
+            path=where,
+            key="files",
+            value=entries,
+        )
+    real_root = os.path.realpath(root)
     problems: list[str] = []
     listed: set[str] = set()
     for i, f in enumerate(entries):
         if not isinstance(f, dict) or not isinstance(f.get("path"), str):
             raise FormatError(
-                f"{str(mpath)!r}: files[{i}] must be {{'path': str, 'sha256', 'size'}}, got {f!r}"
+                f"{where!r}: files[{i}] must be {{'path': str, 'sha256', 'size'}}, got {brief(f)}",
+                path=where,
+                key=f"files[{i}]",
+                value=f,
             )
-        rel = f["path"]
-        listed.add(rel)
-        p = root / rel
-        try:
-            data = p.read_bytes()
-        except OSError:
-            problems.append(f"{rel!r} is missing")
-            continue
-        if len(data) != f.get("size"):
-            problems.append(f"{rel!r} is {len(data)} bytes, manifest says {f.get('size')!r}")
-        elif _sha256(data) != f.get("sha256"):
-            problems.append(f"{rel!r} sha256 {_sha256(data)} != manifest {f.get('sha256')!r}")
-    present = {p.relative_to(root).as_posix() for p in root.rglob("*") if p.is_file()} - {
-        MANIFEST_NAME
-    }
+        p = _bundle_file(root, f["path"], where, i)
+        listed.add(f["path"])
+        problem = _check_entry(root, real_root, p, f)
+        if problem is not None:
+            problems.append(problem)
+    present = {
+        p.relative_to(root).as_posix() for p in root.rglob("*") if p.is_symlink() or not p.is_dir()
+    } - {MANIFEST_NAME, OUTPUT_MARKER}
     for extra in sorted(present - listed):
         problems.append(f"{extra!r} is not in the manifest")
     if problems:
         raise FormatError(
-            f"bundle {str(root)!r} does not match its manifest: " + "; ".join(problems)
+            f"bundle {str(root)!r} does not match its manifest: " + "; ".join(problems),
+            path=str(root),
         )
     return manifest

@@ -365,8 +365,8 @@ def test_no_library_or_cli_code_writes_a_file_except_through_the_atomic_helpers(
     offenders = []
     for root in _SOURCE_ROOTS:
         for path in sorted((repo / root).rglob("*.py")):
-            if path.name == "_io.py" and path.parent.name == "andar_py":
-                continue
+            if path.name in ("_io.py", "_atomic.py") and path.parent.name == "andar_py":
+                continue  # the atomic helpers themselves
             offenders += _writes_in(path)
     assert offenders == [], "writes that bypass andar_py._io:\n" + "\n".join(offenders)
 

@@ -4,7 +4,9 @@ Renders a reflective sphere, a refractive sphere, and both beside a diffuse cube
 synthetic Hiro frame (:func:`andar_py.bench.synth.default_frame`), writes
 ``<scene>.png``, ``<scene>.yaml`` (the scene, ready for ``andar render``), ``frame.png`` and
 ``summary.json`` / ``summary.txt`` (passes and modelled FPS per device) into ``--out``
-(default ``andar_out/``, replaced atomically), and prints the paths. Needs nothing but the
+(default ``andar_out/``), and prints the paths. The folder is checked before anything is
+rendered and replaced atomically, and only if it is new, empty or an unchanged previous
+``andar demo`` output (:func:`andar_py._io.check_output_dir`). Needs nothing but the
 installed package. Then, e.g.::
 
     andar render andar_out/mixed.yaml --frame andar_out/frame.png --device droid --out droid.png
@@ -19,6 +21,7 @@ from pathlib import Path
 HELP = "render the bundled reflective/refractive scenes on the bundled Hiro frame"
 
 DEFAULT_OUT = "andar_out"
+OUTPUT_KIND = "demo"  # recorded in the output folder's signed marker
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -30,22 +33,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import yaml
 
-    from .._io import atomic_dir, write_png_atomic, write_text_atomic
+    from .._io import atomic_dir, check_output_dir, write_png_atomic, write_text_atomic
     from .._output import emit_json
     from ..bench.synth import default_camera, default_frame
     from ..render import Renderer
     from ..scene.bundled import BUNDLED_SCENES, bundled_scene
     from .render import cost_summary, track_and_render
 
+    out_dir = Path(args.out)
+    check_output_dir(out_dir, kind=OUTPUT_KIND)  # before the (seconds of) rendering
     synth = default_frame()
     frame = synth.image.copy()
     h, w = frame.shape[:2]
     camera = default_camera()
-    out_dir = Path(args.out)
     summary: dict[str, dict] = {}
     with (
         Renderer(args.device, (w, h), args.mode) as renderer,
-        atomic_dir(out_dir, marker="summary.json") as tmp,
+        atomic_dir(out_dir, kind=OUTPUT_KIND) as tmp,
     ):
         write_png_atomic(tmp / "frame.png", frame)
         for name in BUNDLED_SCENES:

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from andar_py._io import OUTPUT_MARKER
 from andar_py.camera import CameraParams
 from andar_py.cli import main as andar_main
 from andar_py.data import data_path
@@ -59,7 +60,8 @@ def test_manifest_lists_every_file_with_a_matching_sha256(droid_bundle: Path) ->
     on_disk = {
         p.relative_to(droid_bundle).as_posix() for p in droid_bundle.rglob("*") if p.is_file()
     }
-    assert on_disk - {"manifest.json"} == set(listed)
+    # the output marker signs the folder, manifest included, so the manifest cannot list it
+    assert on_disk - {"manifest.json", OUTPUT_MARKER} == set(listed)
     for rel, f in listed.items():
         data = (droid_bundle / rel).read_bytes()
         assert hashlib.sha256(data).hexdigest() == f["sha256"] and len(data) == f["size"]
