@@ -401,3 +401,157 @@ def test_a_frame_that_is_no_image_gives_one_stderr_line_at_the_fd_level(capfd):
     err = capfd.readouterr().err
     assert code == 2
     assert len(err.splitlines()) == 1, err
+
+
+# --------------------------------------------------------------------------- process-wide settings
+
+
+def _run_script(argv, cwd, **env) -> subprocess.CompletedProcess:
+    full_env = {**os.environ, "PYTHONWARNINGS": "ignore", **env}
+    for name in [k for k, v in env.items() if v is None]:
+        full_env.pop(name)
+    return subprocess.run(
+        [*_andar(), *argv], capture_output=True, timeout=120, cwd=cwd, env=full_env
+    )
+
+
+_ASCII_LOCALES = {
+    "PYTHONIOENCODING=ascii": {"PYTHONIOENCODING": "ascii"},
+    # the C locale without Python's UTF-8 coercion: stdout is really ASCII
+    "LC_ALL=C": {
+        "LC_ALL": "C",
+        "PYTHONCOERCECLOCALE": "0",
+        "PYTHONUTF8": "0",
+        "PYTHONIOENCODING": None,
+    },
+}
+
+
+@pytest.fixture(scope="module")
+def non_ascii_frame(tmp_path_factory) -> Path:
+    from andar_py.bench import default_frame
+
+    d = tmp_path_factory.mktemp("non-ascii")
+    frame = d / "caf\u00e9_\u30de\u30fc\u30ab\u30fc.png"
+    cv2.imwrite(str(frame), default_frame().image)
+    return frame
+
+
+def test_output_never_fails_on_the_stream_encoding(non_ascii_frame):
+    # a name the encoding cannot hold is printed as escapes, not a UnicodeEncodeError
+    env = _ASCII_LOCALES["PYTHONIOENCODING=ascii"]
+    argv = ["track", non_ascii_frame.name, "--camera", CAMERA, "--marker", f"hiro={HIRO}"]
+    proc = _run_script(argv, non_ascii_frame.parent, **env)
+    assert proc.returncode == 0, proc.stderr.decode()
+    assert proc.stdout.decode("ascii").startswith("caf\\xe9_\\u30de"), proc.stdout
+    assert proc.stderr == b""
+
+
+@pytest.mark.parametrize("locale", sorted(_ASCII_LOCALES))
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["track", "nicht-da-\u00fc.png", "--camera", CAMERA, "--marker", f"hiro={HIRO}"],
+        ["devices", "--json", "\u00e9cran"],
+        ["bundle", "--device", "r\u00e9el", "--out", "b\u00fcndel"],
+    ],
+    ids=["track-missing-frame", "devices-json", "bundle-unknown-device"],
+)
+def test_errors_naming_non_ascii_values_are_one_line_under_ascii_locales(locale, argv, tmp_path):
+    proc = _run_script(argv, tmp_path, **_ASCII_LOCALES[locale])
+    err = proc.stderr.decode("ascii")  # nothing but ASCII reaches an ASCII stream
+    assert proc.returncode == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    if "--json" in argv:  # (under LC_ALL=C the name arrives as surrogate escapes)
+        assert "cran'" in json.loads(proc.stdout)["error"]["message"]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_native_libraries_print_nothing_before_the_error(tmp_path):
+    from andar_py.bench import default_frame
+
+    ok, png = cv2.imencode(".png", default_frame().image)
+    (tmp_path / "truncated.png").write_bytes(png.tobytes()[:3000])
+    (tmp_path / "broken.mp4").write_bytes(b"\x00\x00\x00\x18ftypmp42" + bytes(range(256)) * 4)
+    scene = tmp_path / "scene.yaml"
+    scene.write_text("objects: []\n")
+    cv2.imwrite(str(tmp_path / "frame.png"), np.full((48, 64, 3), 127, np.uint8))
+    cases = [
+        (["track", "truncated.png", "--camera", CAMERA, "--marker", f"hiro={HIRO}"], {}),
+        (["track", "broken.mp4", "--camera", CAMERA, "--marker", f"hiro={HIRO}"], {}),
+        # Mesa's libEGL warns about a driver it cannot load, then the context fails
+        (
+            ["render", "scene.yaml", "--frame", "frame.png", "--out", "r.png"],
+            {"GALLIUM_DRIVER": "bogus"},
+        ),
+    ]
+    for argv, env in cases:
+        clean = {k: None for k in ("OPENCV_LOG_LEVEL", "OPENCV_FFMPEG_LOGLEVEL", "EGL_LOG_LEVEL")}
+        proc = _run_script(argv, tmp_path, **clean, **env)
+        err = proc.stderr.decode()
+        assert proc.returncode == 2, (argv, err)
+        assert len(err.splitlines()) == 1 and err.startswith(f"andar {argv[0]}: error"), err
+
+
+def test_a_log_level_the_user_set_is_kept(tmp_path):
+    from andar_py.cli import NATIVE_LOG_LEVELS, _quiet_native_logging
+
+    saved = {k: os.environ.get(k) for k in NATIVE_LOG_LEVELS}
+    try:
+        os.environ["EGL_LOG_LEVEL"] = "debug"
+        os.environ.pop("OPENCV_FFMPEG_LOGLEVEL", None)
+        _quiet_native_logging()
+        assert os.environ["EGL_LOG_LEVEL"] == "debug"
+        assert os.environ["OPENCV_FFMPEG_LOGLEVEL"] == NATIVE_LOG_LEVELS["OPENCV_FFMPEG_LOGLEVEL"]
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def test_main_restores_the_callers_signal_handlers_and_streams(capsys):
+    import signal
+
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    errors = (sys.stdout.errors, sys.stderr.errors)
+    assert main(["devices", "--json"]) == 0
+    capsys.readouterr()
+    assert {s: signal.getsignal(s) for s in before} == before
+    assert (sys.stdout.errors, sys.stderr.errors) == errors
+
+
+def test_running_out_of_memory_is_one_line(monkeypatch, capsys):
+    import andar_py.commands.devices as devices
+
+    def exhausted(args):
+        raise MemoryError("Unable to allocate 12.0 GiB")
+
+    monkeypatch.setattr(devices, "run", exhausted)
+    assert main(["devices", "--json"]) == 2
+    out, err = capsys.readouterr()
+    assert err == "andar devices: error: out of memory (Unable to allocate 12.0 GiB)\n"
+    assert json.loads(out)["error"]["type"] == "MemoryError"
+
+
+def test_an_os_error_reports_its_path_as_a_field(monkeypatch, capsys):
+    import andar_py.commands.devices as devices
+
+    def unreadable(args):
+        raise PermissionError(13, "Permission denied", "/srv/profiles/x.yaml")
+
+    monkeypatch.setattr(devices, "run", unreadable)
+    assert main(["devices", "--json"]) == 2
+    out, err = capsys.readouterr()
+    assert json.loads(out)["error"]["path"] == "/srv/profiles/x.yaml"
+    assert err == "andar devices: error: '/srv/profiles/x.yaml': Permission denied\n"
+
+
+def test_a_refused_output_folder_reports_its_path_as_a_field(tmp_path, capsys):
+    user = tmp_path / "webapp"
+    user.mkdir()
+    (user / "manifest.json").write_text("{}\n")
+    assert main(["bundle", "--json", "--device", "xoom", "--out", str(user)]) == 2
+    error = json.loads(capsys.readouterr().out)["error"]
+    assert error["type"] == "FileAccessError" and error["path"] == str(user)
