@@ -10,6 +10,7 @@ up, so there only a hidden ``.*.tmp`` may remain, never a partial file under the
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import signal
@@ -140,7 +141,9 @@ def _kill_script(out: Path, scene: Path, frame: Path) -> str:
     )
 
 
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
+@pytest.mark.parametrize(
+    "sig", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM], ids=["SIGKILL", "SIGINT", "SIGTERM"]
+)
 def test_render_png_survives_the_process_being_killed_mid_write(sig, scene_and_frame, tmp_path):
     scene, frame = scene_and_frame
     out_dir = tmp_path / "out"
@@ -164,9 +167,9 @@ def test_render_png_survives_the_process_being_killed_mid_write(sig, scene_and_f
             proc.wait()
     after = snapshot(out_dir)
     assert after["render.png"] == before["render.png"], "the previous PNG was damaged"
-    if sig == signal.SIGINT:
-        # KeyboardInterrupt runs the cleanup: exit 130 and nothing left behind
-        assert proc.returncode == 130, proc.stderr.read()
+    if sig in (signal.SIGINT, signal.SIGTERM):
+        # both unwind like KeyboardInterrupt: exit 128 + signal, nothing left behind
+        assert proc.returncode == 128 + sig, proc.stderr.read()
         assert after == before and leftovers(out_dir) == []
     else:
         # nothing can clean up after SIGKILL: only a hidden temporary file may remain
@@ -392,3 +395,151 @@ def test_folder_outputs_never_replace_a_regular_file(argv, tmp_path, capsys):
     assert len(err.splitlines()) == 1 and "notes.txt" in err, err
     assert target.is_file() and target.read_text() == "my notes\n"
     assert leftovers(tmp_path) == []
+
+
+# --------------------------------------------------------------------------- stop signals
+
+
+def _bundle_kill_script(out: Path, nth_write: int) -> str:
+    # the child blocks inside its nth file write (after the bytes, before the rename), with the
+    # validator's glslang scratch folder already made
+    return (
+        "import os, sys, time\n"
+        "import andar_py._atomic as atomic\n"
+        "real, calls = os.fsync, []\n"
+        "def slow(fd):\n"
+        "    calls.append(fd)\n"
+        f"    if len(calls) == {nth_write}:\n"
+        "        print('WRITING', flush=True)\n"
+        "        time.sleep(60)\n"
+        "    return real(fd)\n"
+        "atomic.os.fsync = slow\n"
+        "from andar_py.cli import main\n"
+        f"sys.exit(main(['bundle', '--device', 'xoom', '--out', {str(out)!r}]))\n"
+    )
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
+@pytest.mark.parametrize("nth_write", [1, 12])
+def test_a_stop_signal_mid_bundle_leaves_the_previous_bundle_and_no_scratch(
+    sig, nth_write, tmp_path
+):
+    out = tmp_path / "work" / "bundle"
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    assert main(["bundle", "--device", "xoom", "--out", str(out)]) == 0
+    before = snapshot(out)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _bundle_kill_script(out, nth_write)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "TMPDIR": str(scratch)},
+    )
+    try:
+        line = proc.stdout.readline()
+        assert line.strip() == "WRITING", proc.stderr.read()
+        assert any(p.name.startswith("andar-glslang-") for p in scratch.iterdir())
+        proc.send_signal(sig)
+        proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    err = proc.stderr.read()
+    assert proc.returncode == 128 + sig, err
+    assert err == f"andar: stopped by {signal.Signals(sig).name}\n"
+    assert snapshot(out) == before
+    assert leftovers(out.parent) == [] and list(scratch.iterdir()) == []
+
+
+# --------------------------------------------------------------------------- destinations
+
+
+def _work_must_not_start(monkeypatch) -> None:
+    """Fail the test if demo or bundle start their work (rendering, validating)."""
+    import andar_py.glsl.validate as validate
+    import andar_py.render as render
+
+    def started(*args, **kwargs):
+        raise AssertionError("the work started before the destination was checked")
+
+    monkeypatch.setattr(render, "Renderer", started)
+    monkeypatch.setattr(validate, "resolve_profile", started)
+
+
+_FOLDER_COMMANDS = {
+    "demo": (["demo", "--device", "xoom", "--out"], "summary.json"),
+    "bundle": (["bundle", "--device", "xoom", "--out"], "manifest.json"),
+}
+
+
+@pytest.mark.parametrize("cmd", sorted(_FOLDER_COMMANDS))
+def test_a_user_folder_holding_the_outputs_file_name_is_refused_before_any_work(
+    cmd, tmp_path, monkeypatch, capsys
+):
+    argv, name = _FOLDER_COMMANDS[cmd]
+    user = tmp_path / "my-app"
+    user.mkdir()
+    (user / name).write_text('{"name": "my web app"}\n')
+    (user / "index.html").write_text("<html>years of work</html>\n")
+    before = snapshot(user)
+    _work_must_not_start(monkeypatch)
+    assert main([*argv, str(user)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "refusing to replace" in err and "my-app" in err, err
+    assert snapshot(user) == before and leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("cmd", sorted(_FOLDER_COMMANDS))
+@pytest.mark.parametrize("given", [".", "..", "./"])
+def test_the_current_folder_as_out_is_refused_before_any_work(
+    cmd, given, tmp_path, monkeypatch, capsys
+):
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "notes.txt").write_text("mine\n")
+    monkeypatch.chdir(work)
+    _work_must_not_start(monkeypatch)
+    argv, _ = _FOLDER_COMMANDS[cmd]
+    assert main([*argv, given]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "current folder" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["work"]
+    assert sorted(p.name for p in work.iterdir()) == ["notes.txt"]
+
+
+def test_a_linked_out_replaces_the_linked_bundle_and_keeps_the_link(tmp_path):
+    real = tmp_path / "sdcard" / "bundle"
+    assert main(["bundle", "--device", "xoom", "--out", str(real)]) == 0
+    link = tmp_path / "out"
+    link.symlink_to(real)
+    assert main(["bundle", "--device", "droid", "--out", str(link)]) == 0
+    assert link.is_symlink() and link.resolve() == real.resolve()
+    assert json.loads((real / "manifest.json").read_text())["device"] == "droid"
+    assert leftovers(tmp_path) == [] and leftovers(real.parent) == []
+
+
+def test_a_read_only_previous_bundle_is_refused_before_any_work(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "bundle"
+    assert main(["bundle", "--device", "xoom", "--out", str(out)]) == 0
+    before = snapshot(out)
+    out.chmod(0o555)
+    try:
+        _work_must_not_start(monkeypatch)
+        assert main(["bundle", "--device", "xoom", "--out", str(out)]) == 2
+    finally:
+        out.chmod(0o755)
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "read-only" in err, err
+    assert snapshot(out) == before and leftovers(tmp_path) == []
+
+
+def test_a_previous_demo_output_is_replaced_and_an_edited_one_is_kept(demo_output, tmp_path):
+    out, before = _prepare(demo_output, tmp_path)
+    assert main(["demo", "--device", "xoom", "--out", str(out)]) == 0
+    assert set(snapshot(out)) == set(before) and leftovers(tmp_path) == []
+    (out / "summary.txt").write_text("my own notes on the run\n")
+    edited = snapshot(out)
+    assert main(["demo", "--device", "xoom", "--out", str(out)]) == 2
+    assert snapshot(out) == edited
