@@ -236,6 +236,19 @@ def _decode(data: bytes, source: str, what: str, error: type[AndarError]) -> str
         ) from None
 
 
+def _text_arg(text: Any, source: str, what: str, error: type[AndarError]) -> str:
+    """The text handed to a parser: ``str``, or UTF-8 ``bytes``; anything else a ConfigError."""
+    if isinstance(text, str):
+        return text
+    if isinstance(text, (bytes, bytearray, memoryview)):
+        return _decode(bytes(text), source, what, error)
+    raise ConfigError(
+        f"{source}: the {what} text must be str or bytes, got {type(text).__name__} {brief(text)}",
+        key="text",
+        value=text,
+    )
+
+
 def _yaml_loader(
     source: str,
     error: type[AndarError],
@@ -339,7 +352,7 @@ def _expanded_values(root: Any, cap: int) -> int | None:
 
 
 def parse_yaml(
-    text: str,
+    text: str | bytes,
     source: str,
     *,
     what: str = "YAML file",
@@ -352,7 +365,8 @@ def parse_yaml(
 
     Parameters
     ----------
-    text : str
+    text : str or bytes
+        The document (bytes must be UTF-8).
     source : str
         The file name (or ``<scene>``) every message starts with.
     what : str
@@ -375,9 +389,12 @@ def parse_yaml(
     ``error``
         Invalid YAML (with the line), a duplicate key, more than one document, nesting past
         ``max_depth`` or more than ``max_values`` values after alias expansion.
+    ConfigError
+        ``text`` is neither ``str`` nor UTF-8 ``bytes``.
     """
     import yaml
 
+    text = _text_arg(text, source, what, error)
     loader = None
     try:
         loader = _yaml_loader(source, error, constructors or {}, max_depth)(text)
@@ -429,7 +446,7 @@ def _json_depth(obj: Any, max_depth: int) -> int:
 
 
 def parse_json(
-    text: str,
+    text: str | bytes,
     source: str,
     *,
     what: str = "JSON file",
@@ -439,8 +456,11 @@ def parse_json(
     """The one JSON reader: no duplicate keys, no NaN/Infinity, bounded nesting.
 
     Raises ``error`` naming ``source`` and the line for invalid JSON, a duplicate key, a
-    non-finite constant or nesting past ``max_depth``.
+    non-finite constant or nesting past ``max_depth``, and ConfigError when ``text`` is neither
+    ``str`` nor UTF-8 ``bytes``.
     """
+
+    text = _text_arg(text, source, what, error)
 
     def pairs(items: list[tuple[str, Any]]) -> dict[str, Any]:
         out: dict[str, Any] = {}
@@ -533,7 +553,7 @@ def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically and return the path."""
     with atomic_open(path) as fh:
         fh.write(data)
-    return Path(path)
+    return as_path(path, what="output file")
 
 
 def write_text_atomic(path: str | os.PathLike[str], text: str) -> Path:

@@ -1,0 +1,284 @@
+"""Every public loader and entry point answers a wrong-typed argument with an AndarError.
+
+A caller who passes ``None``, a number, ``bytes``, a list or a name holding a NUL byte where a
+path (or a trace, a frame, a scene, a profile) belongs must get an :class:`AndarError` that
+says what it got — never a ``TypeError`` / ``AttributeError`` from deep inside, and never
+``open(5)`` reading file descriptor 5. ``bytes`` names are paths too (the OS's own type for
+names that are not UTF-8): a reader given the name of a missing file fails as for any missing
+file, a writer writes the file.
+
+Entries marked ``xfail(strict=True)`` are known faults in modules owned elsewhere (each reason
+says where the argument is used before any check); the strict mark turns into a failure the
+moment one is fixed, so that its mark is removed and the probe guards it from then on.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import pytest
+
+import andar_py as ar
+from andar_py import _io
+from andar_py._io import brief
+from andar_py.data import data_path
+from andar_py.errors import AndarError
+
+from ._guards import time_limit
+
+NUL = "bad\0name.yaml"
+# relative: the test runs in its own temporary folder (a writer given it must write there)
+BYTES_NAME = "caf\udce9-andar.bin"  # a Latin-1 name under a UTF-8 locale
+MISSING_BYTES = os.fsencode(BYTES_NAME)
+PATH_VALUES = {
+    "None": None,
+    "int": 5,
+    "float": 3.5,
+    "bytes": MISSING_BYTES,
+    "NUL": NUL,
+    "list": ["a.yaml"],
+}
+
+
+def _needle(value: Any) -> str:
+    """What the message must mention: the value, its type, or (for bytes) the name it spells."""
+    if isinstance(value, bytes):
+        return re.escape("caf")
+    if value == NUL:
+        return r"NUL|\\x00|null"
+    return f"{re.escape(type(value).__name__)}|{re.escape(brief(value))}"
+
+
+def _fault(where: str, *types: type[BaseException]) -> pytest.MarkDecorator:
+    return pytest.mark.xfail(
+        strict=True,
+        raises=types or (TypeError, AttributeError),
+        reason=f"known fault, not in this room: {where}",
+    )
+
+
+_CAMERA = "camera.py: CameraParams.load/save call Path(path) before _io.as_path"
+_PATTERN = "tracking/patterns.py: Pattern.load calls Path(path) before _io.as_path"
+_SCENE = "scene/scene.py: Scene.load calls Path(path) before _io.as_path"
+_TRACE = "device/trace.py: FrameTrace.load/save call Path(path) before _io.as_path"
+_GLSL = "glsl/source.py: load_manifest/load_source call Path(path) before _io.as_path"
+_VALIDATE = "glsl/validate.py: validate_shader resolves the name with Path() first"
+
+
+def _camera():
+    return ar.CameraParams.load(data_path("camera_para.dat")).resized(64, 48)
+
+
+def _pattern():
+    return ar.Pattern.load(data_path("patt.hiro"))
+
+
+def _trace():
+    from andar_py.device import TraceBuilder
+
+    b = TraceBuilder(meta={"size": (64, 48)})
+    b.draw("diffuse", fragments=100, cycles_per_fragment=4.0)
+    return b.build()
+
+
+def _bundle_verify(v: Any) -> Any:
+    from android_bridge.bundle import verify_bundle
+
+    return verify_bundle(v)
+
+
+def _bundle_build(v: Any) -> Any:
+    from android_bridge.bundle import build_bundle
+
+    return build_bundle(v, "xoom")
+
+
+# writers: given a bytes name they write it (or, checking only, accept it and write nothing)
+WRITERS = {
+    "CameraParams.save": [BYTES_NAME],
+    "Pattern.save": [BYTES_NAME],
+    "FrameTrace.save": [BYTES_NAME],
+    "_io.write_bytes_atomic": [BYTES_NAME],
+    "build_bundle": [BYTES_NAME],
+    "_io.check_output_dir": [],
+}
+
+# (id, call, {value id: known-fault reason}) for every loader that takes a path
+PATH_TAKERS: list[tuple[str, Callable[[Any], Any], dict[str, str]]] = [
+    (
+        "CameraParams.load",
+        ar.CameraParams.load,
+        dict.fromkeys(("None", "int", "float", "bytes", "list"), _CAMERA),
+    ),
+    (
+        "CameraParams.save",
+        lambda v: _camera().save(v),
+        dict.fromkeys(("None", "int", "float", "bytes", "list"), _CAMERA),
+    ),
+    (
+        "Pattern.load",
+        ar.Pattern.load,
+        dict.fromkeys(("None", "int", "float", "bytes", "list"), _PATTERN),
+    ),
+    ("Pattern.save", lambda v: _pattern().save(v), {}),
+    ("Scene.load", ar.Scene.load, dict.fromkeys(("None", "int", "float", "bytes", "list"), _SCENE)),
+    ("load_profile", ar.load_profile, {}),
+    (
+        "FrameTrace.load",
+        ar.FrameTrace.load,
+        dict.fromkeys(("None", "int", "float", "bytes", "list"), _TRACE),
+    ),
+    (
+        "FrameTrace.save",
+        lambda v: _trace().save(v),
+        dict.fromkeys(("None", "int", "float", "bytes", "list"), _TRACE),
+    ),
+    (
+        "validate_shader",
+        ar.validate_shader,
+        dict.fromkeys(("None", "int", "float", "bytes", "list"), _VALIDATE),
+    ),
+    ("verify_bundle", _bundle_verify, {}),
+    ("build_bundle", _bundle_build, {}),
+    ("_io.load_yaml", lambda v: _io.load_yaml(v, what="scene file"), {}),
+    ("_io.load_json", lambda v: _io.load_json(v, what="trace"), {}),
+    ("_io.write_bytes_atomic", lambda v: _io.write_bytes_atomic(v, b"x"), {}),
+    ("_io.check_output_dir", _io.check_output_dir, {}),
+]
+
+
+def _load_manifest(v: Any) -> Any:
+    from andar_py.glsl.source import load_manifest
+
+    return load_manifest(v)
+
+
+def _load_source(v: Any) -> Any:
+    from andar_py.glsl.source import load_source
+
+    return load_source(v)
+
+
+PATH_TAKERS += [
+    # None is load_manifest's default (the shipped programs.yaml), not a wrong type
+    ("load_manifest", _load_manifest, {k: _GLSL for k in ("int", "float", "bytes", "list")}),
+    ("load_source", _load_source, dict.fromkeys(("None", "int", "float", "bytes", "list"), _GLSL)),
+]
+
+
+def _path_cases():
+    for name, fn, faults in PATH_TAKERS:
+        for vid, value in PATH_VALUES.items():
+            if name == "load_manifest" and value is None:
+                continue
+            marks = [_fault(faults[vid])] if vid in faults else []
+            yield pytest.param(name, fn, value, id=f"{name}({vid})", marks=marks)
+
+
+@pytest.mark.parametrize("name, call, value", list(_path_cases()))
+def test_a_loader_given_something_that_is_not_a_usable_path_raises_an_andar_error(
+    name, call, value, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)  # a writer that accepted the value writes here, not in the repo
+    with time_limit(30.0, what="loader"):
+        if isinstance(value, bytes) and name in WRITERS:
+            call(value)
+            assert sorted(os.listdir(tmp_path)) == WRITERS[name]
+        else:
+            with pytest.raises(AndarError, match=_needle(value)):
+                call(value)
+    assert not any(p.startswith(".") for p in os.listdir(tmp_path))
+
+
+def _frame():
+    return np.zeros((48, 64, 3), np.uint8)
+
+
+# (id, call, known fault or None) for the other entry points' arguments
+OTHER_CASES: list[tuple[str, Callable[[], Any], str | None]] = [
+    (
+        "estimate(None)",
+        lambda: ar.estimate(None, "droid"),
+        "device/cost.py: estimate reads trace.events unchecked",
+    ),
+    (
+        "estimate(int)",
+        lambda: ar.estimate(5, "droid"),
+        "device/cost.py: estimate reads trace.events unchecked",
+    ),
+    ("estimate(profile=int)", lambda: ar.estimate(_trace(), 5), None),
+    ("Tracker(camera=None)", lambda: ar.Tracker(None, []), None),
+    ("Tracker(specs=[int])", lambda: ar.Tracker(_camera(), [5]), None),
+    (
+        "Tracker.process(None)",
+        lambda: ar.Tracker(_camera(), [ar.MarkerSpec("hiro", _pattern())]).process(None),
+        None,
+    ),
+    (
+        "Tracker.process(str)",
+        lambda: ar.Tracker(_camera(), [ar.MarkerSpec("hiro", _pattern())]).process("frame.png"),
+        None,
+    ),
+    ("MarkerSpec(name=None)", lambda: ar.MarkerSpec(None, _pattern()), None),
+    ("MarkerSpec(pattern=None)", lambda: ar.MarkerSpec("hiro", None), None),
+    ("MarkerSpec(size_mm=str)", lambda: ar.MarkerSpec("hiro", _pattern(), size_mm="big"), None),
+    (
+        "Pattern.parse(None)",
+        lambda: ar.Pattern.parse(None),
+        "tracking/patterns.py: Pattern.parse converts text unchecked",
+    ),
+    (
+        "Pattern.image(str)",
+        lambda: _pattern().image("x"),
+        "tracking/patterns.py: Pattern.image uses the index unchecked",
+    ),
+    (
+        "Pattern.image(None)",
+        lambda: _pattern().image(None),
+        "tracking/patterns.py: Pattern.image uses the index unchecked",
+    ),
+    ("Scene.from_dict(None)", lambda: ar.Scene.from_dict(None), None),
+    ("Scene.from_dict(int)", lambda: ar.Scene.from_dict(5), None),
+    (
+        "CameraParams.from_dat_bytes(None)",
+        lambda: ar.CameraParams.from_dat_bytes(None),
+        "camera.py: from_dat_bytes takes len() of its argument unchecked",
+    ),
+    ("CameraParams.from_dict(None)", lambda: ar.CameraParams.from_dict(None), None),
+    ("CameraParams.resized(str)", lambda: _camera().resized("a", 1), None),
+    ("FrameTrace.loads(None)", lambda: ar.FrameTrace.loads(None), None),
+    ("FrameTrace.loads(int)", lambda: ar.FrameTrace.loads(5), None),
+    ("FrameTrace.from_json(None)", lambda: ar.FrameTrace.from_json(None), None),
+    ("validate_shader(device=int)", lambda: ar.validate_shader("reflection.frag", device=5), None),
+    (
+        "validate_shader(defines=int)",
+        lambda: ar.validate_shader("reflection.frag", defines=5),
+        "glsl: validate_shader iterates defines unchecked",
+    ),
+    ("_io.parse_yaml(None)", lambda: _io.parse_yaml(None, "<x>"), None),
+    ("_io.parse_json(int)", lambda: _io.parse_json(5, "<x>"), None),
+    ("Renderer(device=int)", lambda: ar.Renderer(device=5, size=(64, 48)), None),
+    ("Renderer(size=None)", lambda: ar.Renderer(device="desktop", size=None), None),
+    (
+        "Renderer(ctx=str)",
+        lambda: ar.Renderer(device="desktop", size=(64, 48), ctx="x"),
+        "device/gles.py: DeviceContext enters ctx unchecked",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        pytest.param(fn, id=name, marks=[_fault(fault)] if fault else [])
+        for name, fn, fault in OTHER_CASES
+    ],
+)
+def test_an_entry_point_given_a_wrong_type_raises_an_andar_error(call):
+    with time_limit(30.0, what="entry point"), pytest.raises(AndarError, match=r"\w{3}") as err:
+        call()
+    assert len(str(err.value).splitlines()) == 1, str(err.value)
