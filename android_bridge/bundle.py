@@ -418,6 +418,10 @@ def build_bundle(
 
     dest = as_path(out, what="bundle folder", key="out")
     check_output_dir(dest, kind=OUTPUT_KIND)  # before any validation or copying
+    if scene is not None:
+        from andar_py.scene import Scene
+
+        Scene.load(scene)  # a bad scene fails before seconds of shader validation
     profile = resolve_profile(device)
     cam = camera if isinstance(camera, CameraParams) else _load_camera(camera)
     entries: dict[str, MarkerEntry] = {}

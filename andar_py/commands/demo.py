@@ -36,19 +36,22 @@ def run(args: argparse.Namespace) -> int:
     from .._io import atomic_dir, check_output_dir, write_png_atomic, write_text_atomic
     from .._output import emit_json
     from ..bench.synth import default_camera, default_frame
+    from ..profiles import load_profile
     from ..render import Renderer
     from ..scene.bundled import BUNDLED_SCENES, bundled_scene
     from .render import cost_summary, track_and_render
 
+    # every input first, before the seconds of synthesizing and rendering
     out_dir = Path(args.out)
-    check_output_dir(out_dir, kind=OUTPUT_KIND)  # before the (seconds of) rendering
+    check_output_dir(out_dir, kind=OUTPUT_KIND)
+    profile = load_profile(args.device)
     synth = default_frame()
     frame = synth.image.copy()
     h, w = frame.shape[:2]
     camera = default_camera()
     summary: dict[str, dict] = {}
     with (
-        Renderer(args.device, (w, h), args.mode) as renderer,
+        Renderer(profile, (w, h), args.mode) as renderer,
         atomic_dir(out_dir, kind=OUTPUT_KIND) as tmp,
     ):
         write_png_atomic(tmp / "frame.png", frame)
