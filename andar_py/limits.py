@@ -18,9 +18,10 @@ __all__ = [
     "MAX_TRACE_FILE_BYTES",
 ]
 
-#: Camera YAML/JSON, scene, device-profile, shader-manifest and bundle-manifest files.
+#: Camera files (``camera_para.dat``, YAML, JSON), scene, device-profile, shader-manifest and
+#: bundle-manifest files, and the ``.andar-output.json`` marker of an output folder.
 MAX_CONFIG_FILE_BYTES = 4 * 2**20  # bytes (a real one is under 50 KB)
-#: ARToolKit ``.patt`` files and ``camera_para.dat`` (a 64x64 pattern is about 200 KB).
+#: ARToolKit ``.patt`` files (a 64x64 pattern is about 200 KB).
 MAX_PATTERN_FILE_BYTES = 2 * 2**20  # bytes
 #: Recorded ``FrameTrace`` JSON files.
 MAX_TRACE_FILE_BYTES = 256 * 2**20  # bytes

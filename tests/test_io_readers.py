@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import os
 import time
+from re import escape as re_escape
 
 import numpy as np
 import pytest
 
 from andar_py import limits
 from andar_py._io import brief, load_json, load_yaml, parse_json, parse_yaml, read_limited
-from andar_py.errors import FormatError, SceneError
+from andar_py.errors import ConfigError, FormatError, SceneError
 
 _BOMB = "".join(
     f"{k}: &{k} [{', '.join([f'*{p}'] * 9) if p else ', '.join(['x'] * 9)}]\n"
@@ -101,3 +102,40 @@ def test_brief_is_bounded_and_prints_numpy_scalars_as_numbers():
         nested = [nested] * 9
     assert len(brief(nested)) <= 160
     assert len(brief("x" * 10_000)) <= 160
+
+
+@pytest.mark.parametrize(
+    "name, text, key",
+    [
+        ("dup.yaml", "K: [1]\nK: [2]\n", "K"),
+        ("bomb.yaml", _BOMB + "K: *h\n", "MAX_STRUCTURE_VALUES"),
+        ("deep.yaml", "a: " + "[" * 100 + "]" * 100, "MAX_NESTING_DEPTH"),
+        ("dup.json", '{"K": 1, "K": 2}', "K"),
+        ("deep.json", "[" * 100 + "]" * 100, "MAX_NESTING_DEPTH"),
+    ],
+)
+def test_reader_errors_carry_the_file_and_the_key_as_fields(name, text, key, tmp_path):
+    path = tmp_path / name
+    path.write_text(text)
+    load = load_json if name.endswith(".json") else load_yaml
+    with pytest.raises(SceneError, match=re_escape(name)) as err:
+        load(path, what="scene file", error=SceneError)
+    assert err.value.path == str(path) and err.value.key == key
+    assert err.value.fields()["path"] == str(path)
+
+
+def test_a_file_past_its_size_limit_names_the_limit_as_the_key(tmp_path):
+    path = tmp_path / "big.yaml"
+    path.write_bytes(b"#" * 2000)
+    with pytest.raises(FormatError, match=r"larger than 1000 bytes \(andar_py\.limits\.X\)") as err:
+        load_yaml(path, what="camera file", limit=1000, limit_name="X")
+    assert (err.value.path, err.value.key) == (str(path), "X")
+
+
+@pytest.mark.parametrize("text", [None, 5, ["a: 1"]], ids=["None", "int", "list"])
+def test_parsers_refuse_what_is_not_text(text):
+    with pytest.raises(ConfigError, match=r"<x>: the YAML file text must be str or bytes, got"):
+        parse_yaml(text, "<x>")
+    with pytest.raises(ConfigError, match=r"<x>: the JSON file text must be str or bytes, got"):
+        parse_json(text, "<x>")
+    assert parse_json(b'{"a": 1}', "<x>") == {"a": 1}
