@@ -231,10 +231,12 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
     """
     dest = check_output_file(path)
     given = _text(path)
+    created: list[Path] = []
     try:
         created = _make_parents(dest.parent)
         fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
     except (OSError, ValueError) as exc:
+        _remove_made(created)
         raise _cannot_write(given, exc) from None
     try:
         with os.fdopen(fd, "wb") as fh:
@@ -326,7 +328,10 @@ def _read_marker(folder: Path) -> tuple[dict[str, Any] | None, str]:
 
     marker = folder / OUTPUT_MARKER
     if not os.path.lexists(marker):
-        return None, f"it holds files but no {OUTPUT_MARKER!r}, so andar did not write it"
+        return (
+            None,
+            f"it holds files but no {OUTPUT_MARKER!r}, which andar writes into every output",
+        )
     if not stat.S_ISREG(os.lstat(marker).st_mode):
         return None, f"its {OUTPUT_MARKER!r} is not a plain file"
     try:
@@ -532,10 +537,12 @@ def atomic_dir(path: str | os.PathLike[str], *, kind: str | None = None) -> Iter
     """
     dest = check_output_dir(path, kind=kind)
     given = _text(path)
+    created: list[Path] = []
     try:
         created = _make_parents(dest.parent)
         tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
     except (OSError, ValueError) as exc:
+        _remove_made(created)
         raise _cannot_write(given, exc) from None
     try:
         yield tmp

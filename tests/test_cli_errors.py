@@ -471,6 +471,7 @@ def test_native_libraries_print_nothing_before_the_error(tmp_path):
     from andar_py.bench import default_frame
 
     ok, png = cv2.imencode(".png", default_frame().image)
+    assert ok
     (tmp_path / "truncated.png").write_bytes(png.tobytes()[:3000])
     (tmp_path / "broken.mp4").write_bytes(b"\x00\x00\x00\x18ftypmp42" + bytes(range(256)) * 4)
     scene = tmp_path / "scene.yaml"
