@@ -69,17 +69,20 @@ def commit_section() -> Iterator[None]:
     """Run the body to its end even if a signal handler asks to stop meanwhile.
 
     A handler that calls :func:`raise_after_commit` while the body runs has its exception
-    raised when the (outermost) section ends, so the renames that publish an output are never
-    cut in half. Exceptions the body raises itself propagate as usual.
+    raised when the (outermost) section ends, so the renames that publish an output (and the
+    steps that make a temporary name and hand it to its clean-up) are never cut in half.
+    Exceptions the body raises itself propagate as usual, unless a stop request is pending:
+    it is raised instead.
     """
     _Commit.depth += 1
     try:
         yield
     finally:
         _Commit.depth -= 1
-    if _Commit.depth == 0 and _Commit.pending is not None:
-        exc, _Commit.pending = _Commit.pending, None
-        raise exc
+        if _Commit.depth == 0 and _Commit.pending is not None:
+            # the stop request wins over an error the body raised (kept as its __context__)
+            exc, _Commit.pending = _Commit.pending, None
+            raise exc
 
 
 def raise_after_commit(exc: BaseException) -> None:
@@ -232,22 +235,27 @@ def atomic_open(path: str | os.PathLike[str]) -> Iterator[BinaryIO]:
     dest = check_output_file(path)
     given = _text(path)
     created: list[Path] = []
+    tmp: str | None = None
     try:
-        created = _make_parents(dest.parent)
-        fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
-    except (OSError, ValueError) as exc:
-        _remove_made(created)
-        raise _cannot_write(given, exc) from None
-    try:
-        with os.fdopen(fd, "wb") as fh:
+        try:
+            # An interrupt while the file is being made waits until ``tmp`` is known and its
+            # descriptor owned, and then lands inside this ``try``, whose handler removes it.
+            with commit_section():
+                created = _make_parents(dest.parent)
+                fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
+                fh = os.fdopen(fd, "wb")
+        except (OSError, ValueError) as exc:
+            raise _cannot_write(given, exc) from None
+        with fh:
             yield fh
             fh.flush()
             os.fchmod(fh.fileno(), 0o666 & ~_umask())
             os.fsync(fh.fileno())
         os.replace(tmp, dest)
     except BaseException as exc:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
+        if tmp is not None:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
         _remove_made(created)
         if isinstance(exc, OSError):
             raise _cannot_write(given, exc) from exc
@@ -538,20 +546,29 @@ def atomic_dir(path: str | os.PathLike[str], *, kind: str | None = None) -> Iter
     dest = check_output_dir(path, kind=kind)
     given = _text(path)
     created: list[Path] = []
+    tmp: Path | None = None
     try:
-        created = _make_parents(dest.parent)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent))
-    except (OSError, ValueError) as exc:
-        _remove_made(created)
-        raise _cannot_write(given, exc) from None
-    try:
+        try:
+            # An interrupt while the folder is being made waits until ``tmp`` is known, and
+            # then lands inside this ``try``, whose handler removes it.
+            with commit_section():
+                created = _make_parents(dest.parent)
+                tmp = Path(
+                    tempfile.mkdtemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
+                )
+        except (OSError, ValueError) as exc:
+            raise _cannot_write(given, exc) from None
         yield tmp
-        _write_marker(tmp, kind)
+        try:
+            _write_marker(tmp, kind)
+        except OSError as exc:
+            raise _cannot_write(given, exc) from None
         if check_output_dir(path, kind=kind) != dest:
             raise FileAccessError(f"{given!r} now points elsewhere; nothing written", path=given)
         with commit_section():
             _swap(tmp, dest, given)
     except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
         _remove_made(created)
         raise

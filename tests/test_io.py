@@ -337,3 +337,27 @@ def test_what_is_not_a_path_is_a_config_error_with_fields(value, needle):
 def test_bytes_and_path_like_names_are_paths(tmp_path):
     assert as_path(b"caf\xe9.yaml", what="x") == Path(os.fsdecode(b"caf\xe9.yaml"))
     assert as_path(tmp_path, what="x") == tmp_path
+
+
+@pytest.mark.parametrize("maker", ["mkdtemp", "mkstemp"])
+def test_an_interrupt_just_after_the_temporary_name_is_made_leaves_nothing(
+    maker, tmp_path, monkeypatch
+):
+    # a signal landing between creating the temporary name and guarding it must not leak it
+    import andar_py._atomic as atomic
+
+    real = getattr(atomic.tempfile, maker)
+
+    def make_then_interrupt(*args, **kwargs):
+        made = real(*args, **kwargs)
+        raise_after_commit(KeyboardInterrupt("SIGTERM"))  # what andar's handler does
+        return made
+
+    monkeypatch.setattr(atomic.tempfile, maker, make_then_interrupt)
+    with pytest.raises(KeyboardInterrupt, match="SIGTERM"):
+        if maker == "mkdtemp":
+            with atomic_dir(tmp_path / "sub" / "out", kind="bundle"):
+                pytest.fail("the body must not run")
+        else:
+            write_bytes_atomic(tmp_path / "sub" / "f.bin", b"x")
+    assert list(tmp_path.iterdir()) == []
