@@ -61,9 +61,7 @@ def _fault(where: str, *types: type[BaseException]) -> pytest.MarkDecorator:
     )
 
 
-_CAMERA = "camera.py: CameraParams.load/save call Path(path) before _io.as_path"
 _PATTERN = "tracking/patterns.py: Pattern.load calls Path(path) before _io.as_path"
-_SCENE = "scene/scene.py: Scene.load calls Path(path) before _io.as_path"
 _TRACE = "device/trace.py: FrameTrace.load/save call Path(path) before _io.as_path"
 _GLSL = "glsl/source.py: load_manifest/load_source call Path(path) before _io.as_path"
 _VALIDATE = "glsl/validate.py: validate_shader resolves the name with Path() first"
@@ -112,12 +110,12 @@ PATH_TAKERS: list[tuple[str, Callable[[Any], Any], dict[str, str]]] = [
     (
         "CameraParams.load",
         ar.CameraParams.load,
-        dict.fromkeys(("None", "int", "float", "bytes", "list"), _CAMERA),
+        {},
     ),
     (
         "CameraParams.save",
         lambda v: _camera().save(v),
-        dict.fromkeys(("None", "int", "float", "bytes", "list"), _CAMERA),
+        {},
     ),
     (
         "Pattern.load",
@@ -125,7 +123,7 @@ PATH_TAKERS: list[tuple[str, Callable[[Any], Any], dict[str, str]]] = [
         dict.fromkeys(("None", "int", "float", "bytes", "list"), _PATTERN),
     ),
     ("Pattern.save", lambda v: _pattern().save(v), {}),
-    ("Scene.load", ar.Scene.load, dict.fromkeys(("None", "int", "float", "bytes", "list"), _SCENE)),
+    ("Scene.load", ar.Scene.load, {}),
     ("load_profile", ar.load_profile, {}),
     (
         "FrameTrace.load",
@@ -246,7 +244,7 @@ OTHER_CASES: list[tuple[str, Callable[[], Any], str | None]] = [
     (
         "CameraParams.from_dat_bytes(None)",
         lambda: ar.CameraParams.from_dat_bytes(None),
-        "camera.py: from_dat_bytes takes len() of its argument unchecked",
+        None,
     ),
     ("CameraParams.from_dict(None)", lambda: ar.CameraParams.from_dict(None), None),
     ("CameraParams.resized(str)", lambda: _camera().resized("a", 1), None),
@@ -266,7 +264,7 @@ OTHER_CASES: list[tuple[str, Callable[[], Any], str | None]] = [
     (
         "Renderer(ctx=str)",
         lambda: ar.Renderer(device="desktop", size=(64, 48), ctx="x"),
-        "device/gles.py: DeviceContext enters ctx unchecked",
+        None,
     ),
 ]
 
