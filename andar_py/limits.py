@@ -11,8 +11,12 @@ from __future__ import annotations
 
 __all__ = [
     "MAX_CONFIG_FILE_BYTES",
+    "MAX_DEQP_FILE_BYTES",
+    "MAX_EXPRESSION_DEPTH",
+    "MAX_MACRO_NESTING",
     "MAX_NESTING_DEPTH",
     "MAX_PATTERN_FILE_BYTES",
+    "MAX_PREPROCESSED_TOKENS",
     "MAX_SHADER_FILE_BYTES",
     "MAX_STRUCTURE_VALUES",
     "MAX_TRACE_FILE_BYTES",
@@ -26,6 +30,17 @@ MAX_PATTERN_FILE_BYTES = 2 * 2**20  # bytes
 MAX_TRACE_FILE_BYTES = 256 * 2**20  # bytes
 #: GLSL source files (each ``#include`` counted on its own).
 MAX_SHADER_FILE_BYTES = 2**20  # bytes
+#: dEQP shader-library ``.test`` files (the largest GLES2 one is about 190 KB).
+MAX_DEQP_FILE_BYTES = 4 * 2**20  # bytes
+#: Tokens of one shader stage after preprocessing (a real shader has a few thousand; the cap
+#: stops exponential macro definitions such as ``#define B A A`` chains).
+MAX_PREPROCESSED_TOKENS = 200_000  # tokens
+#: Open blocks plus the operators of one statement in a shader stage: an upper bound on the
+#: depth of glslang's syntax tree, whose text dump grows with the square of the depth (a
+#: 500-term expression is 500 deep and dumps about 0.5 MB; 20,000 would dump 800 MB).
+MAX_EXPRESSION_DEPTH = 2_000  # levels
+#: Macro invocations nested inside macro arguments, ``F(F(F(...)))`` (real shaders: under 5).
+MAX_MACRO_NESTING = 256  # levels
 #: Levels of nested mappings and lists in a YAML or JSON file.
 MAX_NESTING_DEPTH = 64  # levels (real files use at most 6)
 #: Values (scalars, lists and mappings) a YAML file holds once its aliases are expanded.

@@ -14,8 +14,12 @@ no GLSL parser is written here; the types are read from glslang's own spelling.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal
+
+from ..errors import ShaderError
 
 __all__ = [
     "AstNode",
@@ -124,14 +128,38 @@ def _split_top(text: str, sep: str = ",") -> list[str]:
     return [p.strip() for p in out if p.strip()]
 
 
+MAX_TYPE_NESTING = 64  # structures inside structures in one type (real shaders: under 4)
+
+
+def _nesting(text: str) -> int:
+    depth = worst = 0
+    for ch in text:
+        if ch == "{":
+            depth += 1
+            worst = max(worst, depth)
+        elif ch == "}":
+            depth -= 1
+    return worst
+
+
 def parse_type(text: str) -> tuple[GlslType, tuple[str, ...]]:
     """Parse glslang's type text (what is inside the parentheses) into (type, qualifiers).
 
     Examples: ``"uniform 2-element array of highp 3X3 matrix of float"``,
     ``"smooth in highp 3-component vector of float"``, ``"uniform lowp sampler2D"``,
     ``"uniform structure{ global highp 3-component vector of float dir,  global highp float k}"``.
+
+    Raises
+    ------
+    ShaderError
+        Structures nest deeper than :data:`MAX_TYPE_NESTING` levels in one type.
     """
     text = text.split(", operation at ")[0].strip()
+    if "{" in text and _nesting(text) > MAX_TYPE_NESTING:
+        raise ShaderError(
+            f"a structure type nests {_nesting(text)} structures deep, beyond "
+            f"andar_py.glsl.ast.MAX_TYPE_NESTING = {MAX_TYPE_NESTING}"
+        )
     struct_fields: tuple[tuple[str, GlslType], ...] = ()
     brace = text.find("structure{")
     if brace >= 0:
@@ -208,13 +236,13 @@ class AstNode:
     text: str
     children: list[AstNode] = field(default_factory=list)
 
-    @property
+    @cached_property
     def symbol(self) -> str | None:
         """The variable name for a symbol node (``'name' ( ... )``), else None."""
         m = _SYMBOL.match(self.text)
         return m.group(1) if m else None
 
-    @property
+    @cached_property
     def op(self) -> str:
         """The operation text without its type, e.g. ``"add"``, ``"texture"``."""
         if self.text.startswith("'"):
@@ -222,17 +250,20 @@ class AstNode:
         m = _OP.match(self.text)
         return m.group(1) if m else self.text
 
-    @property
+    @cached_property
     def type(self) -> GlslType | None:
         m = _SYMBOL.match(self.text) or _OP.match(self.text)
         if not m:
             return None
         return parse_type(m.group(2))[0]
 
-    def walk(self):
-        yield self
-        for child in self.children:
-            yield from child.walk()
+    def walk(self) -> Iterator[AstNode]:
+        """This node and every node below it, depth first (iterative: any depth is safe)."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children))
 
 
 @dataclass(frozen=True)
@@ -265,6 +296,7 @@ class StageAst:
     root: AstNode
     variables: tuple[Variable, ...]
     references: dict[str, tuple[int, int]]
+    version: str = "100"
 
     def functions(self) -> dict[str, AstNode]:
         """Function definitions by glslang's mangled name (``main(``, ``f(f1;``)."""
@@ -277,10 +309,12 @@ class StageAst:
         return out
 
 
-def _parse_lines(lines: list[str]) -> AstNode:
+def _parse_lines(lines: list[str], renames: Mapping[str, str]) -> AstNode:
     root = AstNode(0, 0, -1, "<root>")
     stack = [root]
     for raw in lines:
+        for spelled, name in renames.items():
+            raw = raw.replace(spelled, name)
         m = _LOC.match(raw)
         if not m:
             continue
@@ -309,9 +343,14 @@ def _storage(qualifiers: tuple[str, ...], stage: str) -> Storage:
     return "other"
 
 
-def parse_stage_dump(lines: list[str], stage: str) -> StageAst:
-    """Parse the ``-i`` lines of one stage (from ``Shader version:`` to its end)."""
-    root = _parse_lines(lines)
+def parse_stage_dump(
+    lines: list[str], stage: str, *, renames: Mapping[str, str] | None = None
+) -> StageAst:
+    """Parse the ``-i`` lines of one stage (from ``Shader version:`` to its end).
+
+    ``renames`` maps identifiers as glslang was given them back to the shader's own.
+    """
+    root = _parse_lines(lines, renames or {})
     seq = root.children[0] if root.children else AstNode(0, 0, 0, "Sequence")
     linker = None
     code: list[AstNode] = []

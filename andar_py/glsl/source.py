@@ -39,8 +39,9 @@ from typing import Any, Literal
 
 from glsl_es import SHADER_DIR
 
-from .._io import is_file, load_yaml
+from .._io import is_file, load_yaml, read_limited
 from ..errors import FormatError, ShaderError
+from ..limits import MAX_SHADER_FILE_BYTES
 
 __all__ = [
     "INCLUDE_DIR",
@@ -125,6 +126,32 @@ class ShaderSource:
         if 0 <= string < len(self.files):
             return self.files[string], line
         return self.path, line
+
+    @classmethod
+    def from_text(cls, text: str, stage: Stage, name: str = "<text>") -> ShaderSource:
+        """A source that is not a file (a generated or downloaded shader): ``text`` as given.
+
+        Parameters
+        ----------
+        text : str
+        stage : {"vertex", "fragment"}
+        name : str
+            What diagnostics call it (``file`` of each :class:`~andar_py.glsl.Diagnostic`).
+        """
+        if stage not in ("vertex", "fragment"):
+            raise ShaderError(f"stage must be 'vertex' or 'fragment', got {stage!r}")
+        if not isinstance(text, str):
+            raise ShaderError(f"shader text for {name!r} must be a str, got {type(text).__name__}")
+        path = Path(name)
+        count = text.count("\n") + 1
+        return cls(
+            text=text,
+            path=path,
+            stage=stage,
+            defines=(),
+            line_map=tuple((path, i) for i in range(1, count + 1)),
+            files=(path,),
+        )
 
     def physical_origin(self, physical_line: int) -> Origin | None:
         """(file, line) of 1-based physical line ``physical_line`` of :attr:`text`, or None."""
@@ -217,12 +244,20 @@ def _resolve_shader(name_or_path: str | os.PathLike[str]) -> Path:
 
 
 def _read(path: Path, *, context: str) -> str:
+    data = read_limited(
+        path,
+        what=f"shader ({context})",
+        limit=MAX_SHADER_FILE_BYTES,
+        limit_name="MAX_SHADER_FILE_BYTES",
+        error=ShaderError,
+    )
     try:
-        return path.read_text(encoding="utf-8")
+        # NUL bytes and non-ASCII characters decode: the validator reports them (§3.1)
+        return data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ShaderError(f"{context}: {str(path)!r} is not UTF-8 text ({exc})") from None
-    except OSError as exc:
-        raise ShaderError(f"{context}: cannot read {str(path)!r}: {exc.strerror}") from None
+        raise ShaderError(
+            f"{context}: {str(path)!r} is not UTF-8 text ({exc})", path=path
+        ) from None
 
 
 class _Builder:

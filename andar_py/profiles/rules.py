@@ -241,6 +241,48 @@ class Rule(str, enum.Enum):
         Scope.LANGUAGE,
         "GLSL ES 1.00 §8.7 (lookups and built-ins per stage)",
     )
+    CHARACTER_SET = (
+        "character_set",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §3.1 (the source character set is a subset of ASCII)",
+    )
+    COMMENT = ("comment", Scope.LANGUAGE, "GLSL ES 1.00 §3.5 (comments)")
+    PREPROCESSOR = (
+        "preprocessor",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §3.4 (directives, macros, conditionals, #line, #error)",
+    )
+    RESERVED_MACRO = (
+        "reserved_macro",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §3.4 (GL_ macro names and the predefined macros are reserved; names "
+        "with __ are reserved for future use)",
+    )
+    EXTENSION_DIRECTIVE = (
+        "extension_directive",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §3.4 (#extension syntax, behaviors, and placement before any other token)",
+    )
+    INVARIANCE = (
+        "invariance",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §4.6.1, §4.6.4 (invariant qualifiers, and their match across the stages)",
+    )
+    UNIFORM_MISMATCH = (
+        "uniform_mismatch",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §4.2.4, §4.3.4 (a uniform has one type and precision in both stages)",
+    )
+    STRUCT_IN_SIGNATURE = (
+        "struct_in_signature",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §6.1.1 (no structure declarations in parameter or return types)",
+    )
+    UNARY_OPERAND = (
+        "unary_operand",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §5.7, §5.9 (unary + - ++ -- take int or float values, never a structure)",
+    )
 
 
 def rules_table(scope: Scope | None = None) -> str:

@@ -1,0 +1,717 @@
+"""dEQP shader-library ``.test`` files: parse them and build each case's program as dEQP does.
+
+The drawElements Quality Program (the conformance suite the Android CTS runs) keeps its GLSL
+ES 1.00 compile/link cases in ``data/gles2/shaders/*.test``. A file is a sequence of ``group``
+and ``case`` blocks; a case names its expected result (``expect pass`` — the default —,
+``compile_fail``, ``link_fail``, ``build_successful``, ...), optional ``values { ... }`` (the
+run-time inputs, outputs and uniforms) and its sources: a ``both ""...""`` block (one source
+run once as the vertex and once as the fragment stage, the other stage generated), or explicit
+``vertex`` and ``fragment`` blocks. Sources are templates: ``${DECLARATIONS}``, ``${SETUP}``,
+``${OUTPUT}``, ``${POSITION_FRAG_COLOR}``, ``${VERTEX_DECLARATIONS}``, ... are filled from
+the values block.
+
+:func:`parse_text` reads the format the way dEQP's shader-library parser reads it (its tokens,
+string escapes, the indentation taken off each source, a ``both`` case becoming two cases named
+``<case>_vertex`` and ``<case>_fragment``), and :meth:`DeqpCase.program` expands the templates
+the way dEQP's ``ShaderLibraryCase`` specialises them for GLSL ES 1.00: the generated companion
+stage, the ``dEQP_Position`` attribute, the ``a_`` / ``v_`` prefixed attributes and varyings of
+non-float values, the ``ref_`` uniforms and ``isOk`` comparison functions of the outputs.
+(Behaviour described from VK-GL-CTS ``framework/opengl/gluShaderLibrary.cpp`` and
+``modules/glshared/glsShaderLibraryCase.cpp``; written here from that description.)
+
+Only what a static validator needs is modelled: a case's verdict is compile + link, so value
+elements are parsed (and checked) but not kept.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .._io import brief, read_limited
+from ..errors import FormatError
+from ..limits import MAX_DEQP_FILE_BYTES
+
+__all__ = [
+    "EXPECTATIONS",
+    "DeqpCase",
+    "DeqpValue",
+    "parse_file",
+    "parse_text",
+]
+
+#: The ``expect`` results of the format and what a compile + link verdict must be for each.
+EXPECTATIONS = {
+    "pass": "pass",
+    "build_successful": "pass",
+    "validation_fail": "pass",  # compiles and links; fails only glValidateProgram at draw time
+    "compile_fail": "compile_fail",
+    "link_fail": "link_fail",
+    "compile_or_link_fail": "compile_or_link_fail",
+}
+_REQUIREMENTS = ("full_glsl_es_100_support", "only_glsl_es_100_support", "exactly_one_draw_buffer")
+
+# value type -> (scalar type, float type of the same shape, scalar count)
+_TYPES: dict[str, tuple[str, str, int]] = {
+    "float": ("float", "float", 1),
+    "vec2": ("float", "vec2", 2),
+    "vec3": ("float", "vec3", 3),
+    "vec4": ("float", "vec4", 4),
+    "mat2": ("float", "mat2", 4),
+    "mat2x3": ("float", "mat2x3", 6),
+    "mat2x4": ("float", "mat2x4", 8),
+    "mat3x2": ("float", "mat3x2", 6),
+    "mat3": ("float", "mat3", 9),
+    "mat3x4": ("float", "mat3x4", 12),
+    "mat4x2": ("float", "mat4x2", 8),
+    "mat4x3": ("float", "mat4x3", 12),
+    "mat4": ("float", "mat4", 16),
+    "int": ("int", "float", 1),
+    "ivec2": ("int", "vec2", 2),
+    "ivec3": ("int", "vec3", 3),
+    "ivec4": ("int", "vec4", 4),
+    "uint": ("uint", "float", 1),
+    "uvec2": ("uint", "vec2", 2),
+    "uvec3": ("uint", "vec3", 3),
+    "uvec4": ("uint", "vec4", 4),
+    "bool": ("bool", "float", 1),
+    "bvec2": ("bool", "vec2", 2),
+    "bvec3": ("bool", "vec3", 3),
+    "bvec4": ("bool", "vec4", 4),
+}
+# comparison helpers dEQP declares for each output type (float-typed when the output arrives
+# through a float varying, exact otherwise)
+_FLOAT_COMPARE = {
+    "bool": "bool isOk (float a, bool b) { return ((a > 0.5) == b); }",
+    "bvec2": "bool isOk (vec2 a, bvec2 b) { return (greaterThan(a, vec2(0.5)) == b); }",
+    "bvec3": "bool isOk (vec3 a, bvec3 b) { return (greaterThan(a, vec3(0.5)) == b); }",
+    "bvec4": "bool isOk (vec4 a, bvec4 b) { return (greaterThan(a, vec4(0.5)) == b); }",
+    "int": "bool isOk (float a, int b)  { float atemp = a+0.5; "
+    "return (float(b) <= atemp && atemp <= float(b+1)); }",
+    "ivec2": "bool isOk (vec2 a, ivec2 b) { return (ivec2(floor(a + 0.5)) == b); }",
+    "ivec3": "bool isOk (vec3 a, ivec3 b) { return (ivec3(floor(a + 0.5)) == b); }",
+    "ivec4": "bool isOk (vec4 a, ivec4 b) { return (ivec4(floor(a + 0.5)) == b); }",
+    "uint": "bool isOk (float a, uint b) { float atemp = a+0.5; "
+    "return (float(b) <= atemp && atemp <= float(b+1u)); }",
+    "uvec2": "bool isOk (vec2 a, uvec2 b) { return (uvec2(floor(a + 0.5)) == b); }",
+    "uvec3": "bool isOk (vec3 a, uvec3 b) { return (uvec3(floor(a + 0.5)) == b); }",
+    "uvec4": "bool isOk (vec4 a, uvec4 b) { return (uvec4(floor(a + 0.5)) == b); }",
+}
+_EXACT_ORDER = (
+    "bool", "bvec2", "bvec3", "bvec4", "int", "ivec2", "ivec3", "ivec4",
+    "uint", "uvec2", "uvec3", "uvec4",
+)  # fmt: skip
+_FLOAT_EPS_COMPARE = {
+    "float": "bool isOk (float a, float b, float eps) { return (abs(a-b) <= (eps*abs(b) + eps)); }",
+    **{
+        f"vec{n}": f"bool isOk (vec{n} a, vec{n} b, float eps) "
+        "{ return all(lessThanEqual(abs(a-b), (eps*abs(b) + eps))); }"
+        for n in (2, 3, 4)
+    },
+}
+_MATRIX_ORDER = (
+    "mat2", "mat2x3", "mat2x4", "mat3x2", "mat3", "mat3x4", "mat4x2", "mat4x3", "mat4",
+)  # fmt: skip
+
+
+def _matrix_compare(name: str) -> str:
+    cols = int(name[3])
+    rows = int(name[5]) if "x" in name else cols
+    terms = [f"abs(a[{i}]-b[{i}])" for i in range(cols)]
+    if cols == 2:
+        diff = f"max({terms[0]}, {terms[1]})"
+    elif cols == 3:
+        diff = f"max(max({terms[0]}, {terms[1]}), {terms[2]})"
+    else:
+        diff = f"max(max({terms[0]}, {terms[1]}), max({terms[2]}, {terms[3]}))"
+    return (
+        f"bool isOk ({name} a, {name} b, float eps) {{ vec{rows} diff = {diff}; "
+        f"return all(lessThanEqual(diff, vec{rows}(eps))); }}"
+    )
+
+
+@dataclass(frozen=True)
+class DeqpValue:
+    """One entry of a ``values`` block: ``input vec3 in0 = [ ... ];``."""
+
+    storage: str  # "input", "output" or "uniform"
+    type: str
+    name: str
+    count: int  # sub-cases (array elements)
+
+    @property
+    def scalar(self) -> str:
+        return _TYPES[self.type][0]
+
+    @property
+    def float_type(self) -> str:
+        return _TYPES[self.type][1]
+
+
+@dataclass(frozen=True)
+class DeqpCase:
+    """One dEQP test case (a ``both`` block gives two of these).
+
+    Attributes
+    ----------
+    file : str
+        The ``.test`` file.
+    line : int
+        1-based line of the ``case`` keyword.
+    groups : tuple of str
+        Enclosing group names, outermost first.
+    name : str
+        The case name as dEQP reports it (``<case>_vertex`` / ``<case>_fragment`` for ``both``).
+    expect : str
+        One of :data:`EXPECTATIONS`.
+    kind : {"vertex_only", "fragment_only", "complete"}
+    requirements : tuple of str
+        ``require`` lines (``full_glsl_es_100_support``, ``only_glsl_es_100_support``,
+        ``exactly_one_draw_buffer``).
+    values : tuple of DeqpValue
+    vertex_template, fragment_template : str or None
+        The sources as written (after dEQP's indentation removal), templates unexpanded.
+    """
+
+    file: str
+    line: int
+    groups: tuple[str, ...]
+    name: str
+    expect: str
+    kind: str
+    requirements: tuple[str, ...]
+    values: tuple[DeqpValue, ...]
+    vertex_template: str | None
+    fragment_template: str | None
+    description: str = ""
+
+    @property
+    def full_name(self) -> str:
+        """``dEQP-GLES2.functional.shaders.<file>.<groups...>.<name>``."""
+        parts = ["dEQP-GLES2.functional.shaders", Path(self.file).stem, *self.groups, self.name]
+        return ".".join(parts)
+
+    @property
+    def expected(self) -> str:
+        """What the compile + link verdict must be: ``pass``, ``compile_fail``, ``link_fail``
+        or ``compile_or_link_fail``."""
+        return EXPECTATIONS[self.expect]
+
+    def _of(self, storage: str) -> list[DeqpValue]:
+        return [v for v in self.values if v.storage == storage]
+
+    def program(self) -> tuple[str, str]:
+        """(vertex, fragment) sources, specialised for GLSL ES 1.00 as dEQP's harness does.
+
+        Raises
+        ------
+        FormatError
+            A template names a parameter the harness does not fill for that stage.
+        """
+        if self.kind == "vertex_only":
+            assert self.vertex_template is not None
+            return self._specialize_vertex(self.vertex_template), self._generate_fragment()
+        if self.kind == "fragment_only":
+            assert self.fragment_template is not None
+            return self._generate_vertex(), self._specialize_fragment(self.fragment_template)
+        assert self.vertex_template is not None and self.fragment_template is not None
+        return (
+            self._fill(self.vertex_template, self._complete_vertex_params(), "vertex"),
+            self._fill(self.fragment_template, self._complete_fragment_params(), "fragment"),
+        )
+
+    # ----------------------------------------------------------------- specialisation
+
+    def _fill(self, template: str, params: dict[str, str], stage: str) -> str:
+        """``${NAME}``, ``${NAME:single-line}`` (new-lines become spaces, so the template's
+        line numbers hold) and ``${NAME:opt}`` (empty when not defined), as dEQP's templates."""
+        out, pos = [], 0
+        while (start := template.find("${", pos)) >= 0:
+            end = template.find("}", start)
+            if end < 0:
+                raise FormatError(
+                    f"{self.file}:{self.line}: case {self.name!r}: '${{' without '}}'",
+                    path=self.file,
+                )
+            out.append(template[pos:start])
+            key, _, flag = template[start + 2 : end].partition(":")
+            if flag not in ("", "single-line", "opt"):
+                raise FormatError(
+                    f"{self.file}:{self.line}: case {self.name!r}: unknown template flag "
+                    f"{flag!r} in ${{{key}:{flag}}}",
+                    path=self.file,
+                    key=key,
+                )
+            if key in params:
+                value = params[key]
+                out.append(value.replace("\n", " ") if flag == "single-line" else value)
+            elif flag != "opt":
+                raise FormatError(
+                    f"{self.file}:{self.line}: case {self.name!r}: template parameter "
+                    f"${{{key}}} is not defined for the {stage} stage",
+                    path=self.file,
+                    key=key,
+                )
+            pos = end + 1
+        out.append(template[pos:])
+        return "".join(out)
+
+    def _compare_functions(self, float_typed: bool) -> str:
+        found = {v.type for v in self._of("output")}
+        lines = []
+        if float_typed:
+            lines += [_FLOAT_COMPARE[t] for t in _EXACT_ORDER if t in found]
+        else:
+            lines += [
+                f"bool isOk ({t} a, {t} b)   {{ return (a == b); }}"
+                for t in _EXACT_ORDER
+                if t in found
+            ]
+        lines += [_FLOAT_EPS_COMPARE[t] for t in ("float", "vec2", "vec3", "vec4") if t in found]
+        lines += [_matrix_compare(t) for t in _MATRIX_ORDER if t in found]
+        return "".join(line + "\n" for line in lines)
+
+    def _compare_op(self, target: str, prefix: str) -> str:
+        out = []
+        for i, v in enumerate(self._of("output")):
+            head = "bool RES = " if i == 0 else "RES = RES && "
+            if v.scalar == "float":
+                out.append(f"{head}isOk({v.name}, ref_{v.name}, 0.05);\n")
+            else:
+                out.append(f"{head}isOk({prefix}{v.name}, ref_{v.name});\n")
+        if not out:
+            return f"{target} = vec4(1.0);\n"
+        return "".join(out) + f"{target} = vec4(RES, RES, RES, 1.0);\n"
+
+    def _generate_vertex(self) -> str:
+        lines = ["#version 100", "precision highp float;", "precision highp int;", ""]
+        lines.append("attribute highp vec4 dEQP_Position;")
+        for v in self._of("input"):
+            lines.append(f"attribute {v.float_type} a_{v.name};")
+            varying = v.name if v.scalar == "float" else f"v_{v.name}"
+            lines.append(f"varying {v.float_type} {varying};")
+        lines += ["", "void main()", "{", "\tgl_Position = dEQP_Position;"]
+        for v in self._of("input"):
+            varying = v.name if v.scalar == "float" else f"v_{v.name}"
+            lines.append(f"\t{varying} = a_{v.name};")
+        lines.append("}")
+        return "\n".join(lines) + "\n"
+
+    def _generate_fragment(self) -> str:
+        text = "#version 100\nprecision mediump float;\nprecision mediump int;\n\n"
+        text += self._compare_functions(True) + "\n"
+        for v in self._of("output"):
+            varying = v.name if v.scalar == "float" else f"v_{v.name}"
+            text += f"varying {v.float_type} {varying};\n"
+            text += f"uniform {v.type} ref_{v.name};\n"
+        text += "\nvoid main()\n{\n\t" + self._compare_op("gl_FragColor", "v_") + "}\n"
+        return text
+
+    def _specialize_vertex(self, template: str) -> str:
+        decl = "attribute highp vec4 dEQP_Position;\n"
+        setup = ""
+        output = "gl_Position = dEQP_Position;\n"
+        for v in self._of("input"):
+            if v.scalar == "float":
+                decl += f"attribute {v.float_type} {v.name};\n"
+            else:
+                decl += f"attribute {v.float_type} a_{v.name};\n"
+                setup += f"{v.type} {v.name} = {v.type}(a_{v.name});\n"
+        for v in self._of("output"):
+            if v.scalar == "float":
+                decl += f"varying {v.float_type} {v.name};\n"
+            else:
+                decl += f"varying {v.float_type} v_{v.name};\n{v.type} {v.name};\n"
+                output += f"v_{v.name} = {v.float_type}({v.name});\n"
+        params = {
+            "DECLARATIONS": decl,
+            "SETUP": setup,
+            "OUTPUT": output,
+            "POSITION_FRAG_COLOR": "gl_Position",
+        }
+        return self._fill(template, params, "vertex")
+
+    def _specialize_fragment(self, template: str) -> str:
+        decl = self._compare_functions(False)
+        setup = ""
+        for v in self._of("input"):
+            if v.scalar == "float":
+                decl += f"varying {v.float_type} {v.name};\n"
+            else:
+                decl += f"varying {v.float_type} v_{v.name};\n"
+                offset = " * 1.0025" if v.scalar == "int" else ""  # dEQP's interpolation margin
+                setup += f"{v.type} {v.name} = {v.type}(v_{v.name}{offset});\n"
+        for v in self._of("output"):
+            decl += f"uniform {v.type} ref_{v.name};\n{v.type} {v.name};\n"
+        params = {
+            "DECLARATIONS": decl,
+            "SETUP": setup,
+            "OUTPUT": self._compare_op("gl_FragColor", ""),
+            "POSITION_FRAG_COLOR": "gl_FragColor",
+        }
+        return self._fill(template, params, "fragment")
+
+    def _uniform_declarations(self) -> str:
+        return "".join(
+            f"uniform {v.type} {v.name};\n" for v in self._of("uniform") if "." not in v.name
+        )
+
+    def _complete_vertex_params(self) -> dict[str, str]:
+        decl = "attribute highp vec4 dEQP_Position;\n"
+        setup = ""
+        for v in self._of("input"):
+            if v.scalar == "float":
+                decl += f"attribute {v.type} {v.name};\n"
+            else:
+                decl += f"attribute {v.float_type} a_{v.name};\n"
+                setup += f"{v.type} {v.name} = {v.type}(a_{v.name});\n"
+        decl += self._uniform_declarations()
+        return {
+            "VERTEX_DECLARATIONS": decl,
+            "VERTEX_SETUP": setup,
+            "VERTEX_OUTPUT": "gl_Position = dEQP_Position;\n",
+        }
+
+    def _complete_fragment_params(self) -> dict[str, str]:
+        decl = self._compare_functions(False)
+        for v in self._of("output"):
+            decl += f"uniform {v.type} ref_{v.name};\n{v.type} {v.name};\n"
+        decl += self._uniform_declarations()
+        return {
+            "FRAGMENT_DECLARATIONS": decl,
+            "FRAGMENT_OUTPUT": self._compare_op("gl_FragColor", ""),
+            "FRAG_COLOR": "gl_FragColor",
+        }
+
+
+# --------------------------------------------------------------------------- the parser
+
+_WORD_CHARS = re.compile(r"[A-Za-z][A-Za-z0-9_.\-]*")
+_NUMBER = re.compile(r"[0-9]+(\.[0-9]*([eE][+-]?[0-9]+)?)?")
+_SYMBOLS = "=+-,|;()[]{}>"
+
+
+@dataclass
+class _Tok:
+    kind: str  # word, int, float, source, string, sym, eof
+    text: str
+    line: int
+
+
+@dataclass
+class _Parser:
+    text: str
+    path: str
+    pos: int = 0
+    line: int = 1
+    tok: _Tok = field(default_factory=lambda: _Tok("eof", "", 0))
+
+    def error(self, what: str) -> FormatError:
+        near = brief(self.text[self.pos : self.pos + 40])
+        return FormatError(f"{self.path}:{self.tok.line}: {what} (near {near})", path=self.path)
+
+    def _skip(self) -> None:
+        text, n = self.text, len(self.text)
+        while self.pos < n:
+            ch = text[self.pos]
+            if ch in " \t\r\n":
+                if ch == "\n":
+                    self.line += 1
+                self.pos += 1
+            elif ch == "#":  # comment to end of line (outside shader sources)
+                end = text.find("\n", self.pos)
+                self.pos = n if end < 0 else end
+            else:
+                break
+
+    def advance(self) -> _Tok:
+        self._skip()
+        text, start, line = self.text, self.pos, self.line
+        if start >= len(text):
+            self.tok = _Tok("eof", "", line)
+            return self.tok
+        ch = text[start]
+        if ch.isascii() and ch.isalpha():
+            m = _WORD_CHARS.match(text, start)
+            assert m is not None
+            self.tok = _Tok("word", m.group(0), line)
+        elif ch.isdigit():
+            m = _NUMBER.match(text, start)
+            assert m is not None
+            self.tok = _Tok("float" if "." in m.group(0) else "int", m.group(0), line)
+        elif text.startswith('""', start):
+            end = start + 2
+            while not text.startswith('""', end):
+                if end >= len(text):
+                    raise self.error('unterminated shader source (no closing "")')
+                end += 2 if text[end] == "\\" else 1
+            self.tok = _Tok("source", text[start : end + 2], line)
+        elif ch in "\"'":
+            end = start + 1
+            while end < len(text) and text[end] != ch:
+                end += 2 if text[end] == "\\" else 1
+            if end >= len(text):
+                raise self.error("unterminated string")
+            self.tok = _Tok("string", text[start : end + 1], line)
+        elif ch in _SYMBOLS:
+            self.tok = _Tok("sym", ch, line)
+        else:
+            raise self.error(f"unexpected character {ch!r}")
+        self.pos = start + len(self.tok.text)
+        self.line += self.tok.text.count("\n")
+        return self.tok
+
+    def expect(self, kind: str, text: str | None = None) -> _Tok:
+        tok = self.tok
+        if tok.kind != kind or (text is not None and tok.text != text):
+            want = text if text is not None else kind
+            raise self.error(f"expected {want!r}, found {tok.text or 'end of file'!r}")
+        self.advance()
+        return tok
+
+
+def _unescape(body: str) -> str:
+    out, i = [], 0
+    while i < len(body):
+        ch = body[i]
+        if ch == "\\" and i + 1 < len(body):
+            nxt = body[i + 1]
+            out.append({"n": "\n", "t": "\t"}.get(nxt, nxt))
+            i += 2
+        else:
+            out.append(ch)
+            i += 1
+    return "".join(out)
+
+
+def _string_literal(tok: _Tok) -> str:
+    return _unescape(tok.text[1:-1])
+
+
+def _remove_indentation(source: str) -> str:
+    """dEQP's rule: the first line's indentation (tab = 4) is taken off every line."""
+    indent = 0
+    for ch in source:
+        if ch not in " \t\r\n":
+            break
+        indent += 4 if ch == "\t" else 1
+    out: list[str] = []
+    at_start, omitted, i = True, 0, 0
+    while i < len(source):
+        ch = source[i]
+        if at_start and omitted < indent and ch in " \t":
+            omitted += 4 if ch == "\t" else 1
+        elif ch in "\r\n":
+            if ch == "\r" and source[i + 1 : i + 2] == "\n":
+                i += 1
+            out.append("\n" if ch == "\r" else ch)
+            at_start, omitted = True, 0
+        else:
+            out.append(ch)
+            at_start = False
+        i += 1
+    return "".join(out)
+
+
+def _shader_source(tok: _Tok) -> str:
+    body = tok.text[2:-2]
+    i = 0
+    while i < len(body) and body[i] == " ":
+        i += 1
+    if body[i : i + 1] == "\r":
+        i += 1
+    if body[i : i + 1] == "\n":
+        i += 1
+    return _remove_indentation(_unescape(body[i:]))
+
+
+def _parse_element(p: _Parser, type_name: str) -> None:
+    scalar, _, count = _TYPES[type_name]
+    if count > 1:
+        p.expect("word", type_name)
+        p.expect("sym", "(")
+    for k in range(count):
+        if scalar == "bool":
+            if p.tok.kind != "word" or p.tok.text not in ("true", "false"):
+                raise p.error(f"expected true or false in a {type_name} value")
+            p.advance()
+        else:
+            if p.tok.kind == "sym" and p.tok.text == "-":
+                p.advance()
+            p.expect("float" if scalar == "float" else "int")
+        if k != count - 1:
+            p.expect("sym", ",")
+    if count > 1:
+        p.expect("sym", ")")
+
+
+def _parse_values(p: _Parser) -> list[DeqpValue]:
+    p.expect("word", "values")
+    p.expect("sym", "{")
+    values = []
+    while not (p.tok.kind == "sym" and p.tok.text == "}"):
+        storage = p.tok.text
+        if p.tok.kind != "word" or storage not in ("input", "output", "uniform"):
+            raise p.error("expected input, output or uniform in a values block")
+        p.advance()
+        type_name = p.tok.text
+        if p.tok.kind != "word" or type_name not in _TYPES:
+            raise p.error(f"unknown value type {type_name!r}")
+        p.advance()
+        if p.tok.kind == "word":
+            name = p.tok.text
+        elif p.tok.kind == "string":
+            name = _string_literal(p.tok)
+        else:
+            raise p.error("expected a value name")
+        p.advance()
+        p.expect("sym", "=")
+        count = 1
+        if p.tok.kind == "sym" and p.tok.text == "[":
+            p.advance()
+            _parse_element(p, type_name)
+            while p.tok.kind == "sym" and p.tok.text == "|":
+                p.advance()
+                _parse_element(p, type_name)
+                count += 1
+            p.expect("sym", "]")
+        else:
+            _parse_element(p, type_name)
+        p.expect("sym", ";")
+        values.append(DeqpValue(storage, type_name, name, count))
+    p.expect("sym", "}")
+    return values
+
+
+def _parse_case(p: _Parser, groups: tuple[str, ...]) -> Iterator[DeqpCase]:
+    line = p.tok.line
+    p.expect("word", "case")
+    name = p.tok.text
+    p.advance()
+    expect, description = "pass", ""
+    requirements: list[str] = []
+    values: list[DeqpValue] = []
+    sources: dict[str, str] = {}
+    while not (p.tok.kind == "word" and p.tok.text == "end"):
+        word = p.tok.text if p.tok.kind == "word" else ""
+        if word == "desc":
+            p.advance()
+            description = _string_literal(p.expect("string"))
+        elif word == "expect":
+            p.advance()
+            expect = p.expect("word").text
+            if expect not in EXPECTATIONS:
+                raise p.error(f"case {name!r}: unknown expected result {expect!r}")
+        elif word == "values":
+            if values:
+                raise p.error(f"case {name!r}: more than one values block")
+            values = _parse_values(p)
+        elif word in ("both", "vertex", "fragment"):
+            p.advance()
+            if word in sources:
+                raise p.error(f"case {name!r}: more than one {word!r} source")
+            sources[word] = _shader_source(p.expect("source"))
+        elif word == "version":
+            p.advance()
+            number = p.expect("int").text
+            profile = p.expect("word").text if p.tok.kind == "word" else ""
+            if (number, profile) != ("100", "es"):
+                raise p.error(
+                    f"case {name!r}: version {number} {profile} is not GLSL ES 1.00 "
+                    "(only 'version 100 es' cases are GLES2 cases)"
+                )
+        elif word == "require":
+            p.advance()
+            req = p.expect("word").text
+            if req not in _REQUIREMENTS:
+                raise p.error(f"case {name!r}: unsupported requirement {req!r}")
+            requirements.append(req)
+        else:
+            raise p.error(f"case {name!r}: unexpected {p.tok.text!r}")
+    p.expect("word", "end")
+    common = {
+        "file": p.path,
+        "line": line,
+        "groups": groups,
+        "expect": expect,
+        "requirements": tuple(requirements),
+        "values": tuple(values),
+        "description": description,
+    }
+    if "both" in sources:
+        if "vertex" in sources or "fragment" in sources:
+            raise p.error(f"case {name!r}: 'both' cannot be mixed with other stages")
+        both = sources["both"]
+        yield DeqpCase(
+            name=f"{name}_vertex", kind="vertex_only", vertex_template=both,
+            fragment_template=None, **common,
+        )  # fmt: skip
+        yield DeqpCase(
+            name=f"{name}_fragment", kind="fragment_only", vertex_template=None,
+            fragment_template=both, **common,
+        )  # fmt: skip
+    elif "vertex" in sources and "fragment" in sources:
+        yield DeqpCase(
+            name=name, kind="complete", vertex_template=sources["vertex"],
+            fragment_template=sources["fragment"], **common,
+        )  # fmt: skip
+    else:
+        raise p.error(f"case {name!r}: needs a 'both' source or 'vertex' and 'fragment' sources")
+
+
+def parse_text(text: str, path: str = "<text>") -> list[DeqpCase]:
+    """Every case of a ``.test`` file's text, in file order.
+
+    Raises
+    ------
+    FormatError
+        On anything the format does not allow; the message names the file and line.
+    """
+    p = _Parser(text, path)
+    p.advance()
+    cases: list[DeqpCase] = []
+    # groups nest; an explicit stack instead of recursion keeps any nesting depth safe
+    stack: list[str] = []
+    while True:
+        if p.tok.kind == "eof":
+            if stack:
+                raise p.error(f"group {stack[-1]!r} has no 'end'")
+            return cases
+        word = p.tok.text if p.tok.kind == "word" else ""
+        if word == "case":
+            cases.extend(_parse_case(p, tuple(stack)))
+        elif word == "group":
+            p.advance()
+            name = p.tok.text
+            p.advance()
+            _string_literal(p.expect("string"))
+            stack.append(name)
+        elif word == "end" and stack:
+            p.advance()
+            stack.pop()
+        elif word == "import":
+            raise p.error("'import' of another .test file is not supported")
+        else:
+            raise p.error(f"unexpected {p.tok.text!r} at the top level")
+
+
+def parse_file(path: str | os.PathLike[str]) -> list[DeqpCase]:
+    """:func:`parse_text` of a ``.test`` file (UTF-8).
+
+    Raises
+    ------
+    FormatError
+        Unreadable, not UTF-8, larger than :data:`~andar_py.limits.MAX_DEQP_FILE_BYTES`, or
+        malformed.
+    """
+    data = read_limited(
+        path, what="dEQP .test file", limit=MAX_DEQP_FILE_BYTES, limit_name="MAX_DEQP_FILE_BYTES"
+    )
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise FormatError(f"{os.fspath(path)}: not UTF-8 ({exc})", path=path) from None
+    return parse_text(text, os.fspath(path))

@@ -1,0 +1,574 @@
+"""Running glslang on preprocessed stages: its input, its resource table, batches, its output.
+
+glslang is the Khronos reference front end; the validator uses it for the grammar and the
+semantic rules of GLSL ES 1.00 (types, overloads, l-values, constant expressions, built-ins) and
+for the AST that the packing count and the cost model read. It is given the token stream of
+:mod:`andar_py.glsl.preprocessor` — written out as text with ``#line`` directives, so every
+message keeps the shader's own (source string, line) — and three things in that text differ
+from the shader, each because glslang's rule is not GLSL ES 1.00's:
+
+* identifiers that GLSL ES 1.00 does not reserve but glslang reserves for later GLSL versions
+  (:data:`GLSLANG_RESERVED`: ``case``, ``active``, ``filter``, ``samplerCubeArray``, ...) are
+  renamed (§3.7 lists every ES 1.00 keyword and reserved word; these are not among them), and
+  renamed back in glslang's messages;
+* a ``for`` header whose loop expression is ``++i`` / ``--i`` is given to glslang as ``i++`` /
+  ``i--``: glslang's Appendix A §4 check accepts only the postfix spelling, while the prefix one
+  steps the index identically and is accepted by drivers, ANGLE and the conformance tests;
+* a unary ``+`` is given as ``- -``: glslang accepts ``+s`` on a structure (or a ``bool``),
+  which §5.7 / §5.9 forbid; ``- -x`` has the operand rules and the value of ``+x``.
+
+Stages are compiled in batches — one ``glslangValidator -i <profile>.conf a.vert b.frag ...``
+per profile and batch, without ``-l``, because glslang links every file it is given into one
+program — and the results are cached by (input text, resource table). What glslang's linker
+would add (static recursion, a missing ``main``, varying types) the validator checks itself
+(:mod:`andar_py.glsl.language`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import shutil
+import tempfile
+import threading
+from collections.abc import Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .._io import write_text_atomic
+from ..errors import ProfileError, ShaderError
+from ..limits import MAX_EXPRESSION_DEPTH
+from ..profiles.rules import Rule
+from .ast import StageAst, parse_stage_dump
+from .lexer import Token, TokenKind
+from .preprocessor import Preprocessed
+
+__all__ = [
+    "APPENDIX_A_SWITCHES",
+    "ES2_DRAW_BUFFERS",
+    "GLSLANG_RESERVED",
+    "GlslangInput",
+    "RawDiagnostic",
+    "StageResult",
+    "classify",
+    "clear_cache",
+    "compile_stages",
+    "explain",
+    "glslang_config",
+    "glslang_input",
+]
+
+APPENDIX_A_SWITCHES = (
+    "nonInductiveForLoops",
+    "whileLoops",
+    "doWhileLoops",
+    "generalUniformIndexing",
+    "generalAttributeMatrixVectorIndexing",
+    "generalVaryingIndexing",
+    "generalSamplerIndexing",
+    "generalVariableIndexing",
+    "generalConstantMatrixVectorIndexing",
+)
+
+#: Words glslang (13.x) rejects as identifiers in an ES 1.00 shader although GLSL ES 1.00
+#: §3.7 neither makes them keywords nor reserves them: later-GLSL keywords and glslang's
+#: own reserved set. Found by compiling ``float <word> = 1.0;`` for every keyword glslang
+#: knows; ``tests/glsl/test_glslang_input.py`` re-checks the list against the installed
+#: glslang.
+GLSLANG_RESERVED = frozenset(
+    {
+        "active", "case", "common", "filter", "partition", "tileImageEXT",
+        "samplerCubeArray", "samplerCubeArrayShadow", "isamplerCubeArray", "usamplerCubeArray",
+    }
+)  # fmt: skip
+
+# glslang resource key -> profile limit key (ES 2.0 names without GL_)
+_CONF_FROM_LIMITS = {
+    "MaxVertexAttribs": "MAX_VERTEX_ATTRIBS",
+    "MaxVertexUniformVectors": "MAX_VERTEX_UNIFORM_VECTORS",
+    "MaxFragmentUniformVectors": "MAX_FRAGMENT_UNIFORM_VECTORS",
+    "MaxVaryingVectors": "MAX_VARYING_VECTORS",
+    "MaxVertexTextureImageUnits": "MAX_VERTEX_TEXTURE_IMAGE_UNITS",
+    "MaxTextureImageUnits": "MAX_TEXTURE_IMAGE_UNITS",
+    "MaxCombinedTextureImageUnits": "MAX_COMBINED_TEXTURE_IMAGE_UNITS",
+}
+_CONF_COMPONENTS = {
+    "MaxVertexUniformComponents": "MAX_VERTEX_UNIFORM_VECTORS",
+    "MaxFragmentUniformComponents": "MAX_FRAGMENT_UNIFORM_VECTORS",
+    "MaxVaryingFloats": "MAX_VARYING_VECTORS",
+    "MaxVaryingComponents": "MAX_VARYING_VECTORS",
+}
+ES2_DRAW_BUFFERS = 1  # gl_MaxDrawBuffers without GL_EXT_draw_buffers
+_BATCH_STAGES = 400  # stages per glslangValidator run (one process, one resource table)
+_PARALLEL_RUNS = 4  # glslang processes at once
+
+
+def _limit(profile: Any, key: str) -> int:
+    try:
+        return int(profile.limits[key])
+    except (KeyError, TypeError, ValueError):
+        raise ProfileError(
+            f"device profile {getattr(profile, 'name', profile)!r} has no limit {key!r}"
+        ) from None
+
+
+def profile_key(profile: Any) -> tuple[Any, ...]:
+    """What of a profile changes a verdict (name, limits, extensions, fragment highp)."""
+    return (
+        profile.name,
+        tuple(sorted((str(k), int(v)) for k, v in profile.limits.items())),
+        tuple(sorted(profile.extensions)),
+        bool(profile.fragment_highp),
+        str(getattr(profile, "gpu_name", "")),
+    )
+
+
+# --------------------------------------------------------------------------- resource table
+
+_workdir_lock = threading.Lock()
+_workdir: tempfile.TemporaryDirectory[str] | None = None
+
+
+def scratch() -> Path:
+    """The process's scratch folder for glslang input files (removed at exit)."""
+    global _workdir
+    with _workdir_lock:
+        if _workdir is None:
+            _workdir = tempfile.TemporaryDirectory(prefix="andar-glslang-")
+        return Path(_workdir.name)
+
+
+def glslang_config(profile: Any) -> str:
+    """The glslang resource table (``.conf`` text) for ``profile``.
+
+    Starts from glslang's complete ``-c`` table, so every key is present (a key left out of a
+    custom table becomes 0), overrides the ``Max*`` values with the profile's limits and sets
+    the nine Appendix A switches to 0, so that glslang enforces the loop (§4) and indexing (§5)
+    limitations.
+    """
+    from ._tool import default_config
+
+    values = dict(default_config())
+    for conf_key, limit_key in _CONF_FROM_LIMITS.items():
+        values[conf_key] = _limit(profile, limit_key)
+    for conf_key, limit_key in _CONF_COMPONENTS.items():
+        values[conf_key] = 4 * _limit(profile, limit_key)
+    values["MaxDrawBuffers"] = ES2_DRAW_BUFFERS
+    for switch in APPENDIX_A_SWITCHES:
+        values[switch] = 0
+    return "".join(f"{k} {v}\n" for k, v in values.items())
+
+
+_conf_lock = threading.Lock()
+_conf_paths: dict[tuple[Any, ...], Path] = {}
+
+
+def conf_path(profile: Any) -> Path:
+    """A file holding :func:`glslang_config` of ``profile`` (written once per process)."""
+    key = profile_key(profile)
+    with _conf_lock:
+        path = _conf_paths.get(key)
+        if path is None or not path.exists():
+            text = glslang_config(profile)
+            digest = hashlib.sha1(text.encode()).hexdigest()[:12]
+            path = scratch() / f"{re.sub(r'[^A-Za-z0-9_-]', '_', profile.name)}-{digest}.conf"
+            write_text_atomic(path, text)
+            _conf_paths[key] = path
+        return path
+
+
+# --------------------------------------------------------------------------- the input
+
+
+@dataclass(frozen=True)
+class GlslangInput:
+    """One stage as glslang is given it.
+
+    Attributes
+    ----------
+    stage : {"vertex", "fragment"}
+    text : str
+    renames : dict
+        glslang spelling -> the shader's identifier (see :data:`GLSLANG_RESERVED`).
+    prefix_loops : tuple of (int, int)
+        (string, line) of each ``for`` header whose ``++i`` / ``--i`` was given as postfix.
+    unary_plus : frozenset of (int, int)
+        (string, line) of each unary ``+`` given as ``- -``.
+    """
+
+    stage: str
+    text: str
+    renames: Mapping[str, str] = field(default_factory=dict)
+    prefix_loops: tuple[tuple[int, int], ...] = ()
+    unary_plus: frozenset[tuple[int, int]] = frozenset()
+
+
+_OPERAND_END = frozenset({")", "]"})
+
+
+def _rename_prefix(tokens: Sequence[Token]) -> str:
+    prefix = "andar_es100_"
+    names = {t.text for t in tokens if t.kind is TokenKind.IDENT}
+    while any(n.startswith(prefix) for n in names):
+        prefix = prefix + "x_"
+    return prefix
+
+
+def _prefix_loop_rewrites(tokens: Sequence[Token]) -> dict[int, tuple[int, int]]:
+    """{index of the '++'/'--' token: index of its identifier} for ``for (...; ...; ++i)``."""
+    swaps: dict[int, tuple[int, int]] = {}
+    n = len(tokens)
+    for i, tok in enumerate(tokens):
+        if tok.kind is not TokenKind.IDENT or tok.text != "for":
+            continue
+        if i + 1 >= n or tokens[i + 1].text != "(":
+            continue
+        depth, semis, j = 0, [], i + 1
+        while j < n:
+            text = tokens[j].text
+            if text in ("(", "[", "{"):
+                depth += 1
+            elif text in (")", "]", "}"):
+                depth -= 1
+                if depth == 0:
+                    break
+            elif text == ";" and depth == 1:
+                semis.append(j)
+            j += 1
+        if j >= n or len(semis) != 2:
+            continue
+        clause = list(range(semis[1] + 1, j))
+        if (
+            len(clause) == 2
+            and tokens[clause[0]].text in ("++", "--")
+            and tokens[clause[1]].kind is TokenKind.IDENT
+        ):
+            swaps[clause[0]] = (clause[1], i)
+    return swaps
+
+
+def _depth_bound(tokens: Sequence[Token]) -> tuple[int, Token | None]:
+    """An upper bound on the AST depth: open blocks plus the operators of one statement."""
+    worst, where = 0, None
+    blocks = ops = 0
+    for tok in tokens:
+        text = tok.text
+        if text == "{":
+            blocks, ops = blocks + 1, 0
+        elif text == "}":
+            blocks, ops = max(blocks - 1, 0), 0
+        elif text == ";":
+            ops = 0
+        elif tok.kind is TokenKind.OP:
+            ops += 1
+        if blocks + ops > worst:
+            worst, where = blocks + ops, tok
+    return worst, where
+
+
+def glslang_input(pp: Preprocessed, stage: str, profile: Any, *, name: str) -> GlslangInput:
+    """The text glslang compiles for a preprocessed stage (see the module docstring).
+
+    Raises
+    ------
+    ShaderError
+        The stage nests deeper than :data:`~andar_py.limits.MAX_EXPRESSION_DEPTH` (glslang's
+        AST dump grows with the square of the depth).
+    """
+    tokens = pp.tokens
+    depth, where = _depth_bound(tokens)
+    if depth > MAX_EXPRESSION_DEPTH:
+        at = f"{name}:{where.line}" if where is not None else name
+        raise ShaderError(
+            f"{at}: blocks and operators nest up to {depth} deep in one statement, beyond "
+            f"andar_py.limits.MAX_EXPRESSION_DEPTH = {MAX_EXPRESSION_DEPTH}",
+            path=name,
+        )
+    prefix = _rename_prefix(tokens)
+    swaps = _prefix_loop_rewrites(tokens)
+    lines: list[str] = []
+    if pp.version is not None:
+        lines.append(f"#version {pp.version}")
+    exts = set(profile.extensions)
+    for ext in pp.extensions:
+        if ext.name == "all" or ext.name in exts:
+            lines.append(f"#extension {ext.name} : {ext.behavior}")
+    renames: dict[str, str] = {}
+    prefix_loops: list[tuple[int, int]] = []
+    unary_plus: set[tuple[int, int]] = set()
+    out: list[str] = []
+    at: tuple[int, int] | None = None
+    operand_before = False
+    skip = -1
+    for i, tok in enumerate(tokens):
+        loc = (tok.string, tok.line)
+        if loc != at:
+            if out:
+                lines.append(" ".join(out))
+                out = []
+            if at is None or loc != (at[0], at[1] + 1):
+                lines.append(f"#line {loc[1]} {loc[0]}")
+            at = loc
+        text = tok.text
+        if i == skip:
+            operand_before = True
+            continue
+        if i in swaps:
+            ident, for_index = swaps[i]
+            out.append(f"{_spelled(tokens[ident].text, prefix, renames)} {text}")
+            prefix_loops.append((tokens[for_index].string, tokens[for_index].line))
+            skip = ident
+            continue
+        if tok.kind is TokenKind.IDENT:
+            out.append(_spelled(text, prefix, renames))
+            operand_before = text not in ("return",)
+        elif tok.kind is TokenKind.NUMBER:
+            out.append(text)
+            operand_before = True
+        else:
+            if text == "+" and not operand_before:
+                out.append("- -")
+                unary_plus.add(loc)
+            else:
+                out.append(text)
+            if text in ("++", "--"):
+                pass  # postfix keeps "operand before"; prefix keeps "no operand" -- unchanged
+            else:
+                operand_before = text in _OPERAND_END
+    if out:
+        lines.append(" ".join(out))
+    return GlslangInput(
+        stage, "\n".join(lines) + "\n", renames, tuple(prefix_loops), frozenset(unary_plus)
+    )
+
+
+def _spelled(text: str, prefix: str, renames: dict[str, str]) -> str:
+    if text in GLSLANG_RESERVED:
+        renames[prefix + text] = text
+        return prefix + text
+    return text
+
+
+# --------------------------------------------------------------------------- the output
+
+_DIAG = re.compile(r"^(ERROR|WARNING): (.+?):(\d+): '(.*?)' : ?(.*)$")
+_SKIP = (
+    re.compile(r"^ERROR: \d+ compilation errors?\."),
+    re.compile(r"^ERROR: node is still EOpNull!"),
+)
+
+
+@dataclass(frozen=True)
+class RawDiagnostic:
+    """One glslang message, located at the shader's (source string, line)."""
+
+    severity: str  # "error" or "warning"
+    string: int
+    line: int
+    token: str
+    message: str
+    stage: str
+
+
+@dataclass(frozen=True)
+class StageResult:
+    """glslang's answer for one stage: its messages and, when it compiled, its AST."""
+
+    diagnostics: tuple[RawDiagnostic, ...]
+    ast: StageAst | None
+
+
+def _restore(text: str, renames: Mapping[str, str]) -> str:
+    for glslang_name, source_name in renames.items():
+        text = text.replace(glslang_name, source_name)
+    return text
+
+
+def _parse_section(body: list[str], inp: GlslangInput) -> StageResult:
+    diags: list[RawDiagnostic] = []
+    failed = False
+    ast_start = None
+    for i, line in enumerate(body):
+        if line.startswith("Shader version:") and ast_start is None:
+            ast_start = i
+            continue
+        if ast_start is not None:
+            continue
+        m = _DIAG.match(line)
+        if m and not any(p.match(line) for p in _SKIP):
+            sev, where, lno, token, message = m.groups()
+            message = message.strip()
+            if message == "compilation terminated":
+                continue
+            if sev == "ERROR":
+                failed = True
+            if token == "#extension":
+                continue  # the preprocessor and the device checks own #extension
+            string = int(where) if where.lstrip("-").isdigit() else 0
+            diags.append(
+                RawDiagnostic(
+                    sev.lower(),
+                    string,
+                    int(lno),
+                    _restore(token, inp.renames),
+                    _restore(message, inp.renames),
+                    inp.stage,
+                )
+            )
+        elif line.startswith("ERROR:") and not any(p.match(line) for p in _SKIP):
+            failed = True
+            text = _restore(line[len("ERROR:") :].strip(), inp.renames)
+            diags.append(RawDiagnostic("error", 0, 0, "", text, inp.stage))
+    ast = None
+    if ast_start is not None and not failed:
+        version = body[ast_start].split(":", 1)[1].strip()
+        ast = parse_stage_dump(body[ast_start + 1 :], inp.stage, renames=inp.renames)
+        ast.version = version
+    return StageResult(tuple(diags), ast)
+
+
+def _run_batch(inputs: Sequence[GlslangInput], conf: Path) -> list[StageResult]:
+    """One glslangValidator process for ``inputs`` (same resource table)."""
+    from . import _tool
+
+    folder = Path(tempfile.mkdtemp(prefix="run-", dir=scratch()))
+    names = []
+    try:
+        for i, inp in enumerate(inputs):
+            name = f"s{i:04d}.{'vert' if inp.stage == 'vertex' else 'frag'}"
+            write_text_atomic(folder / name, inp.text)
+            names.append(name)
+        rc, out = _tool.run_glslang(["-i", str(conf), *names], cwd=folder)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    sections: dict[str, list[str]] = {}
+    current: list[str] | None = None
+    wanted = set(names)
+    for line in out.splitlines():
+        if line in wanted and line not in sections:
+            current = sections.setdefault(line, [])
+            continue
+        if current is not None:
+            current.append(line)
+    missing = [n for n in names if n not in sections]
+    if missing:
+        if len(inputs) == 1:
+            raise ShaderError(
+                f"glslangValidator gave no result for the {inputs[0].stage} stage (exit "
+                f"status {rc}): {out.strip()[-300:]!r}"
+            )
+        # a crash part-way: split the batch so the stage that crashes is reported alone
+        half = len(inputs) // 2
+        return _run_batch(inputs[:half], conf) + _run_batch(inputs[half:], conf)
+    return [_parse_section(sections[n], inp) for n, inp in zip(names, inputs)]
+
+
+_cache_lock = threading.Lock()
+_cache: dict[tuple[str, str, Path], StageResult] = {}
+
+
+def clear_cache() -> None:
+    """Forget cached glslang results."""
+    with _cache_lock:
+        _cache.clear()
+
+
+def compile_stages(jobs: Sequence[tuple[GlslangInput, Any]]) -> list[StageResult]:
+    """glslang's result for each (input, profile): batched per profile, run in parallel."""
+    keys = [(inp.stage, inp.text, conf_path(profile)) for inp, profile in jobs]
+    with _cache_lock:
+        todo: dict[Path, dict[tuple[str, str, Path], GlslangInput]] = {}
+        for key, (inp, _) in zip(keys, jobs):
+            if key not in _cache:
+                todo.setdefault(key[2], {})[key] = inp
+    batches = []
+    for conf, group in todo.items():
+        items = list(group.items())
+        for start in range(0, len(items), _BATCH_STAGES):
+            batches.append((conf, items[start : start + _BATCH_STAGES]))
+    if batches:
+        # even split: a shipped-shader run has one small batch per profile
+        def run(batch: tuple[Path, list[tuple[Any, GlslangInput]]]) -> None:
+            conf, items = batch
+            results = _run_batch([inp for _, inp in items], conf)
+            with _cache_lock:
+                for (key, _), result in zip(items, results):
+                    _cache[key] = result
+
+        if len(batches) == 1:
+            run(batches[0])
+        else:
+            with ThreadPoolExecutor(max_workers=min(_PARALLEL_RUNS, len(batches))) as pool:
+                list(pool.map(run, batches))
+    with _cache_lock:
+        return [_cache[key] for key in keys]
+
+
+# --------------------------------------------------------------------------- classification
+
+_VERTEX_ONLY_LOOKUPS = {"texture2DLod", "texture2DProjLod", "textureCubeLod"}
+_FRAGMENT_ONLY_LOOKUPS = {"dFdx", "dFdy", "fwidth"}
+_BIAS_LOOKUPS = {"texture2D", "texture2DProj", "textureCube"}
+EXTENSION_LOOKUPS = {
+    "texture2DLodEXT": "GL_EXT_shader_texture_lod",
+    "texture2DProjLodEXT": "GL_EXT_shader_texture_lod",
+    "textureCubeLodEXT": "GL_EXT_shader_texture_lod",
+    "texture2DGradEXT": "GL_EXT_shader_texture_lod",
+    "texture2DProjGradEXT": "GL_EXT_shader_texture_lod",
+    "textureCubeGradEXT": "GL_EXT_shader_texture_lod",
+}
+
+
+def classify(raw: RawDiagnostic, inp: GlslangInput | None = None) -> Rule:
+    """The :class:`Rule` a glslang message reports."""
+    msg, token = raw.message, raw.token
+    if "loops not available" in msg or "inductive" in msg or "loop index" in msg:
+        return Rule.LOOP
+    if "Non-constant-index-expression" in msg:
+        return Rule.INDEX
+    if "default precision qualifier" in msg:
+        return Rule.DEFAULT_PRECISION
+    if "required extension not requested" in msg:
+        return Rule.EXTENSION_NOT_ENABLED
+    if token == "#version" or ("version" in token.lower() and "not supported" in msg):
+        return Rule.VERSION
+    if token in ("-", "+", "++", "--") and "wrong operand type" in msg and "structure" in msg:
+        return Rule.UNARY_OPERAND
+    if "no matching overloaded function found" in msg:
+        if raw.stage == "fragment" and token in _VERTEX_ONLY_LOOKUPS:
+            return Rule.LOOKUP_STAGE
+        if raw.stage == "vertex" and token in (_FRAGMENT_ONLY_LOOKUPS | _BIAS_LOOKUPS):
+            return Rule.LOOKUP_STAGE
+        if token in EXTENSION_LOOKUPS:
+            return Rule.EXTENSION_NOT_ENABLED
+    if raw.stage == "vertex" and token in _FRAGMENT_ONLY_LOOKUPS:
+        return Rule.LOOKUP_STAGE
+    return Rule.GLSLANG
+
+
+def explain(raw: RawDiagnostic, rule: Rule, inp: GlslangInput | None = None) -> str:
+    """glslang's message, with the specification's reason where glslang's is cryptic."""
+    text = f"'{raw.token}': {raw.message}" if raw.token else raw.message
+    if rule is Rule.LOOKUP_STAGE and raw.token in _VERTEX_ONLY_LOOKUPS:
+        return f"{raw.token} exists only in vertex shaders in GLSL ES 1.00 ({text})"
+    if rule is Rule.LOOKUP_STAGE and raw.token in _BIAS_LOOKUPS:
+        return f"{raw.token} with a bias argument exists only in fragment shaders ({text})"
+    if rule is Rule.LOOKUP_STAGE:
+        return f"{raw.token} is not available in the {raw.stage} stage ({text})"
+    if rule is Rule.EXTENSION_NOT_ENABLED and raw.token in EXTENSION_LOOKUPS:
+        ext = EXTENSION_LOOKUPS[raw.token]
+        return f"{raw.token} needs '#extension {ext} : enable' ({text})"
+    if rule is Rule.UNARY_OPERAND:
+        op = raw.token
+        if inp is not None and op == "-" and (raw.string, raw.line) in inp.unary_plus:
+            op = "+ or -"
+            text = text.replace("'-'", "unary '+' / '-'")
+        operand = raw.message.split("operand of type", 1)[-1].split("(or there")[0].strip()
+        return (
+            f"unary {op} applied to {operand}: §5.9 defines the arithmetic unary operators "
+            f"on int and float values only, and §5.7 allows only field selection, == != "
+            f"and = on a structure ({text})"
+        )
+    return text
