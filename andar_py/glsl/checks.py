@@ -32,6 +32,7 @@ from .preprocessor import Preprocessed
 from .report import Collector, Phase, Severity
 
 __all__ = [
+    "KNOWN_SHADER_EXTENSIONS",
     "check_combined_samplers",
     "check_extensions",
     "check_highp",
@@ -41,6 +42,21 @@ __all__ = [
     "limit",
     "used",
 ]
+
+#: OpenGL ES 2.0 extensions that add to GLSL ES 1.00 (Khronos registry): an ``#extension`` of a
+#: name outside this list and the device's own list is reported as unknown, not as missing.
+KNOWN_SHADER_EXTENSIONS = frozenset(
+    {
+        "GL_OES_standard_derivatives", "GL_OES_texture_3D", "GL_OES_EGL_image_external",
+        "GL_EXT_shader_texture_lod", "GL_EXT_frag_depth", "GL_EXT_draw_buffers",
+        "GL_NV_draw_buffers", "GL_EXT_shadow_samplers", "GL_NV_shadow_samplers_array",
+        "GL_NV_shadow_samplers_cube", "GL_EXT_shader_framebuffer_fetch",
+        "GL_NV_shader_framebuffer_fetch", "GL_ARM_shader_framebuffer_fetch",
+        "GL_ARM_shader_framebuffer_fetch_depth_stencil", "GL_EXT_separate_shader_objects",
+        "GL_EXT_blend_func_extended", "GL_APPLE_clip_distance", "GL_NV_EGL_stream_consumer_external",
+        "GL_EXT_shader_non_constant_global_initializers", "GL_OES_fragment_precision_high",
+    }
+)  # fmt: skip
 
 # Built-in fragment inputs that Appendix A §7 counts as varyings when used.
 _BUILTIN_VARYINGS = {
@@ -295,17 +311,25 @@ def check_extensions(out: Collector, stage: str, pp: Preprocessed) -> None:
         if ext.name == "all" or ext.name in exts or ext.behavior == "disable":
             continue
         at = (ext.string, ext.line)
-        msg = (
-            f"#extension {ext.name} : {ext.behavior}, but {out.profile.name!r} does not have "
-            f"{ext.name} (guard it with #ifdef {ext.name})"
-        )
+        if ext.name in KNOWN_SHADER_EXTENSIONS:
+            rule = Rule.EXTENSION_UNSUPPORTED
+            msg = (
+                f"#extension {ext.name} : {ext.behavior}, but {out.profile.name!r} does not have "
+                f"{ext.name} (guard it with #ifdef {ext.name})"
+            )
+        else:
+            rule = Rule.EXTENSION_UNKNOWN
+            msg = (
+                f"#extension {ext.name} : {ext.behavior}: no OpenGL ES 2.0 extension of that name "
+                f"adds to GLSL ES 1.00, and {out.profile.name!r} does not list it"
+            )
         if ext.behavior == "require":
-            out.add(stage, at, Rule.EXTENSION_UNSUPPORTED, msg)
+            out.add(stage, at, rule, msg + " (§3.4: an error when required)")
         else:
             out.add(
                 stage,
                 at,
-                Rule.EXTENSION_UNSUPPORTED,
+                rule,
                 msg + "; §3.4 makes this a warning, and the extension's features stay disabled",
                 Severity.WARNING,
             )

@@ -15,7 +15,12 @@ from the shader, each because glslang's rule is not GLSL ES 1.00's:
   ``i--``: glslang's Appendix A §4 check accepts only the postfix spelling, while the prefix one
   steps the index identically and is accepted by drivers, ANGLE and the conformance tests;
 * a unary ``+`` is given as ``- -``: glslang accepts ``+s`` on a structure (or a ``bool``),
-  which §5.7 / §5.9 forbid; ``- -x`` has the operand rules and the value of ``+x``.
+  which §5.7 / §5.9 forbid; ``- -x`` has the operand rules and the value of ``+x``;
+* in a constant expression (a ``const`` or global initializer, an array size), a sequence
+  ``(a, b)`` whose left operands are constant is given as ``(b)``: §5.10 makes "an expression
+  formed by an operator on operands that are constant expressions" constant, the sequence
+  operator included (GLSL ES 3.00 later excluded it, and glslang applies that to 1.00 too).
+  The value of a sequence is its right-most operand (§5.9).
 
 Stages are compiled in batches — one ``glslangValidator -i <profile>.conf a.vert b.frag ...``
 per profile and batch, without ``-l``, because glslang links every file it is given into one
@@ -249,6 +254,138 @@ def _prefix_loop_rewrites(tokens: Sequence[Token]) -> dict[int, tuple[int, int]]
     return swaps
 
 
+# what may appear in a constant expression besides literals and const variables (§5.10):
+# constructors and the built-in functions other than the texture lookups
+_CONSTANT_CALLS = frozenset(
+    """float int bool vec2 vec3 vec4 ivec2 ivec3 ivec4 bvec2 bvec3 bvec4 mat2 mat3 mat4
+    radians degrees sin cos tan asin acos atan pow exp log exp2 log2 sqrt inversesqrt abs sign
+    floor ceil fract mod min max clamp mix step smoothstep length distance dot cross normalize
+    faceforward reflect refract matrixCompMult lessThan lessThanEqual greaterThan
+    greaterThanEqual equal notEqual any all not true false""".split()
+)
+_TYPE_WORDS = frozenset(
+    "float int bool void vec2 vec3 vec4 ivec2 ivec3 ivec4 bvec2 bvec3 bvec4 mat2 mat3 mat4 "
+    "sampler2D samplerCube".split()
+)
+_SIDE_EFFECTS = frozenset(
+    {"=", "+=", "-=", "*=", "/=", "%=", "<<=", ">>=", "&=", "^=", "|=", "++", "--"}
+)
+
+
+def _const_names(tokens: Sequence[Token]) -> tuple[set[str], set[str]]:
+    """Names declared ``const`` anywhere, and structure names (their constructors)."""
+    consts: set[str] = set()
+    structs: set[str] = set()
+    for i, tok in enumerate(tokens):
+        if tok.text == "struct" and i + 1 < len(tokens) and tokens[i + 1].kind is TokenKind.IDENT:
+            structs.add(tokens[i + 1].text)
+        if tok.text != "const":
+            continue
+        depth = 0
+        expect_name = False
+        for j in range(i + 1, len(tokens)):
+            text = tokens[j].text
+            if text in ("(", "[", "{"):
+                depth += 1
+            elif text in (")", "]", "}"):
+                depth -= 1
+            if depth < 0 or (depth == 0 and text == ";"):
+                break
+            if depth == 0 and text == ",":
+                expect_name = True
+            elif depth == 0 and tokens[j].kind is TokenKind.IDENT:
+                nxt = tokens[j + 1].text if j + 1 < len(tokens) else ""
+                if expect_name or nxt in ("=", "[", ";", ","):
+                    consts.add(text)
+                    expect_name = False
+    return consts, structs
+
+
+def _is_constant(part: Sequence[Token], known: set[str]) -> bool:
+    for k, tok in enumerate(part):
+        if tok.text in _SIDE_EFFECTS:
+            return False
+        if tok.kind is TokenKind.IDENT and tok.text not in known:
+            if not (k > 0 and part[k - 1].text == "."):  # a field or swizzle name
+                return False
+    return bool(part)
+
+
+def _constant_contexts(tokens: Sequence[Token], structs: set[str]) -> list[tuple[int, int]]:
+    """[start, end) token ranges that must be constant: global and const initializers, and
+    array sizes in declarations."""
+    ranges: list[tuple[int, int]] = []
+    braces = 0
+    statement_const = False
+    n = len(tokens)
+    for i, tok in enumerate(tokens):
+        text = tok.text
+        if text == "{":
+            braces += 1
+        elif text == "}":
+            braces -= 1
+        elif text == ";":
+            statement_const = False
+        elif text == "const":
+            statement_const = True
+        if text == "=" and (braces == 0 or statement_const):
+            depth, j = 0, i + 1
+            while j < n:
+                t = tokens[j].text
+                if t in ("(", "[", "{"):
+                    depth += 1
+                elif t in (")", "]", "}"):
+                    depth -= 1
+                if depth < 0 or (depth == 0 and t in (";", ",")):
+                    break
+                j += 1
+            ranges.append((i + 1, j))
+        elif (
+            text == "["
+            and i >= 2
+            and tokens[i - 1].kind is TokenKind.IDENT
+            and (tokens[i - 2].text in _TYPE_WORDS or tokens[i - 2].text in structs)
+        ):
+            depth, j = 1, i + 1
+            while j < n and depth:
+                depth += {"[": 1, "]": -1}.get(tokens[j].text, 0)
+                j += 1
+            ranges.append((i + 1, j - 1))
+    return ranges
+
+
+def _constant_sequences(tokens: Sequence[Token]) -> set[int]:
+    """Indices of the tokens to leave out so that ``(a, b)`` reads ``(b)`` in constant
+    expressions whose left operands are constant."""
+    consts, structs = _const_names(tokens)
+    known = consts | structs | _CONSTANT_CALLS
+    drop: set[int] = set()
+    for start, end in _constant_contexts(tokens, structs):
+        for i in range(start, end):
+            if tokens[i].text != "(" or (
+                i > 0
+                and (tokens[i - 1].kind is TokenKind.IDENT or tokens[i - 1].text in _TYPE_WORDS)
+            ):
+                continue  # a call's or a constructor's argument list, not a sequence
+            depth, j, commas = 1, i + 1, []
+            while j < end and depth:
+                t = tokens[j].text
+                if t in ("(", "["):
+                    depth += 1
+                elif t in (")", "]"):
+                    depth -= 1
+                elif t == "," and depth == 1:
+                    commas.append(j)
+                j += 1
+            if not commas:
+                continue
+            bounds = [i, *commas]
+            parts = [tokens[a + 1 : b] for a, b in zip(bounds, commas)]
+            if all(_is_constant(part, known) for part in parts):
+                drop.update(range(i + 1, commas[-1] + 1))
+    return drop
+
+
 def _depth_bound(tokens: Sequence[Token]) -> tuple[int, Token | None]:
     """An upper bound on the AST depth: open blocks plus the operators of one statement."""
     worst, where = 0, None
@@ -288,6 +425,7 @@ def glslang_input(pp: Preprocessed, stage: str, profile: Any, *, name: str) -> G
         )
     prefix = _rename_prefix(tokens)
     swaps = _prefix_loop_rewrites(tokens)
+    dropped = _constant_sequences(tokens)
     lines: list[str] = []
     if pp.version is not None:
         lines.append(f"#version {pp.version}")
@@ -312,8 +450,8 @@ def glslang_input(pp: Preprocessed, stage: str, profile: Any, *, name: str) -> G
                 lines.append(f"#line {loc[1]} {loc[0]}")
             at = loc
         text = tok.text
-        if i == skip:
-            operand_before = True
+        if i == skip or i in dropped:
+            operand_before = operand_before if i in dropped else True
             continue
         if i in swaps:
             ident, for_index = swaps[i]

@@ -10,6 +10,8 @@ Per stage:
 * :func:`check_entry_point` — §6.1: each stage has a ``void main()``;
 * :func:`check_recursion` — §6.1: "Static and dynamic recursion is not allowed" (a cycle in the
   static call graph);
+* :func:`check_fragment_outputs` — §7.2: a fragment shader statically assigns
+  ``gl_FragColor`` or elements of ``gl_FragData``, never both (in any function, called or not);
 * :func:`note_prefix_loops` — Appendix A §4 lists ``loop_index++`` / ``--``; a prefix ``++i``
   steps the index the same way, and is reported as ``info``.
 
@@ -41,6 +43,7 @@ from .report import Collector, Phase, Severity
 
 __all__ = [
     "check_entry_point",
+    "check_fragment_outputs",
     "check_invariance",
     "check_recursion",
     "check_signatures",
@@ -98,6 +101,38 @@ def check_entry_point(out: Collector, stage: str, ast: StageAst) -> None:
             Rule.ENTRY_POINT,
             f"the {stage} shader has no 'void main()' (§6.1: both stages must define main)",
             phase=Phase.LINK,
+        )
+
+
+_ASSIGNING = (
+    "child into first child",
+    "move second child to first child",
+    "-Increment",
+    "-Decrement",
+)
+_LVALUE_STEPS = ("direct index", "indirect index", "vector swizzle", "direct index for structure")
+
+
+def check_fragment_outputs(out: Collector, ast: StageAst) -> None:
+    """§7.2: static assignments to both ``gl_FragColor`` and ``gl_FragData``."""
+    first: dict[str, tuple[int, int]] = {}
+    for top in ast.root.children:
+        for node in top.walk():
+            if not node.children or not any(k in node.op for k in _ASSIGNING):
+                continue
+            target = node.children[0]
+            while target.op in _LVALUE_STEPS and target.children:
+                target = target.children[0]
+            name = target.symbol
+            if name in ("gl_FragColor", "gl_FragData") and name not in first:
+                first[name] = (node.string, node.line)
+    if len(first) == 2:
+        out.add(
+            "fragment",
+            max(first.values()),
+            Rule.FRAGMENT_OUTPUTS,
+            "the fragment shader assigns both gl_FragColor and gl_FragData: §7.2 allows one "
+            "or the other (static assignments count, even in code that never runs)",
         )
 
 

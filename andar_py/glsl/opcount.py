@@ -338,13 +338,47 @@ def _precision(node: AstNode, default: str) -> str:
     return default
 
 
+_ZERO = OpCounts()
+_KILL = OpCounts(alu_instructions=1.0, discard=True)
+
+
+def _total(parts: list[OpCounts]) -> OpCounts:
+    """The sum of ``parts`` (one object, not one per addition)."""
+    nonzero = [p for p in parts if p is not _ZERO]
+    if not nonzero:
+        return _ZERO
+    if len(nonzero) == 1:
+        return nonzero[0]
+    return OpCounts(
+        sum(p.alu_lowp for p in nonzero),
+        sum(p.alu_mediump for p in nonzero),
+        sum(p.alu_highp for p in nonzero),
+        sum(p.alu_instructions for p in nonzero),
+        sum(p.special for p in nonzero),
+        sum(p.texture for p in nonzero),
+        sum(p.texture_dependent for p in nonzero),
+        any(p.discard for p in nonzero),
+        all(p.bounded for p in nonzero),
+    )
+
+
+def _callee(text: str) -> str:
+    return text[len("Function Call: ") :].rsplit(" (", 1)[0].strip()
+
+
 class _Counter:
+    """Counts a stage's operations without recursion (any AST depth is safe).
+
+    Functions are costed callees first (a post-order of the static call graph; a call that
+    closes a cycle — recursion, a link error anyway — costs nothing), each body by an
+    explicit-stack post-order walk.
+    """
+
     def __init__(self, ast: StageAst, stage: str) -> None:
         self.ast = ast
         self.functions = ast.functions()
         self.default_precision = "highp" if stage == "vertex" else "mediump"
         self.memo: dict[str, OpCounts] = {}
-        self.active: set[str] = set()
         self.varyings = {v.name for v in ast.variables if v.storage in ("varying_in", "attribute")}
 
     def alu(self, node: AstNode, components: float, instructions: float = 1.0) -> OpCounts:
@@ -356,43 +390,68 @@ class _Counter:
         return OpCounts(alu_mediump=components, alu_instructions=instructions)
 
     def function(self, name: str) -> OpCounts:
-        if name in self.memo:
-            return self.memo[name]
-        if name in self.active or name not in self.functions:
-            return OpCounts()  # recursion (a link error anyway) or an unknown built-in
-        self.active.add(name)
-        body = self.functions[name]
-        cost = self.children(body)
-        self.active.discard(name)
-        self.memo[name] = cost
-        return cost
+        """Cost of function ``name`` (glslang's mangled name, ``"main("``), calls inlined."""
+        if name not in self.functions:
+            return _ZERO
+        for callee in self._call_order(name):
+            if callee not in self.memo:
+                self.memo[callee] = self._body(self.functions[callee])
+        return self.memo[name]
 
-    def children(self, node: AstNode) -> OpCounts:
-        total = OpCounts()
-        for child in node.children:
-            total = total + self.node(child)
-        return total
+    def _call_order(self, root: str) -> list[str]:
+        calls: dict[str, list[str]] = {}
+        for fname, node in self.functions.items():
+            calls[fname] = [
+                _callee(n.text) for n in node.walk() if n.text.startswith("Function Call: ")
+            ]
+        order: list[str] = []
+        seen = {root}
+        stack = [(root, iter(calls.get(root, [])))]
+        while stack:
+            fname, it = stack[-1]
+            nxt = next(it, None)
+            if nxt is None:
+                order.append(fname)
+                stack.pop()
+            elif nxt in self.functions and nxt not in seen:
+                seen.add(nxt)
+                stack.append((nxt, iter(calls.get(nxt, []))))
+        return order
 
-    def node(self, node: AstNode) -> OpCounts:
-        op = node.op
+    def _body(self, definition: AstNode) -> OpCounts:
+        values: dict[int, OpCounts] = {}
+        stack: list[tuple[AstNode, bool]] = [(c, False) for c in reversed(definition.children)]
+        while stack:
+            node, done = stack.pop()
+            if not done:
+                text = node.text
+                if text.startswith("Function Definition: "):
+                    values[id(node)] = _ZERO
+                elif text.startswith("Branch: Kill"):
+                    values[id(node)] = _KILL
+                else:
+                    stack.append((node, True))
+                    stack.extend((c, False) for c in reversed(node.children))
+                continue
+            values[id(node)] = self._combine(node, [values[id(c)] for c in node.children])
+        return _total([values[id(c)] for c in definition.children])
+
+    def _combine(self, node: AstNode, parts: list[OpCounts]) -> OpCounts:
         text = node.text
         if text.startswith("Function Call: "):
-            callee = text[len("Function Call: ") :].rsplit(" (", 1)[0].strip()
-            return self.children(node) + self.function(callee)
-        if text.startswith("Function Definition: "):
-            return OpCounts()
+            return _total([*parts, self.memo.get(_callee(text), _ZERO)])
+        op = node.op
         if op == "Test condition and select":
-            return self.select(node)
-        if op.startswith("Loop with condition") or op.startswith("Loop with condition not"):
-            return self.loop(node)
-        if text.startswith("Branch: Kill"):
-            return OpCounts(alu_instructions=1.0, discard=True)
+            return self.select(node, parts)
+        if op.startswith("Loop with condition"):
+            return self.loop(node, parts)
         if text.startswith("Branch:"):
-            return self.children(node)
+            return _total(parts)
         if op.startswith("texture"):
-            return self.children(node) + self.texture(node)
-        own = self.builtin(node, op)
-        return self.children(node) + own
+            return _total([*parts, self.texture(node)])
+        if op.startswith("Construct") or op in _FREE or op == "symbol":
+            return _total(parts)
+        return _total([*parts, self.builtin(node, op)])
 
     def builtin(self, node: AstNode, op: str) -> OpCounts:
         n = _width(node)
@@ -426,9 +485,7 @@ class _Counter:
             return self.alu(node, t.rows * t.cols * t.rows, float(t.cols * t.rows))
         if op in ("matrix-scale", "matrix scale second child into first child"):
             return self.alu(node, n, 1.0)
-        if op.startswith("Construct") or op in _FREE or op == "symbol":
-            return OpCounts()
-        return OpCounts()
+        return _ZERO
 
     def texture(self, node: AstNode) -> OpCounts:
         coord = node.children[1] if len(node.children) > 1 else None
@@ -442,33 +499,40 @@ class _Counter:
             cost = cost + OpCounts(alu_instructions=1.0)  # LOD bias
         return cost
 
-    def select(self, node: AstNode) -> OpCounts:
+    def select(self, node: AstNode, parts: list[OpCounts]) -> OpCounts:
         # glslang prints "Condition" / "true case" / "false case" as labels *beside* the
         # nodes they introduce, at the same depth.
-        parts = _sections(node)
-        cond = self.nodes(parts.get("Condition", []))
-        branches = [self.nodes(parts[k]) for k in ("true case", "false case") if k in parts]
-        longest = max(branches, key=OpCounts.weight) if branches else OpCounts()
+        sections = _sections_of(node, parts)
+        cond = _total(sections.get("Condition", []))
+        branches = [_total(sections[k]) for k in ("true case", "false case") if k in sections]
+        longest = max(branches, key=OpCounts.weight) if branches else _ZERO
         # a real branch or a select costs one instruction
         return cond + longest + OpCounts(alu_instructions=1.0)
 
-    def nodes(self, nodes: list[AstNode]) -> OpCounts:
-        total = OpCounts()
-        for n in nodes:
-            total = total + self.node(n)
-        return total
-
-    def loop(self, node: AstNode) -> OpCounts:
-        parts = _sections(node)
-        per_trip = (
-            self.nodes(parts.get("Loop Body", []))
-            + self.nodes(parts.get("Loop Condition", []))
-            + self.nodes(parts.get("Loop Terminal Expression", []))
+    def loop(self, node: AstNode, parts: list[OpCounts]) -> OpCounts:
+        sections = _sections_of(node, parts)
+        per_trip = _total(
+            sections.get("Loop Body", [])
+            + sections.get("Loop Condition", [])
+            + sections.get("Loop Terminal Expression", [])
         )
         trips = getattr(node, "_trips", None)
         if trips is None:
             return replace(per_trip.scaled(DEFAULT_LOOP_TRIPS), bounded=False)
         return per_trip.scaled(trips)
+
+
+def _sections_of(node: AstNode, parts: list[OpCounts]) -> dict[str, list[OpCounts]]:
+    """The costs of a node's children grouped under the label line before them."""
+    out: dict[str, list[OpCounts]] = {}
+    current = ""
+    for child, cost in zip(node.children, parts):
+        if child.text in _LABELS:
+            current = child.text
+            out.setdefault(current, [])
+        else:
+            out.setdefault(current, []).append(cost)
+    return out
 
 
 _LABELS = {
@@ -503,14 +567,14 @@ def _constant(node: AstNode) -> float | None:
         return None
 
 
-def _annotate_loops(node: AstNode) -> None:
+def _annotate_loops(root: AstNode) -> None:
     """Attach trip counts (``_trips``) to Appendix A ``for`` loops; init is the previous sibling."""
-    prev: AstNode | None = None
-    for child in node.children:
-        if child.op.startswith("Loop with condition tested first"):
-            child._trips = _trip_count(prev, child)  # type: ignore[attr-defined]
-        _annotate_loops(child)
-        prev = child
+    for node in root.walk():
+        prev: AstNode | None = None
+        for child in node.children:
+            if child.op.startswith("Loop with condition tested first"):
+                child._trips = _trip_count(prev, child)  # type: ignore[attr-defined]
+            prev = child
 
 
 def _trip_count(init: AstNode | None, loop: AstNode) -> float | None:

@@ -159,6 +159,8 @@ def _stage_checks(out: Collector, stage: str, st: _Stage, arch: Any) -> dict[str
         return numbers
     language.check_entry_point(out, stage, ast)
     language.check_recursion(out, stage, ast)
+    if stage == "fragment":
+        language.check_fragment_outputs(out, ast)
     numbers["rows"], numbers["units"] = checks.check_stage_limits(out, stage, ast, st.decls)
     if stage == "vertex":
         numbers["attributes"] = checks.check_vertex(out, ast, st.decls)

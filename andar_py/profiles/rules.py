@@ -278,6 +278,11 @@ class Rule(str, enum.Enum):
         Scope.LANGUAGE,
         "GLSL ES 1.00 §6.1.1 (no structure declarations in parameter or return types)",
     )
+    FRAGMENT_OUTPUTS = (
+        "fragment_outputs",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §7.2 (a fragment shader assigns gl_FragColor or gl_FragData, not both)",
+    )
     UNARY_OPERAND = (
         "unary_operand",
         Scope.LANGUAGE,

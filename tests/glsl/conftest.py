@@ -69,3 +69,12 @@ def corpus_devices(name: str, default: list[str]) -> list[str]:
 @pytest.fixture
 def corpus() -> Path:
     return CORPUS
+
+
+_GOOD_FOR = re.compile(r"//\s*good-for:\s*(.+)$", re.M)
+
+
+def corpus_good_for(name: str) -> set[str]:
+    """The rules a good_* shader is written to pass (its ``// good-for:`` marker)."""
+    m = _GOOD_FOR.search((CORPUS / name).read_text(encoding="utf-8"))
+    return set(m.group(1).split()) if m else set()

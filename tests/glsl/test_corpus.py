@@ -11,7 +11,7 @@ from andar_py.device import profile_names
 from andar_py.glsl import analyze_program, load_source, validate_shader
 from andar_py.profiles.rules import Rule, Scope
 
-from .conftest import corpus_case, corpus_devices, corpus_names
+from .conftest import corpus_case, corpus_devices, corpus_good_for, corpus_names
 
 BAD = corpus_names("bad_")
 GOOD = corpus_names("good_")
@@ -31,6 +31,17 @@ def test_corpus_has_one_bad_shader_per_rule():
     validator_rules = {r.value for r in Rule if r.scope is not Scope.GL}
     missing = validator_rules - fired - unreachable_here
     assert not missing, f"no corpus shader exercises {sorted(missing)}"
+
+
+def test_corpus_has_a_good_shader_for_every_validator_rule():
+    covered = {rule for name in GOOD for rule in corpus_good_for(name)}
+    unreachable_here = {Rule.LINK.value}  # glslang's link messages: the validator does not link
+    validator_rules = {r.value for r in Rule if r.scope is not Scope.GL}
+    missing = validator_rules - covered - unreachable_here
+    assert not missing, f"no good corpus shader is written for {sorted(missing)}"
+    assert covered <= validator_rules, (
+        f"unknown rules in good-for markers: {covered - validator_rules}"
+    )
 
 
 @pytest.mark.parametrize("name", BAD)

@@ -1,4 +1,5 @@
 #version 100
+// good-for: uniform_packing
 // gl_DepthRange is a built-in uniform (highp inside glslang): using it is not a highp request.
 precision mediump float;
 varying float v_depth;

@@ -1,4 +1,5 @@
 #version 100
+// good-for: extension_unsupported extension_not_enabled
 // An optional extension, used only where the device has it.
 #ifdef GL_OES_standard_derivatives
 #extension GL_OES_standard_derivatives : enable

@@ -1,4 +1,5 @@
 #version 100
+// good-for: fragment_highp default_precision
 // highp only where the device defines GL_FRAGMENT_PRECISION_HIGH.
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 precision highp float;

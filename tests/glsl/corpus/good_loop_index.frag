@@ -1,4 +1,5 @@
 #version 100
+// good-for: appendix_a_loop appendix_a_index
 // Appendix A forms that are allowed: constant-bound for, loop-index array indexing.
 precision mediump float;
 uniform vec4 u_weights[4];

@@ -1,4 +1,5 @@
 #version 100
+// good-for: varying_type varying_undeclared entry_point glslang
 // pair: good_minimal.vert
 precision mediump float;
 uniform sampler2D u_image;

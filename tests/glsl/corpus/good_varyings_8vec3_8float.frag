@@ -1,4 +1,5 @@
 #version 100
+// good-for: varying_packing
 // pair: good_varyings_8vec3_8float.vert
 precision mediump float;
 varying vec3 v_a0; varying vec3 v_a1; varying vec3 v_a2; varying vec3 v_a3;
