@@ -27,7 +27,8 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Iterator
+from collections import Counter
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,8 +38,15 @@ from ..limits import MAX_DEQP_FILE_BYTES
 
 __all__ = [
     "EXPECTATIONS",
+    "SKIP_DRAW_BUFFERS",
+    "SKIP_FULL_SUPPORT",
+    "SKIP_ONLY_ES100",
+    "Agreement",
     "DeqpCase",
     "DeqpValue",
+    "Judgement",
+    "agreement",
+    "judge",
     "parse_file",
     "parse_text",
 ]
@@ -82,55 +90,6 @@ _TYPES: dict[str, tuple[str, str, int]] = {
     "bvec3": ("bool", "vec3", 3),
     "bvec4": ("bool", "vec4", 4),
 }
-# comparison helpers dEQP declares for each output type (float-typed when the output arrives
-# through a float varying, exact otherwise)
-_FLOAT_COMPARE = {
-    "bool": "bool isOk (float a, bool b) { return ((a > 0.5) == b); }",
-    "bvec2": "bool isOk (vec2 a, bvec2 b) { return (greaterThan(a, vec2(0.5)) == b); }",
-    "bvec3": "bool isOk (vec3 a, bvec3 b) { return (greaterThan(a, vec3(0.5)) == b); }",
-    "bvec4": "bool isOk (vec4 a, bvec4 b) { return (greaterThan(a, vec4(0.5)) == b); }",
-    "int": "bool isOk (float a, int b)  { float atemp = a+0.5; "
-    "return (float(b) <= atemp && atemp <= float(b+1)); }",
-    "ivec2": "bool isOk (vec2 a, ivec2 b) { return (ivec2(floor(a + 0.5)) == b); }",
-    "ivec3": "bool isOk (vec3 a, ivec3 b) { return (ivec3(floor(a + 0.5)) == b); }",
-    "ivec4": "bool isOk (vec4 a, ivec4 b) { return (ivec4(floor(a + 0.5)) == b); }",
-    "uint": "bool isOk (float a, uint b) { float atemp = a+0.5; "
-    "return (float(b) <= atemp && atemp <= float(b+1u)); }",
-    "uvec2": "bool isOk (vec2 a, uvec2 b) { return (uvec2(floor(a + 0.5)) == b); }",
-    "uvec3": "bool isOk (vec3 a, uvec3 b) { return (uvec3(floor(a + 0.5)) == b); }",
-    "uvec4": "bool isOk (vec4 a, uvec4 b) { return (uvec4(floor(a + 0.5)) == b); }",
-}
-_EXACT_ORDER = (
-    "bool", "bvec2", "bvec3", "bvec4", "int", "ivec2", "ivec3", "ivec4",
-    "uint", "uvec2", "uvec3", "uvec4",
-)  # fmt: skip
-_FLOAT_EPS_COMPARE = {
-    "float": "bool isOk (float a, float b, float eps) { return (abs(a-b) <= (eps*abs(b) + eps)); }",
-    **{
-        f"vec{n}": f"bool isOk (vec{n} a, vec{n} b, float eps) "
-        "{ return all(lessThanEqual(abs(a-b), (eps*abs(b) + eps))); }"
-        for n in (2, 3, 4)
-    },
-}
-_MATRIX_ORDER = (
-    "mat2", "mat2x3", "mat2x4", "mat3x2", "mat3", "mat3x4", "mat4x2", "mat4x3", "mat4",
-)  # fmt: skip
-
-
-def _matrix_compare(name: str) -> str:
-    cols = int(name[3])
-    rows = int(name[5]) if "x" in name else cols
-    terms = [f"abs(a[{i}]-b[{i}])" for i in range(cols)]
-    if cols == 2:
-        diff = f"max({terms[0]}, {terms[1]})"
-    elif cols == 3:
-        diff = f"max(max({terms[0]}, {terms[1]}), {terms[2]})"
-    else:
-        diff = f"max(max({terms[0]}, {terms[1]}), max({terms[2]}, {terms[3]}))"
-    return (
-        f"bool isOk ({name} a, {name} b, float eps) {{ vec{rows} diff = {diff}; "
-        f"return all(lessThanEqual(diff, vec{rows}(eps))); }}"
-    )
 
 
 @dataclass(frozen=True)
@@ -200,7 +159,8 @@ class DeqpCase:
         or ``compile_or_link_fail``."""
         return EXPECTATIONS[self.expect]
 
-    def _of(self, storage: str) -> list[DeqpValue]:
+    def of(self, storage: str) -> list[DeqpValue]:
+        """The values of one storage class (``input``, ``output``, ``uniform``), in order."""
         return [v for v in self.values if v.storage == storage]
 
     def program(self) -> tuple[str, str]:
@@ -211,180 +171,9 @@ class DeqpCase:
         FormatError
             A template names a parameter the harness does not fill for that stage.
         """
-        if self.kind == "vertex_only":
-            assert self.vertex_template is not None
-            return self._specialize_vertex(self.vertex_template), self._generate_fragment()
-        if self.kind == "fragment_only":
-            assert self.fragment_template is not None
-            return self._generate_vertex(), self._specialize_fragment(self.fragment_template)
-        assert self.vertex_template is not None and self.fragment_template is not None
-        return (
-            self._fill(self.vertex_template, self._complete_vertex_params(), "vertex"),
-            self._fill(self.fragment_template, self._complete_fragment_params(), "fragment"),
-        )
+        from .deqp_templates import specialize
 
-    # ----------------------------------------------------------------- specialisation
-
-    def _fill(self, template: str, params: dict[str, str], stage: str) -> str:
-        """``${NAME}``, ``${NAME:single-line}`` (new-lines become spaces, so the template's
-        line numbers hold) and ``${NAME:opt}`` (empty when not defined), as dEQP's templates."""
-        out, pos = [], 0
-        while (start := template.find("${", pos)) >= 0:
-            end = template.find("}", start)
-            if end < 0:
-                raise FormatError(
-                    f"{self.file}:{self.line}: case {self.name!r}: '${{' without '}}'",
-                    path=self.file,
-                )
-            out.append(template[pos:start])
-            key, _, flag = template[start + 2 : end].partition(":")
-            if flag not in ("", "single-line", "opt"):
-                raise FormatError(
-                    f"{self.file}:{self.line}: case {self.name!r}: unknown template flag "
-                    f"{flag!r} in ${{{key}:{flag}}}",
-                    path=self.file,
-                    key=key,
-                )
-            if key in params:
-                value = params[key]
-                out.append(value.replace("\n", " ") if flag == "single-line" else value)
-            elif flag != "opt":
-                raise FormatError(
-                    f"{self.file}:{self.line}: case {self.name!r}: template parameter "
-                    f"${{{key}}} is not defined for the {stage} stage",
-                    path=self.file,
-                    key=key,
-                )
-            pos = end + 1
-        out.append(template[pos:])
-        return "".join(out)
-
-    def _compare_functions(self, float_typed: bool) -> str:
-        found = {v.type for v in self._of("output")}
-        lines = []
-        if float_typed:
-            lines += [_FLOAT_COMPARE[t] for t in _EXACT_ORDER if t in found]
-        else:
-            lines += [
-                f"bool isOk ({t} a, {t} b)   {{ return (a == b); }}"
-                for t in _EXACT_ORDER
-                if t in found
-            ]
-        lines += [_FLOAT_EPS_COMPARE[t] for t in ("float", "vec2", "vec3", "vec4") if t in found]
-        lines += [_matrix_compare(t) for t in _MATRIX_ORDER if t in found]
-        return "".join(line + "\n" for line in lines)
-
-    def _compare_op(self, target: str, prefix: str) -> str:
-        out = []
-        for i, v in enumerate(self._of("output")):
-            head = "bool RES = " if i == 0 else "RES = RES && "
-            if v.scalar == "float":
-                out.append(f"{head}isOk({v.name}, ref_{v.name}, 0.05);\n")
-            else:
-                out.append(f"{head}isOk({prefix}{v.name}, ref_{v.name});\n")
-        if not out:
-            return f"{target} = vec4(1.0);\n"
-        return "".join(out) + f"{target} = vec4(RES, RES, RES, 1.0);\n"
-
-    def _generate_vertex(self) -> str:
-        lines = ["#version 100", "precision highp float;", "precision highp int;", ""]
-        lines.append("attribute highp vec4 dEQP_Position;")
-        for v in self._of("input"):
-            lines.append(f"attribute {v.float_type} a_{v.name};")
-            varying = v.name if v.scalar == "float" else f"v_{v.name}"
-            lines.append(f"varying {v.float_type} {varying};")
-        lines += ["", "void main()", "{", "\tgl_Position = dEQP_Position;"]
-        for v in self._of("input"):
-            varying = v.name if v.scalar == "float" else f"v_{v.name}"
-            lines.append(f"\t{varying} = a_{v.name};")
-        lines.append("}")
-        return "\n".join(lines) + "\n"
-
-    def _generate_fragment(self) -> str:
-        text = "#version 100\nprecision mediump float;\nprecision mediump int;\n\n"
-        text += self._compare_functions(True) + "\n"
-        for v in self._of("output"):
-            varying = v.name if v.scalar == "float" else f"v_{v.name}"
-            text += f"varying {v.float_type} {varying};\n"
-            text += f"uniform {v.type} ref_{v.name};\n"
-        text += "\nvoid main()\n{\n\t" + self._compare_op("gl_FragColor", "v_") + "}\n"
-        return text
-
-    def _specialize_vertex(self, template: str) -> str:
-        decl = "attribute highp vec4 dEQP_Position;\n"
-        setup = ""
-        output = "gl_Position = dEQP_Position;\n"
-        for v in self._of("input"):
-            if v.scalar == "float":
-                decl += f"attribute {v.float_type} {v.name};\n"
-            else:
-                decl += f"attribute {v.float_type} a_{v.name};\n"
-                setup += f"{v.type} {v.name} = {v.type}(a_{v.name});\n"
-        for v in self._of("output"):
-            if v.scalar == "float":
-                decl += f"varying {v.float_type} {v.name};\n"
-            else:
-                decl += f"varying {v.float_type} v_{v.name};\n{v.type} {v.name};\n"
-                output += f"v_{v.name} = {v.float_type}({v.name});\n"
-        params = {
-            "DECLARATIONS": decl,
-            "SETUP": setup,
-            "OUTPUT": output,
-            "POSITION_FRAG_COLOR": "gl_Position",
-        }
-        return self._fill(template, params, "vertex")
-
-    def _specialize_fragment(self, template: str) -> str:
-        decl = self._compare_functions(False)
-        setup = ""
-        for v in self._of("input"):
-            if v.scalar == "float":
-                decl += f"varying {v.float_type} {v.name};\n"
-            else:
-                decl += f"varying {v.float_type} v_{v.name};\n"
-                offset = " * 1.0025" if v.scalar == "int" else ""  # dEQP's interpolation margin
-                setup += f"{v.type} {v.name} = {v.type}(v_{v.name}{offset});\n"
-        for v in self._of("output"):
-            decl += f"uniform {v.type} ref_{v.name};\n{v.type} {v.name};\n"
-        params = {
-            "DECLARATIONS": decl,
-            "SETUP": setup,
-            "OUTPUT": self._compare_op("gl_FragColor", ""),
-            "POSITION_FRAG_COLOR": "gl_FragColor",
-        }
-        return self._fill(template, params, "fragment")
-
-    def _uniform_declarations(self) -> str:
-        return "".join(
-            f"uniform {v.type} {v.name};\n" for v in self._of("uniform") if "." not in v.name
-        )
-
-    def _complete_vertex_params(self) -> dict[str, str]:
-        decl = "attribute highp vec4 dEQP_Position;\n"
-        setup = ""
-        for v in self._of("input"):
-            if v.scalar == "float":
-                decl += f"attribute {v.type} {v.name};\n"
-            else:
-                decl += f"attribute {v.float_type} a_{v.name};\n"
-                setup += f"{v.type} {v.name} = {v.type}(a_{v.name});\n"
-        decl += self._uniform_declarations()
-        return {
-            "VERTEX_DECLARATIONS": decl,
-            "VERTEX_SETUP": setup,
-            "VERTEX_OUTPUT": "gl_Position = dEQP_Position;\n",
-        }
-
-    def _complete_fragment_params(self) -> dict[str, str]:
-        decl = self._compare_functions(False)
-        for v in self._of("output"):
-            decl += f"uniform {v.type} ref_{v.name};\n{v.type} {v.name};\n"
-        decl += self._uniform_declarations()
-        return {
-            "FRAGMENT_DECLARATIONS": decl,
-            "FRAGMENT_OUTPUT": self._compare_op("gl_FragColor", ""),
-            "FRAG_COLOR": "gl_FragColor",
-        }
+        return specialize(self)
 
 
 # --------------------------------------------------------------------------- the parser
@@ -409,9 +198,10 @@ class _Parser:
     line: int = 1
     tok: _Tok = field(default_factory=lambda: _Tok("eof", "", 0))
 
-    def error(self, what: str) -> FormatError:
+    def error(self, what: str, line: int | None = None) -> FormatError:
         near = brief(self.text[self.pos : self.pos + 40])
-        return FormatError(f"{self.path}:{self.tok.line}: {what} (near {near})", path=self.path)
+        at = self.tok.line if line is None else line
+        return FormatError(f"{self.path}:{at}: {what} (near {near})", path=self.path)
 
     def _skip(self) -> None:
         text, n = self.text, len(self.text)
@@ -602,9 +392,10 @@ def _parse_case(p: _Parser, groups: tuple[str, ...]) -> Iterator[DeqpCase]:
             description = _string_literal(p.expect("string"))
         elif word == "expect":
             p.advance()
-            expect = p.expect("word").text
+            tok = p.expect("word")
+            expect = tok.text
             if expect not in EXPECTATIONS:
-                raise p.error(f"case {name!r}: unknown expected result {expect!r}")
+                raise p.error(f"case {name!r}: unknown expected result {expect!r}", tok.line)
         elif word == "values":
             if values:
                 raise p.error(f"case {name!r}: more than one values block")
@@ -715,3 +506,96 @@ def parse_file(path: str | os.PathLike[str]) -> list[DeqpCase]:
     except UnicodeDecodeError as exc:
         raise FormatError(f"{os.fspath(path)}: not UTF-8 ({exc})", path=path) from None
     return parse_text(text, os.fspath(path))
+
+
+# --------------------------------------------------------------------------- judging
+
+#: Why a case is not judged (dEQP's own harness would not count it as a pass or a fail).
+SKIP_FULL_SUPPORT = (
+    "requires full_glsl_es_100_support: the case uses GLSL ES 1.00 beyond Appendix A, and dEQP "
+    "reports a build failure as 'not supported', so either verdict conforms"
+)
+SKIP_ONLY_ES100 = (
+    "requires only_glsl_es_100_support: dEQP passes the case without building it on an "
+    "OpenGL ES 3 context"
+)
+SKIP_DRAW_BUFFERS = (
+    "requires exactly_one_draw_buffer: dEQP reports 'not supported' where GL_MAX_DRAW_BUFFERS > 1"
+)
+
+
+@dataclass(frozen=True)
+class Judgement:
+    """One case's verdict against its expectation.
+
+    ``agrees`` is None when the case is skipped; ``skip`` then says why.
+    """
+
+    case: DeqpCase
+    outcome: str
+    agrees: bool | None
+    skip: str = ""
+
+
+def judge(
+    case: DeqpCase, outcome: str, *, es3_context: bool = False, draw_buffers: int = 1
+) -> Judgement:
+    """Judge a compile + link ``outcome`` (``pass`` / ``compile_fail`` / ``link_fail``) as
+    dEQP's harness does.
+
+    Parameters
+    ----------
+    es3_context : bool
+        The implementation is an OpenGL ES 3 context (a real driver here; the validator is
+        a GLES2 implementation).
+    draw_buffers : int
+        Its ``GL_MAX_DRAW_BUFFERS`` (1 for the validator).
+    """
+    if "only_glsl_es_100_support" in case.requirements and es3_context:
+        return Judgement(case, outcome, None, SKIP_ONLY_ES100)
+    if "exactly_one_draw_buffer" in case.requirements and draw_buffers > 1:
+        return Judgement(case, outcome, None, SKIP_DRAW_BUFFERS)
+    expected = case.expected
+    agrees = outcome == expected or (expected == "compile_or_link_fail" and outcome != "pass")
+    if not agrees and "full_glsl_es_100_support" in case.requirements and outcome != "pass":
+        return Judgement(case, outcome, None, SKIP_FULL_SUPPORT)
+    return Judgement(case, outcome, agrees)
+
+
+@dataclass(frozen=True)
+class Agreement:
+    """How many judged cases agree, and why the others were skipped."""
+
+    judged: int
+    agreed: int
+    skipped: dict[str, int]
+    disagreements: tuple[Judgement, ...]
+
+    @property
+    def rate(self) -> float:
+        return self.agreed / self.judged if self.judged else 0.0
+
+    def summary(self) -> str:
+        """``2,787 of 2,787 judged cases agree (100.00 %); 6 skipped: ...``."""
+        text = f"{self.agreed:,} of {self.judged:,} judged cases agree ({100 * self.rate:.2f} %)"
+        if self.skipped:
+            parts = "; ".join(f"{n} {reason.split(':')[0]}" for reason, n in self.skipped.items())
+            text += f"; {sum(self.skipped.values())} skipped ({parts})"
+        return text
+
+
+def agreement(judgements: Iterable[Judgement]) -> Agreement:
+    """Count :func:`judge` results."""
+    judged = agreed = 0
+    skipped: Counter[str] = Counter()
+    wrong = []
+    for j in judgements:
+        if j.agrees is None:
+            skipped[j.skip] += 1
+            continue
+        judged += 1
+        if j.agrees:
+            agreed += 1
+        else:
+            wrong.append(j)
+    return Agreement(judged, agreed, dict(skipped), tuple(wrong))

@@ -78,3 +78,14 @@ def corpus_good_for(name: str) -> set[str]:
     """The rules a good_* shader is written to pass (its ``// good-for:`` marker)."""
     m = _GOOD_FOR.search((CORPUS / name).read_text(encoding="utf-8"))
     return set(m.group(1).split()) if m else set()
+
+
+def require_gles_driver():
+    """The real OpenGL ES driver, or a test failure that says how to install it (never a skip:
+    CI has Mesa, so the driver checks run for real)."""
+    from andar_py.glsl.driver import DriverUnavailable, get_driver
+
+    try:
+        return get_driver()
+    except DriverUnavailable as exc:
+        pytest.fail(f"no OpenGL ES driver for the second-opinion tests: {exc}")
