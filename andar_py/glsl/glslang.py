@@ -32,6 +32,7 @@ would add (static recursion, a missing ``main``, varying types) the validator ch
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 import shutil
 import tempfile
@@ -107,7 +108,7 @@ _CONF_COMPONENTS = {
 }
 ES2_DRAW_BUFFERS = 1  # gl_MaxDrawBuffers without GL_EXT_draw_buffers
 _BATCH_STAGES = 400  # stages per glslangValidator run (one process, one resource table)
-_PARALLEL_RUNS = 4  # glslang processes at once
+_PARALLEL_RUNS = max(2, min(4, os.cpu_count() or 2))  # glslang processes at once
 
 
 def _limit(profile: Any, key: str) -> int:
@@ -613,9 +614,35 @@ def clear_cache() -> None:
         _cache.clear()
 
 
+_NEUTRAL: list[Path] = []
+
+
+def _neutral_conf() -> Path:
+    """The resource table for stages that read no ``gl_Max*`` constant: glslang's defaults with
+    the Appendix A switches off and one draw buffer. glslang's verdict on GLSL ES 1.00 depends
+    on a profile's limits only through those built-in constants (the resource counts are the
+    project's checks), so such a stage compiles once for every profile."""
+    with _conf_lock:
+        if not _NEUTRAL or not _NEUTRAL[0].exists():
+            from ._tool import default_config
+
+            values = dict(default_config())
+            values["MaxDrawBuffers"] = ES2_DRAW_BUFFERS
+            for switch in APPENDIX_A_SWITCHES:
+                values[switch] = 0
+            path = scratch() / "neutral.conf"
+            write_text_atomic(path, "".join(f"{k} {v}\n" for k, v in values.items()))
+            _NEUTRAL[:] = [path]
+        return _NEUTRAL[0]
+
+
+def _conf_for(inp: GlslangInput, profile: Any) -> Path:
+    return conf_path(profile) if "gl_Max" in inp.text else _neutral_conf()
+
+
 def compile_stages(jobs: Sequence[tuple[GlslangInput, Any]]) -> list[StageResult]:
-    """glslang's result for each (input, profile): batched per profile, run in parallel."""
-    keys = [(inp.stage, inp.text, conf_path(profile)) for inp, profile in jobs]
+    """glslang's result for each (input, profile): batched, run in parallel, cached."""
+    keys = [(inp.stage, inp.text, _conf_for(inp, profile)) for inp, profile in jobs]
     with _cache_lock:
         todo: dict[Path, dict[tuple[str, str, Path], GlslangInput]] = {}
         for key, (inp, _) in zip(keys, jobs):
@@ -624,8 +651,10 @@ def compile_stages(jobs: Sequence[tuple[GlslangInput, Any]]) -> list[StageResult
     batches = []
     for conf, group in todo.items():
         items = list(group.items())
-        for start in range(0, len(items), _BATCH_STAGES):
-            batches.append((conf, items[start : start + _BATCH_STAGES]))
+        # at least two batches when there is work for two processes (two cores here)
+        size = min(_BATCH_STAGES, max(8, -(-len(items) // _PARALLEL_RUNS)))
+        for start in range(0, len(items), size):
+            batches.append((conf, items[start : start + size]))
     if batches:
         # even split: a shipped-shader run has one small batch per profile
         def run(batch: tuple[Path, list[tuple[Any, GlslangInput]]]) -> None:

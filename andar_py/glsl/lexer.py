@@ -14,8 +14,10 @@ linear time.
 from __future__ import annotations
 
 import enum
+import functools
 import re
 from dataclasses import dataclass
+from typing import NamedTuple
 
 __all__ = [
     "CommentNote",
@@ -37,9 +39,8 @@ class TokenKind(str, enum.Enum):
     OTHER = "other"  # a character outside the §3.1 character set
 
 
-@dataclass(frozen=True, slots=True)
-class Token:
-    """One preprocessing token.
+class Token(NamedTuple):
+    """One preprocessing token (a named tuple: cheap to make, immutable).
 
     Attributes
     ----------
@@ -89,19 +90,21 @@ class CommentNote:
     char: str
 
 
-# §3.1: letters, digits, underscore, the symbols below, '#', and white space.
-_SYMBOLS = frozenset(".+-/*%<>[](){}^|&~=!:;,?#")
-_SPACE = frozenset(" \t\v\f")
-# §3.6 / §5.1 operators, longest first (reserved ones included: the parser rejects them)
-_OPERATORS = (
-    "<<=", ">>=",
-    "++", "--", "<<", ">>", "<=", ">=", "==", "!=", "&&", "||", "^^",
-    "+=", "-=", "*=", "/=", "%=", "&=", "^=", "|=",
-)  # fmt: skip
-_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-# a preprocessing number: a digit, or '.' then a digit, then digits, letters, '_', '.', and
-# e+ e- E+ E- (so "1e+5" and "0x1F" and the invalid "1.0f" are each one token)
-_PPNUMBER = re.compile(r"\.?[0-9](?:[eE][+-]|[0-9A-Za-z_.])*")
+# one alternative per token class (§3.6, §5.1 operators longest first, reserved ones included:
+# the parser rejects them); a preprocessing number is a digit, or '.' and a digit, then digits,
+# letters, '_', '.', and e+ e- E+ E- (so "1e+5", "0x1F" and the invalid "1.0f" are one token)
+_SCAN = re.compile(
+    r"(?P<ws>[ \t\v\f]+)"
+    r"|(?P<line_comment>//)"
+    r"|(?P<block_comment>/\*)"
+    r"|(?P<id>[A-Za-z_][A-Za-z0-9_]*)"
+    r"|(?P<num>\.?[0-9](?:[eE][+-]|[0-9A-Za-z_.])*)"
+    r"|(?P<op><<=|>>=|\+\+|--|<<|>>|<=|>=|==|!=|&&|\|\||\^\^|\+=|-=|\*=|/=|%=|&=|\^=|\|="
+    r"|[.+\-/*%<>\[\](){}^|&~=!:;,?#])"
+    r"|(?P<other>.)",
+    re.S,
+)
+_KINDS = {"id": TokenKind.IDENT, "num": TokenKind.NUMBER, "op": TokenKind.OP}
 
 
 def split_lines(text: str) -> list[str]:
@@ -109,15 +112,16 @@ def split_lines(text: str) -> list[str]:
     return text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
 
 
-def lex(text: str) -> tuple[list[Line], list[CommentNote], int | None]:
-    """Preprocessing tokens of ``text``, one :class:`Line` per logical line.
+@functools.lru_cache(maxsize=256)
+def lex(text: str) -> tuple[tuple[Line, ...], tuple[CommentNote, ...], int | None]:
+    """Preprocessing tokens of ``text``, one :class:`Line` per logical line (cached by text).
 
     Returns
     -------
-    lines : list of Line
+    lines : tuple of Line
         Tokens carry string 0 and their physical line; the preprocessor re-numbers them
         through ``#line``.
-    notes : list of CommentNote
+    notes : tuple of CommentNote
         Out-of-set characters met inside comments.
     unterminated : int or None
         The line where a ``/*`` comment starts that never ends (an error, §3.5), else None.
@@ -129,6 +133,7 @@ def lex(text: str) -> tuple[list[Line], list[CommentNote], int | None]:
     first = 1
     space = False
     number = 0
+    scan = _SCAN.match
     for number, raw in enumerate(split_lines(text), start=1):
         if in_block is None:
             tokens, first, space = [], number, False
@@ -137,44 +142,36 @@ def lex(text: str) -> tuple[list[Line], list[CommentNote], int | None]:
             if in_block is not None:
                 end = raw.find("*/", i)
                 stop = n if end < 0 else end
-                notes.extend(CommentNote(number, c) for c in raw[i:stop] if not c.isascii())
+                if not raw[i:stop].isascii():
+                    notes.extend(CommentNote(number, c) for c in raw[i:stop] if not c.isascii())
                 if end < 0:
-                    i = n
                     break
                 i, in_block, space = end + 2, None, True
                 continue
-            ch = raw[i]
-            if ch in _SPACE:
-                i, space = i + 1, True
-            elif raw.startswith("//", i):
-                notes.extend(CommentNote(number, c) for c in raw[i + 2 :] if not c.isascii())
+            m = scan(raw, i)
+            assert m is not None  # "other" matches any character
+            group = m.lastgroup
+            if group == "ws":
+                space = True
+            elif group == "line_comment":
+                rest = raw[i + 2 :]
+                if not rest.isascii():
+                    notes.extend(CommentNote(number, c) for c in rest if not c.isascii())
                 break
-            elif raw.startswith("/*", i):
-                in_block, i, space = number, i + 2, True
-            elif ch.isascii() and (ch.isalpha() or ch == "_"):
-                m = _IDENT.match(raw, i)
-                assert m is not None
-                tokens.append(Token(TokenKind.IDENT, m.group(0), 0, number, space))
-                i, space = m.end(), False
-            elif ch.isascii() and (ch.isdigit() or (ch == "." and raw[i + 1 : i + 2].isdigit())):
-                m = _PPNUMBER.match(raw, i)
-                assert m is not None
-                tokens.append(Token(TokenKind.NUMBER, m.group(0), 0, number, space))
-                i, space = m.end(), False
-            elif ch in _SYMBOLS:
-                op = next((o for o in _OPERATORS if raw.startswith(o, i)), ch)
-                tokens.append(Token(TokenKind.OP, op, 0, number, space))
-                i, space = i + len(op), False
+            elif group == "block_comment":
+                in_block, space = number, True
             else:
-                tokens.append(Token(TokenKind.OTHER, ch, 0, number, space))
-                i, space = i + 1, False
+                kind = _KINDS.get(group or "", TokenKind.OTHER)
+                tokens.append(Token(kind, m.group(), 0, number, space))
+                space = False
+            i = m.end()
         if in_block is None:
             lines.append(Line(first, number, tuple(tokens)))
         else:
             space = True  # the comment's new-line is part of one space
     if in_block is not None:
         lines.append(Line(first, number, tuple(tokens)))
-    return lines, notes, in_block
+    return tuple(lines), tuple(notes), in_block
 
 
 def describe_char(ch: str) -> str:

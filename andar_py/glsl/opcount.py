@@ -629,10 +629,15 @@ def _trip_count(init: AstNode | None, loop: AstNode) -> float | None:
 
 
 def count_ops(ast: StageAst, stage: str) -> OpCounts:
-    """Operation counts of ``main()`` (calls inlined, longest path) of a parsed stage."""
-    _annotate_loops(ast.root)
-    counter = _Counter(ast, stage)
-    return counter.function("main(")
+    """Operation counts of ``main()`` (calls inlined, longest path) of a parsed stage.
+
+    The counts depend on the stage alone (not on a profile), so they are kept on ``ast``.
+    """
+    memo: dict[str, OpCounts] = ast.__dict__.setdefault("_op_counts", {})
+    if stage not in memo:
+        _annotate_loops(ast.root)
+        memo[stage] = _Counter(ast, stage).function("main(")
+    return memo[stage]
 
 
 def stage_cost(counts: OpCounts, arch: Architecture, stage: str) -> StageCost:

@@ -846,11 +846,15 @@ def preprocess(
     lines, notes, unterminated = lex(text)
     st = _State(name, _predefined(macros or {}))
     for note in notes:
-        st.warn(
-            (0, note.line),
-            f"{describe_char(note.char)} in a comment is outside the GLSL ES character set "
-            f"(§3.1); compilers accept it in comments, but it is not portable",
-            Rule.CHARACTER_SET,
+        st.messages.append(
+            Message(
+                0,
+                note.line,
+                "info",
+                Rule.CHARACTER_SET,
+                f"{describe_char(note.char)} in a comment: outside the GLSL ES character set "
+                f"(section 3.1), which compilers accept inside comments",
+            )
         )
     for line in lines:
         if not line.tokens:

@@ -33,7 +33,7 @@ import os
 import re
 import threading
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
@@ -400,8 +400,15 @@ def load_source(
     key: _CacheKey = (path, _mtime(path), defs, prof, tuple(dirs))
     with _cache_lock:
         hit = _cache.get(key)
+        # the text does not depend on the profile: a source built for another profile serves
+        built = next((v for k, v in _cache.items() if k[:3] == key[:3] and k[4] == key[4]), None)
     if hit is not None and all(_mtime(p) == m for p, m in hit[0].items()):
         return hit[1]
+    if built is not None and all(_mtime(p) == m for p, m in built[0].items()):
+        source = replace(built[1], profile=prof)
+        with _cache_lock:
+            _cache[key] = (built[0], source)
+        return source
 
     text = _read(path, context=f"shader {path.name!r}")
     builder = _Builder(path, dirs)
