@@ -129,11 +129,14 @@ class _Grid:
         self.rows = [0] * rows  # bit c set = column c taken
         self.top = 0
         self.bottom = rows - 1
+        self.last = -1  # highest row with anything in it: every row below is free
 
     def fill(self, top: int, count: int, column: int, width: int) -> None:
         mask = ((1 << width) - 1) << column
         for r in range(top, top + count):
             self.rows[r] |= mask
+        if count > 0:
+            self.last = max(self.last, top + count - 1)
 
     def search_column(self, column: int, count: int) -> tuple[int, int] | None:
         """Best-fitting free run of ``count`` rows in ``column``: (top row, run size)."""
@@ -147,8 +150,9 @@ class _Grid:
         bit = 1 << column
         best: tuple[int, int] | None = None
         run_top = -1
-        for r in range(self.top, self.bottom + 2):
-            free = r <= self.bottom and not self.rows[r] & bit
+        stop = min(self.bottom, self.last)  # rows after `stop` (up to bottom) are all free
+        for r in range(self.top, stop + 1):
+            free = not self.rows[r] & bit
             if free and run_top < 0:
                 run_top = r
             elif not free and run_top >= 0:
@@ -156,6 +160,12 @@ class _Grid:
                 if size >= count and (best is None or size < best[1]):
                     best = (run_top, size)
                 run_top = -1
+        if stop < self.bottom and run_top < 0:
+            run_top = max(stop + 1, self.top)
+        if run_top >= 0:
+            size = self.bottom + 1 - run_top
+            if size >= count and (best is None or size < best[1]):
+                best = (run_top, size)
         return best
 
     def used(self) -> int:
