@@ -47,6 +47,7 @@ from ..errors import ShaderError
 from ..limits import MAX_MACRO_NESTING, MAX_PREPROCESSED_TOKENS
 from ..profiles.rules import Rule
 from .lexer import Token, TokenKind, describe_char, lex
+from .ppexpr import ExprError, Poison, evaluate, int_literal
 
 __all__ = [
     "EXTENSION_BEHAVIORS",
@@ -62,17 +63,6 @@ VERSION = 100  # the only version a GLSL ES 1.00 compiler accepts (§3.4)
 _DYNAMIC = ("__LINE__", "__FILE__")
 _CONDITIONALS = frozenset({"if", "ifdef", "ifndef", "elif", "else", "endif"})
 _DIRECTIVES = _CONDITIONALS | {"define", "undef", "error", "pragma", "extension", "version", "line"}
-# §3.4 operator table: (precedence, binary operator); higher binds tighter
-_BINARY = {
-    "*": 10, "/": 10, "%": 10,
-    "+": 9, "-": 9,
-    "<<": 8, ">>": 8,
-    "<": 7, ">": 7, "<=": 7, ">=": 7,
-    "==": 6, "!=": 6,
-    "&": 5, "^": 4, "|": 3, "&&": 2, "||": 1,
-}  # fmt: skip
-_UNARY = frozenset({"+", "-", "~", "!"})
-_INT_BITS = 32  # #if arithmetic: 32-bit signed, as a GLSL int
 
 
 @dataclass(frozen=True)
@@ -142,10 +132,6 @@ class _Macro:
             a.text == b.text and (i == 0 or a.space == b.space)
             for i, (a, b) in enumerate(zip(self.body, other.body))
         )
-
-
-class _Poison(Exception):
-    """An #if operand that is an error only if it is evaluated (undefined name, x / 0)."""
 
 
 @dataclass
@@ -317,149 +303,6 @@ def _flush(st: _State) -> None:
             )
 
 
-# --------------------------------------------------------------------------- #if
-
-
-def _int_literal(text: str) -> int | None:
-    """Value of a decimal, octal (leading 0) or hexadecimal (0x) literal (§4.1.3), or None."""
-    try:
-        if text[:2] in ("0x", "0X"):
-            return int(text[2:], 16)
-        if len(text) > 1 and text[0] == "0":
-            return int(text[1:], 8)
-        return int(text, 10) if text.isdigit() else None
-    except ValueError:
-        return None
-
-
-def _wrap(value: int) -> int:
-    value &= (1 << _INT_BITS) - 1
-    return value - (1 << _INT_BITS) if value >> (_INT_BITS - 1) else value
-
-
-def _apply(op: str, a: int | _Poison, b: int | _Poison) -> int | _Poison:
-    if op == "&&":
-        if not isinstance(a, _Poison) and a == 0:
-            return 0
-        if isinstance(a, _Poison):
-            return a
-        return b if isinstance(b, _Poison) else int(b != 0)
-    if op == "||":
-        if not isinstance(a, _Poison) and a != 0:
-            return 1
-        if isinstance(a, _Poison):
-            return a
-        return b if isinstance(b, _Poison) else int(b != 0)
-    if isinstance(a, _Poison):
-        return a
-    if isinstance(b, _Poison):
-        return b
-    if op in ("/", "%"):
-        if b == 0:
-            return _Poison(f"division by zero ({op}) in the expression")
-        q = abs(a) // abs(b) * (1 if (a < 0) == (b < 0) else -1)  # C: toward zero
-        return _wrap(q if op == "/" else a - q * b)
-    if op in ("<<", ">>"):
-        if not 0 <= b < _INT_BITS:
-            return _Poison(f"shift count {b} out of range 0..{_INT_BITS - 1}")
-        return _wrap(a << b if op == "<<" else a >> b)
-    table = {
-        "*": lambda: a * b, "+": lambda: a + b, "-": lambda: a - b,
-        "<": lambda: int(a < b), ">": lambda: int(a > b), "<=": lambda: int(a <= b),
-        ">=": lambda: int(a >= b), "==": lambda: int(a == b), "!=": lambda: int(a != b),
-        "&": lambda: a & b, "^": lambda: a ^ b, "|": lambda: a | b,
-    }  # fmt: skip
-    return _wrap(table[op]())
-
-
-def _unary(op: str, a: int | _Poison) -> int | _Poison:
-    if isinstance(a, _Poison):
-        return a
-    return _wrap({"+": a, "-": -a, "~": ~a, "!": int(a == 0)}[op])
-
-
-class _ExprError(Exception):
-    pass
-
-
-def _evaluate(st: _State, tokens: list[Token]) -> tuple[int | _Poison, int]:
-    """Evaluate an ``#if`` expression (already macro-expanded); returns (value, tokens used).
-
-    Operator-precedence parsing with explicit stacks, so nesting depth costs no recursion.
-    Stops before a token that cannot continue the expression (``#line 10 2`` has two).
-    """
-    values: list[int | _Poison] = []
-    ops: list[str] = []  # binary operators, "u" + unary, and "("
-    expect_operand = True
-    i = 0
-
-    def reduce_top() -> None:
-        op = ops.pop()
-        if op.startswith("u"):
-            values.append(_unary(op[1:], values.pop()))
-        else:
-            b, a = values.pop(), values.pop()
-            values.append(_apply(op, a, b))
-
-    while i < len(tokens):
-        tok = tokens[i]
-        text = tok.text
-        if expect_operand:
-            if tok.kind is TokenKind.OP and text in _UNARY:
-                ops.append("u" + text)
-            elif text == "(":
-                ops.append("(")
-            elif tok.kind is TokenKind.IDENT and text == "defined":
-                paren = i + 1 < len(tokens) and tokens[i + 1].text == "("
-                j = i + 2 if paren else i + 1
-                if j >= len(tokens) or tokens[j].kind is not TokenKind.IDENT:
-                    raise _ExprError("'defined' needs an identifier")
-                if paren and (j + 1 >= len(tokens) or tokens[j + 1].text != ")"):
-                    raise _ExprError("'defined (' without its ')'")
-                values.append(int(tokens[j].text in st.macros))
-                i = j + (1 if paren else 0)
-                expect_operand = False
-            elif tok.kind is TokenKind.NUMBER:
-                value = _int_literal(text)
-                if value is None:
-                    raise _ExprError(f"{text!r} is not an integer constant")
-                if value >= 1 << (_INT_BITS - 1):
-                    raise _ExprError(f"integer constant {text} does not fit in 32 bits")
-                values.append(value)
-                expect_operand = False
-            elif tok.kind is TokenKind.IDENT:
-                values.append(_Poison(f"undefined identifier {text!r} (§3.4: not '0')"))
-                expect_operand = False
-            else:
-                raise _ExprError(f"unexpected {text!r} where an operand was expected")
-        else:
-            if text == ")":
-                while ops and ops[-1] != "(":
-                    reduce_top()
-                if not ops:
-                    break  # a ')' that closes nothing ends the expression (caller reports)
-                ops.pop()
-            elif tok.kind is TokenKind.OP and text in _BINARY:
-                prec = _BINARY[text]
-                while (
-                    ops and ops[-1] != "(" and (ops[-1].startswith("u") or _BINARY[ops[-1]] >= prec)
-                ):
-                    reduce_top()
-                ops.append(text)
-                expect_operand = True
-            else:
-                break
-        i += 1
-    if expect_operand:
-        raise _ExprError("the expression ends where an operand was expected")
-    while ops:
-        if ops[-1] == "(":
-            raise _ExprError("'(' without its ')'")
-        reduce_top()
-    assert len(values) == 1
-    return values[0], i
-
-
 def _condition(st: _State, hash_tok: Token, tokens: list[Token], directive: str) -> bool:
     at = _loc(hash_tok)
     if not tokens:
@@ -475,14 +318,14 @@ def _condition(st: _State, hash_tok: Token, tokens: list[Token], directive: str)
             )
             return False
     try:
-        value, used = _evaluate(st, expanded)
-    except _ExprError as exc:
+        value, used = evaluate(expanded, st.macros)
+    except ExprError as exc:
         st.error(at, f"#{directive}: {exc}")
         return False
     if used != len(expanded):
         st.error(at, f"#{directive}: unexpected {expanded[used].text!r} after the expression")
         return False
-    if isinstance(value, _Poison):
+    if isinstance(value, Poison):
         st.error(at, f"#{directive}: {value}")
         return False
     return value != 0
@@ -589,11 +432,11 @@ def _version(st: _State, hash_tok: Token, args: list[Token]) -> None:
             Rule.VERSION,
         )
         return
-    if not args or args[0].kind is not TokenKind.NUMBER or _int_literal(args[0].text) is None:
+    if not args or args[0].kind is not TokenKind.NUMBER or int_literal(args[0].text) is None:
         found = args[0].text if args else "nothing"
         st.error(at, f"#version needs the number 100, found {found!r}", Rule.VERSION)
         return
-    number = _int_literal(args[0].text)
+    number = int_literal(args[0].text)
     assert number is not None
     if len(args) > 1:
         st.error(
@@ -676,13 +519,13 @@ def _line(st: _State, hash_tok: Token, args: list[Token], physical: int) -> None
     rest = expanded
     try:
         while rest and len(numbers) < 2:
-            value, used = _evaluate(st, rest)
-            if isinstance(value, _Poison):
+            value, used = evaluate(rest, st.macros)
+            if isinstance(value, Poison):
                 st.error(at, f"#line: {value}")
                 return
             numbers.append(value)
             rest = rest[used:]
-    except _ExprError as exc:
+    except ExprError as exc:
         st.error(at, f"#line: {exc}")
         return
     if rest:

@@ -108,3 +108,109 @@ def test_vert_and_frag_of_the_same_name_are_linked(corpus: Path, tmp_path: Path,
     assert (diag["rule"], diag["line"]) == ("varying_undeclared", 12)
     # alone, the fragment shader cannot know what the vertex shader declares
     assert main(["validate", str(tmp_path / "shader.frag"), "--device", "droid"]) == 0
+
+
+# --------------------------------------------------------------------------- the real driver
+
+
+def test_the_drivers_verdict_is_shown_beside_each_program(capsys):
+    from .conftest import require_gles_driver
+
+    require_gles_driver()
+    assert main(["validate", "--device", "droid"]) == 0
+    out = capsys.readouterr().out
+    lines = out.splitlines()
+    applicable = [ln for ln in lines if "(program " in ln and not ln.startswith("n/a")]
+    driver_lines = [ln for ln in lines if ln.startswith("    driver (")]
+    assert len(driver_lines) == len(applicable) // 2  # one per program, beside its two stages
+    assert "compiles and links" in out
+    assert "verdict sources: glslang" in out and "driver (the language only" in out
+    assert "0 disagreement(s)" in out.splitlines()[-1]
+
+
+def test_json_reports_each_programs_driver_verdict_and_what_each_source_owns(capsys):
+    from .conftest import require_gles_driver
+
+    require_gles_driver()
+    assert main(["validate", "--device", "xoom", "--json"]) == 0
+    doc = _json(capsys)
+    assert doc["driver"]["available"] is True and doc["driver"]["used"] is True
+    assert "Appendix A" in doc["driver"]["owns"]
+    assert doc["programs"], "one entry per applicable program"
+    for program in doc["programs"]:
+        assert program["outcome"] == "pass" and program["disagreements"] == []
+        assert program["driver"]["outcome"] == "pass"
+        assert set(program["driver"]["stages"]) == {"vertex", "fragment"}
+
+
+def test_no_driver_leaves_the_driver_out(capsys):
+    assert main(["validate", "--device", "droid", "--no-driver", "--json"]) == 0
+    doc = _json(capsys)
+    assert doc["driver"]["used"] is False
+    assert all(p["driver"] is None for p in doc["programs"])
+
+
+def test_asking_for_a_driver_that_is_not_there_exits_2_with_the_install_hint(monkeypatch, capsys):
+    from andar_py.glsl import driver
+
+    def missing():
+        raise driver.DriverUnavailable(f"cannot load libEGL (test); {driver.DRIVER_INSTALL_HINT}")
+
+    monkeypatch.setattr(driver, "get_driver", missing)
+    assert main(["validate", "--device", "droid", "--driver"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "libEGL" in err[0] and "apt-get install" in err[0]
+
+
+def test_without_a_driver_the_default_run_says_so_and_still_validates(monkeypatch, capsys):
+    from andar_py.glsl import driver
+
+    monkeypatch.setattr(driver, "driver_status", lambda: (False, "no EGL display (test)"))
+    assert main(["validate", "--device", "droid"]) == 0
+    assert "driver: not used (no EGL display (test))" in capsys.readouterr().out
+
+
+def test_a_disagreement_with_the_driver_is_flagged_but_does_not_fail(monkeypatch, corpus, capsys):
+    from andar_py.glsl import driver
+
+    class Rejecting:
+        info = driver.DriverInfo("test", "test driver", "OpenGL ES 2.0 test", "1.00")
+
+        def check_many(self, programs):
+            return [
+                driver.DriverVerdict(
+                    "test driver",
+                    driver.StageVerdict("vertex", True, "") if v is not None else None,
+                    driver.StageVerdict("fragment", False, "0:1: error: rejected") if f else None,
+                    None,
+                )
+                for v, f in programs
+            ]
+
+    monkeypatch.setattr(driver, "get_driver", Rejecting)
+    monkeypatch.setattr(driver, "driver_status", lambda: (True, "test driver"))
+    path = corpus / "good_minimal.frag"
+    assert main(["validate", str(path), "--device", "droid"]) == 0
+    out = capsys.readouterr().out
+    assert "driver (test driver): does not compile" in out
+    assert (
+        "DISAGREEMENT fragment: the validator says it compiles, the driver says it does not" in out
+    )
+    assert "1 disagreement(s)" in out
+
+
+def test_an_app_shader_without_version_validates_from_the_command_line(tmp_path: Path, capsys):
+    (tmp_path / "app.vert").write_text("attribute vec4 p;\nvoid main() { gl_Position = p; }\n")
+    (tmp_path / "app.frag").write_text(
+        "precision mediump float;\nvoid main() { gl_FragColor = vec4(1.0); }\n"
+    )
+    argv = [
+        "validate",
+        str(tmp_path / "app.vert"),
+        str(tmp_path / "app.frag"),
+        "--device",
+        "es2-minimum",
+    ]
+    assert main([*argv, "--json"]) == 0
+    for result in _json(capsys)["results"]:
+        assert result["ok"] and {d["severity"] for d in result["diagnostics"]} <= {"info"}
