@@ -388,21 +388,27 @@ def _constant_sequences(tokens: Sequence[Token]) -> set[int]:
 
 
 def _depth_bound(tokens: Sequence[Token]) -> tuple[int, Token | None]:
-    """An upper bound on the AST depth: open blocks plus the operators of one statement."""
+    """An upper bound on glslang's parse and AST depth: open blocks, plus, in one statement, its
+    operators and its deepest bracket nesting."""
     worst, where = 0, None
-    blocks = ops = 0
+    blocks = ops = brackets = deepest = 0
     for tok in tokens:
         text = tok.text
         if text == "{":
-            blocks, ops = blocks + 1, 0
+            blocks, ops, brackets, deepest = blocks + 1, 0, 0, 0
         elif text == "}":
-            blocks, ops = max(blocks - 1, 0), 0
+            blocks, ops, brackets, deepest = max(blocks - 1, 0), 0, 0, 0
         elif text == ";":
-            ops = 0
-        elif tok.kind is TokenKind.OP:
+            ops = brackets = deepest = 0
+        elif text in ("(", "["):
+            brackets += 1
+            deepest = max(deepest, brackets)
+        elif text in (")", "]"):
+            brackets = max(brackets - 1, 0)
+        elif tok.kind is TokenKind.OP and text != ",":
             ops += 1
-        if blocks + ops > worst:
-            worst, where = blocks + ops, tok
+        if blocks + ops + deepest > worst:
+            worst, where = blocks + ops + deepest, tok
     return worst, where
 
 
