@@ -135,7 +135,9 @@ def _units_for_paths(
     groups: list[tuple[Path, ...]] = []
     for f in files:
         pair = by_stem[f.with_suffix("")]
-        group = (pair[".vert"], pair[".frag"]) if ".vert" in pair and ".frag" in pair else (f,)
+        group: tuple[Path, ...] = (
+            (pair[".vert"], pair[".frag"]) if ".vert" in pair and ".frag" in pair else (f,)
+        )
         if group not in groups:
             groups.append(group)
     units = []

@@ -53,7 +53,8 @@ KNOWN_SHADER_EXTENSIONS = frozenset(
         "GL_NV_shadow_samplers_cube", "GL_EXT_shader_framebuffer_fetch",
         "GL_NV_shader_framebuffer_fetch", "GL_ARM_shader_framebuffer_fetch",
         "GL_ARM_shader_framebuffer_fetch_depth_stencil", "GL_EXT_separate_shader_objects",
-        "GL_EXT_blend_func_extended", "GL_APPLE_clip_distance", "GL_NV_EGL_stream_consumer_external",
+        "GL_EXT_blend_func_extended", "GL_APPLE_clip_distance",
+        "GL_NV_EGL_stream_consumer_external",
         "GL_EXT_shader_non_constant_global_initializers", "GL_OES_fragment_precision_high",
     }
 )  # fmt: skip

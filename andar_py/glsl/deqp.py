@@ -423,32 +423,29 @@ def _parse_case(p: _Parser, groups: tuple[str, ...]) -> Iterator[DeqpCase]:
         else:
             raise p.error(f"case {name!r}: unexpected {p.tok.text!r}")
     p.expect("word", "end")
-    common = {
-        "file": p.path,
-        "line": line,
-        "groups": groups,
-        "expect": expect,
-        "requirements": tuple(requirements),
-        "values": tuple(values),
-        "description": description,
-    }
+
+    def case(suffix: str, kind: str, vertex: str | None, fragment: str | None) -> DeqpCase:
+        return DeqpCase(
+            file=p.path,
+            line=line,
+            groups=groups,
+            name=name + suffix,
+            expect=expect,
+            kind=kind,
+            requirements=tuple(requirements),
+            values=tuple(values),
+            vertex_template=vertex,
+            fragment_template=fragment,
+            description=description,
+        )
+
     if "both" in sources:
         if "vertex" in sources or "fragment" in sources:
             raise p.error(f"case {name!r}: 'both' cannot be mixed with other stages")
-        both = sources["both"]
-        yield DeqpCase(
-            name=f"{name}_vertex", kind="vertex_only", vertex_template=both,
-            fragment_template=None, **common,
-        )  # fmt: skip
-        yield DeqpCase(
-            name=f"{name}_fragment", kind="fragment_only", vertex_template=None,
-            fragment_template=both, **common,
-        )  # fmt: skip
+        yield case("_vertex", "vertex_only", sources["both"], None)
+        yield case("_fragment", "fragment_only", None, sources["both"])
     elif "vertex" in sources and "fragment" in sources:
-        yield DeqpCase(
-            name=name, kind="complete", vertex_template=sources["vertex"],
-            fragment_template=sources["fragment"], **common,
-        )  # fmt: skip
+        yield case("", "complete", sources["vertex"], sources["fragment"])
     else:
         raise p.error(f"case {name!r}: needs a 'both' source or 'vertex' and 'fragment' sources")
 

@@ -424,9 +424,9 @@ def glslang_input(pp: Preprocessed, stage: str, profile: Any, *, name: str) -> G
     tokens = pp.tokens
     depth, where = _depth_bound(tokens)
     if depth > MAX_EXPRESSION_DEPTH:
-        at = f"{name}:{where.line}" if where is not None else name
+        place = f"{name}:{where.line}" if where is not None else name
         raise ShaderError(
-            f"{at}: blocks and operators nest up to {depth} deep in one statement, beyond "
+            f"{place}: blocks and operators nest up to {depth} deep in one statement, beyond "
             f"andar_py.limits.MAX_EXPRESSION_DEPTH = {MAX_EXPRESSION_DEPTH}",
             path=name,
         )

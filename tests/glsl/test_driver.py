@@ -138,7 +138,8 @@ def test_appendix_a_and_device_limits_are_not_disagreements():
     require_gles_driver()
     loop = (
         "precision mediump float;\nuniform int n;\nvarying float v;\n"
-        "void main() { float s = 0.0; for (int i = 0; i < n; i++) s += v; gl_FragColor = vec4(s); }\n"
+        "void main() { float s = 0.0; for (int i = 0; i < n; i++) s += v; gl_FragColor = "
+        "vec4(s); }\n"
     )
     report = _report(VS, loop)
     assert not report.ok and report.driver is not None and report.driver.ok
@@ -153,7 +154,8 @@ def test_a_language_verdict_the_driver_does_not_share_is_flagged_with_both_sides
     # GLSL ES 1.00 section 4.2.2 lets a body declaration hide a parameter; Mesa applies the
     # GLSL ES 3.00 rule and rejects it: whichever it does, the flag follows the two verdicts
     fs = (
-        "precision mediump float;\nvarying float v;\nfloat f(float x) { float x = 2.0; return x; }\n"
+        "precision mediump float;\nvarying float v;\nfloat f(float x) { float x = 2.0; return "
+        "x; }\n"
         "void main() { gl_FragColor = vec4(f(v)); }\n"
     )
     report = _report(VS, fs)

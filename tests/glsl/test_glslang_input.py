@@ -21,8 +21,8 @@ from andar_py.profiles import load_profile
 PROFILE = load_profile("droid")
 # every keyword glslang 13 knows (its scanner's keyword map and reserved set) that GLSL ES 1.00
 # section 3.7 does not make a keyword or a reserved word
-CANDIDATES = """buffer shared coherent restrict readonly writeonly atomic_uint layout centroid smooth
-noperspective patch sample precise case subroutine uint uvec2 uvec3 uvec4 mat2x2 mat2x3
+CANDIDATES = """buffer shared coherent restrict readonly writeonly atomic_uint layout centroid
+smooth noperspective patch sample precise case subroutine uint uvec2 uvec3 uvec4 mat2x2 mat2x3
 mat2x4 mat3x2 mat3x3 mat3x4 mat4x2 mat4x3 mat4x4 dmat2 dmat3 dmat4 sampler1DArray
 sampler1DArrayShadow isampler1D isampler1DArray usampler1D usampler1DArray sampler2DArray
 sampler2DArrayShadow isampler2D isampler2DArray usampler2D usampler2DArray isampler2DRect
@@ -46,7 +46,8 @@ def _glslang_rejects(words: list[str]) -> set[str]:
     for i, word in enumerate(words):
         name = f"w{i}.frag"
         (folder / name).write_text(
-            f"precision mediump float;\nfloat {word} = 1.0;\nvoid main() {{ gl_FragColor = vec4({word}); }}\n"
+            f"precision mediump float;\nfloat {word} = 1.0;\nvoid main() {{ gl_FragColor = "
+            "vec4({word}); }}\n"
         )
         names.append(name)
     _, out = _tool.run_glslang(names, cwd=folder)
@@ -66,7 +67,8 @@ def test_the_renamed_words_are_exactly_those_glslang_wrongly_reserves_in_es_100(
 @pytest.mark.parametrize("word", sorted(GLSLANG_RESERVED))
 def test_each_renamed_word_is_a_valid_es_100_identifier_for_the_validator(word):
     fs = ShaderSource.from_text(
-        f"precision mediump float;\nfloat {word} = 1.0;\nvoid main() {{ gl_FragColor = vec4({word}); }}\n",
+        f"precision mediump float;\nfloat {word} = 1.0;\nvoid main() {{ gl_FragColor = "
+        "vec4({word}); }}\n",
         "fragment",
         "w.frag",
     )

@@ -34,7 +34,8 @@ def _rules(report, severity: str = "error") -> set[str]:
         "precision mediump float;\nvarying float v;\nvoid main() { float s = 0.0;\n"
         "for (int i = 0; i < 3; ++i) s += v;\nfor (int j = 3; j > 0; --j) s += v;\n"
         "gl_FragColor = vec4(s); }\n",
-        "precision mediump float;\nvarying float v;\nvoid main() { float case = v; float active = v;"
+        "precision mediump float;\nvarying float v;\nvoid main() { float case = v; float "
+        "active = v;"
         " float common = v; float filter = v; float partition = v; float samplerCubeArray = v;\n"
         "gl_FragColor = vec4(case + active + common + filter + partition + samplerCubeArray); }\n",
         "precision mediump float;\nconst float k = (1.0, 0.5);\nvarying float v;\n"
@@ -42,7 +43,8 @@ def _rules(report, severity: str = "error") -> set[str]:
         "#extension GL_some_unknown_ext : enable\n" + FS,
         "#pragma STDGL invariant(all)\n" + FS,
         # a body declaration hides a parameter: the body is a nested scope (section 4.2.2)
-        "precision mediump float;\nvarying float v;\nfloat f(float x) { float x = 2.0; return x; }\n"
+        "precision mediump float;\nvarying float v;\nfloat f(float x) { float x = 2.0; return "
+        "x; }\n"
         "void main() { gl_FragColor = vec4(f(v)); }\n",
     ],
     ids=[
@@ -82,45 +84,113 @@ def test_prefix_loop_steps_are_noted_at_info():
         (VS.replace("varying float v", "invariant varying float v"), FS, "invariance", "link"),
         (VS, FS.replace("varying float v", "invariant varying float v"), "invariance", "link"),
         ("#pragma STDGL invariant(all)\n" + VS, FS, "invariance", "link"),
-        (VS, "precision mediump float;\ninvariant gl_FragCoord;\nvoid main() { gl_FragColor = gl_FragCoord; }\n",
-         "invariance", "link"),
-        ("attribute vec4 p;\nvoid main() { gl_PointSize = 1.0; gl_Position = p; }\n",
-         "precision mediump float;\ninvariant gl_PointCoord;\n"
-         "void main() { gl_FragColor = vec4(gl_PointCoord, 0.0, 1.0); }\n", "invariance", "link"),
-        (VS, "precision mediump float;\ninvariant gl_FrontFacing;\nvoid main() { gl_FragColor = vec4(1.0); }\n",
-         "invariance", "compile"),
-        ("attribute vec4 p;\nstruct S { float a; };\nuniform S s;\nvoid main() { gl_Position = p * s.a; }\n",
-         "precision mediump float;\nstruct S { float a; float b; };\nuniform S s;\n"
-         "void main() { gl_FragColor = vec4(s.a); }\n", "uniform_mismatch", "link"),
-        ("attribute vec4 p;\nstruct S { float a; };\nuniform S s;\nvoid main() { gl_Position = p * s.a; }\n",
-         "precision mediump float;\nstruct T { float a; };\nuniform T s;\n"
-         "void main() { gl_FragColor = vec4(s.a); }\n", "uniform_mismatch", "link"),
-        ("attribute vec4 p;\nuniform highp float u;\nvoid main() { gl_Position = p * u; }\n",
-         "precision mediump float;\nuniform mediump float u;\nvoid main() { gl_FragColor = vec4(u); }\n",
-         "uniform_mismatch", "link"),
-        (VS, "precision mediump float;\nvarying float v;\nfloat f(struct S { float a; } s) { return s.a; }\n"
-         "void main() { gl_FragColor = vec4(v); }\n", "struct_in_signature", "compile"),
-        (VS, "precision mediump float;\nvarying float v;\nstruct S { float a; };\n"
-         "void main() { S s = S(v); S t = +s; gl_FragColor = vec4(t.a); }\n", "unary_operand", "compile"),
-        (VS, "precision mediump float;\nvarying float v;\nstruct S { float a; };\n"
-         "void main() { S s = S(v); ++s; gl_FragColor = vec4(s.a); }\n", "unary_operand", "compile"),
-        (VS, "precision mediump float;\nvoid main() { gl_FragColor = vec4(1.0); gl_FragData[0] = vec4(0.0); }\n",
-         "fragment_outputs", "compile"),
-        (VS, "precision mediump float;\nfloat f(float x);\nfloat g(float x) { return f(x); }\n"
-         "float f(float x) { return g(x); }\nvoid main() { gl_FragColor = vec4(f(1.0)); }\n",
-         "recursion", "compile"),
-        (VS, "precision mediump float;\nvec4 shade() { return vec4(1.0); }\n", "entry_point", "link"),
+        (
+            VS,
+            "precision mediump float;\ninvariant gl_FragCoord;\nvoid main() { gl_FragColor = "
+            "gl_FragCoord; }\n",
+            "invariance",
+            "link",
+        ),
+        (
+            "attribute vec4 p;\nvoid main() { gl_PointSize = 1.0; gl_Position = p; }\n",
+            "precision mediump float;\ninvariant gl_PointCoord;\n"
+            "void main() { gl_FragColor = vec4(gl_PointCoord, 0.0, 1.0); }\n",
+            "invariance",
+            "link",
+        ),
+        (
+            VS,
+            "precision mediump float;\ninvariant gl_FrontFacing;\nvoid main() { gl_FragColor = "
+            "vec4(1.0); }\n",
+            "invariance",
+            "compile",
+        ),
+        (
+            "attribute vec4 p;\nstruct S { float a; };\nuniform S s;\nvoid main() { "
+            "gl_Position = p * s.a; }\n",
+            "precision mediump float;\nstruct S { float a; float b; };\nuniform S s;\n"
+            "void main() { gl_FragColor = vec4(s.a); }\n",
+            "uniform_mismatch",
+            "link",
+        ),
+        (
+            "attribute vec4 p;\nstruct S { float a; };\nuniform S s;\nvoid main() { "
+            "gl_Position = p * s.a; }\n",
+            "precision mediump float;\nstruct T { float a; };\nuniform T s;\n"
+            "void main() { gl_FragColor = vec4(s.a); }\n",
+            "uniform_mismatch",
+            "link",
+        ),
+        (
+            "attribute vec4 p;\nuniform highp float u;\nvoid main() { gl_Position = p * u; }\n",
+            "precision mediump float;\nuniform mediump float u;\nvoid main() { gl_FragColor = "
+            "vec4(u); }\n",
+            "uniform_mismatch",
+            "link",
+        ),
+        (
+            VS,
+            "precision mediump float;\nvarying float v;\nfloat f(struct S { float a; } s) { "
+            "return s.a; }\n"
+            "void main() { gl_FragColor = vec4(v); }\n",
+            "struct_in_signature",
+            "compile",
+        ),
+        (
+            VS,
+            "precision mediump float;\nvarying float v;\nstruct S { float a; };\n"
+            "void main() { S s = S(v); S t = +s; gl_FragColor = vec4(t.a); }\n",
+            "unary_operand",
+            "compile",
+        ),
+        (
+            VS,
+            "precision mediump float;\nvarying float v;\nstruct S { float a; };\n"
+            "void main() { S s = S(v); ++s; gl_FragColor = vec4(s.a); }\n",
+            "unary_operand",
+            "compile",
+        ),
+        (
+            VS,
+            "precision mediump float;\nvoid main() { gl_FragColor = vec4(1.0); gl_FragData[0] "
+            "= vec4(0.0); }\n",
+            "fragment_outputs",
+            "compile",
+        ),
+        (
+            VS,
+            "precision mediump float;\nfloat f(float x);\nfloat g(float x) { return f(x); }\n"
+            "float f(float x) { return g(x); }\nvoid main() { gl_FragColor = vec4(f(1.0)); }\n",
+            "recursion",
+            "compile",
+        ),
+        (
+            VS,
+            "precision mediump float;\nvec4 shade() { return vec4(1.0); }\n",
+            "entry_point",
+            "link",
+        ),
         (VS, "#extension GL_some_unknown_ext : require\n" + FS, "extension_unknown", "compile"),
     ],
     ids=[
-        "varying_invariant_in_vertex_only", "varying_invariant_in_fragment_only",
-        "invariant_all_in_vertex_only", "fragcoord_without_position", "pointcoord_without_pointsize",
-        "frontfacing_invariant", "uniform_struct_members", "uniform_struct_names",
-        "uniform_precision_both_used", "struct_in_parameter_list", "unary_plus_on_struct",
-        "increment_of_struct", "fragcolor_and_fragdata", "static_recursion", "no_main",
+        "varying_invariant_in_vertex_only",
+        "varying_invariant_in_fragment_only",
+        "invariant_all_in_vertex_only",
+        "fragcoord_without_position",
+        "pointcoord_without_pointsize",
+        "frontfacing_invariant",
+        "uniform_struct_members",
+        "uniform_struct_names",
+        "uniform_precision_both_used",
+        "struct_in_parameter_list",
+        "unary_plus_on_struct",
+        "increment_of_struct",
+        "fragcolor_and_fragdata",
+        "static_recursion",
+        "no_main",
         "unknown_extension_required",
     ],
-)  # fmt: skip
+)
 def test_shaders_the_specification_forbids_fail_with_their_rule_and_phase(vs, fs, rule, phase):
     report = _check(vs, fs)
     assert not report.ok
@@ -133,7 +203,8 @@ def test_shaders_the_specification_forbids_fail_with_their_rule_and_phase(vs, fs
 def test_a_uniform_precision_mismatch_with_one_user_is_a_warning_as_mesa_links_it():
     report = _check(
         "attribute vec4 p;\nuniform highp float u;\nvoid main() { gl_Position = p * u; }\n",
-        "precision mediump float;\nuniform mediump float u;\nvoid main() { gl_FragColor = vec4(1.0); }\n",
+        "precision mediump float;\nuniform mediump float u;\nvoid main() { gl_FragColor = "
+        "vec4(1.0); }\n",
     )
     assert report.ok
     assert "uniform_mismatch" in _rules(report, "warning")

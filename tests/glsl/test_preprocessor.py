@@ -147,19 +147,41 @@ def test_defined_takes_a_name_with_or_without_parentheses_and_is_not_expanded():
 
 @pytest.mark.parametrize(
     "expr, value",
-    [("(7 % 5) == 2", 1), ("1 << 4 == 16", 1), ("-1 < 0", 1), ("~0 == -1", 1), ("0x10 == 16", 1),
-     ("010 == 8", 1), ("2 + 3 * 4 == 14", 1), ("!(1 && 0)", 1), ("3 / 2 == 1", 1), ("-7 / 2 == -3", 1)],
-)  # fmt: skip
+    [
+        ("(7 % 5) == 2", 1),
+        ("1 << 4 == 16", 1),
+        ("-1 < 0", 1),
+        ("~0 == -1", 1),
+        ("0x10 == 16", 1),
+        ("010 == 8", 1),
+        ("2 + 3 * 4 == 14", 1),
+        ("!(1 && 0)", 1),
+        ("3 / 2 == 1", 1),
+        ("-7 / 2 == -3", 1),
+    ],
+)
 def test_if_arithmetic_follows_the_section_3_4_table(expr, value):
     assert _texts(f"#if {expr}\nyes\n#else\nno\n#endif\n") == (["yes"] if value else ["no"])
 
 
 @pytest.mark.parametrize(
     "text",
-    ["#if\n#endif\n", "#if 1.0\n#endif\n", "#if ++1\n#endif\n", "#if (1\n#endif\n",
-     "#if 1)\n#endif\n", "#ifdef\n#endif\n", "#ifdef A B\n#endif\n", "#else\n", "#endif\n",
-     "#if 1\n#else\n#elif 1\n#endif\n", "#if 1\n#else\n#else\n#endif\n", "#if 1\n", "#if 1\n#endif x\n"],
-)  # fmt: skip
+    [
+        "#if\n#endif\n",
+        "#if 1.0\n#endif\n",
+        "#if ++1\n#endif\n",
+        "#if (1\n#endif\n",
+        "#if 1)\n#endif\n",
+        "#ifdef\n#endif\n",
+        "#ifdef A B\n#endif\n",
+        "#else\n",
+        "#endif\n",
+        "#if 1\n#else\n#elif 1\n#endif\n",
+        "#if 1\n#else\n#else\n#endif\n",
+        "#if 1\n",
+        "#if 1\n#endif x\n",
+    ],
+)
 def test_malformed_conditionals_are_errors(text):
     assert _errors(text), text
 
@@ -214,9 +236,18 @@ def test_extension_directives_are_recorded_without_macro_expansion():
 
 
 @pytest.mark.parametrize(
-    "line", ["#extension", "#extension all", "#extension all ;", "#extension all :", "#extension all : WARN",
-             "#extension all : require", "#extension all : enable", "#extension 3 : warn"],
-)  # fmt: skip
+    "line",
+    [
+        "#extension",
+        "#extension all",
+        "#extension all ;",
+        "#extension all :",
+        "#extension all : WARN",
+        "#extension all : require",
+        "#extension all : enable",
+        "#extension 3 : warn",
+    ],
+)
 def test_malformed_extension_directives_are_errors(line):
     assert _errors(line + "\n")[0][1] == Rule.EXTENSION_DIRECTIVE.value
 
@@ -261,10 +292,48 @@ def test_deeply_nested_conditionals_and_parentheses_are_handled_iteratively():
 
 
 _PIECES = st.sampled_from(
-    ["#", "#define", "#undef", "#if", "#ifdef", "#else", "#elif", "#endif", "#line", "#extension",
-     "#version", "#pragma", "#error", "defined", "(", ")", ",", "A", "B", "F", "1", "0x1F", "1.0",
-     "&&", "||", "+", "-", "/", "0", "/*", "*/", "//", "\n", " ", "__LINE__", ":", "all", "$", "\u00e9"]
-)  # fmt: skip
+    [
+        "#",
+        "#define",
+        "#undef",
+        "#if",
+        "#ifdef",
+        "#else",
+        "#elif",
+        "#endif",
+        "#line",
+        "#extension",
+        "#version",
+        "#pragma",
+        "#error",
+        "defined",
+        "(",
+        ")",
+        ",",
+        "A",
+        "B",
+        "F",
+        "1",
+        "0x1F",
+        "1.0",
+        "&&",
+        "||",
+        "+",
+        "-",
+        "/",
+        "0",
+        "/*",
+        "*/",
+        "//",
+        "\n",
+        " ",
+        "__LINE__",
+        ":",
+        "all",
+        "$",
+        "\u00e9",
+    ]
+)
 
 
 @given(st.lists(_PIECES, max_size=60))
