@@ -234,6 +234,8 @@ def _human(result: Any) -> str:
 
 
 def _driver_lines(report: Any) -> list[str]:
+    from ..glsl.verdicts import by_source
+
     verdict = report.driver
     if verdict is None:
         return []
@@ -242,7 +244,8 @@ def _driver_lines(report: Any) -> list[str]:
         "compile_fail": "does not compile",
         "link_fail": "compiles but does not link",
     }[verdict.outcome]
-    lines = [f"    driver ({verdict.driver}): {said}"]
+    sources = ", ".join(f"{k} {v}" for k, v in by_source(report).items())
+    lines = [f"    driver ({verdict.driver}): {said}", f"    verdicts: {sources}"]
     for stage in (verdict.vertex, verdict.fragment):
         if stage is not None and stage.log:
             lines += [f"      {stage.stage}: {ln}" for ln in stage.log.splitlines()[:6]]
@@ -253,6 +256,8 @@ def _driver_lines(report: Any) -> list[str]:
 
 
 def _program_json(unit: _Unit, report: Any) -> dict[str, Any]:
+    from ..glsl.verdicts import by_source
+
     first = unit.vertex or unit.fragment
     return {
         "program": unit.program,
@@ -262,6 +267,7 @@ def _program_json(unit: _Unit, report: Any) -> dict[str, Any]:
         "fragment": str(unit.fragment.path) if unit.fragment is not None else None,
         "ok": report.ok,
         "outcome": report.outcome,
+        "verdicts": by_source(report),
         "driver": report.driver.to_json() if report.driver is not None else None,
         "disagreements": [d.to_json() for d in report.disagreements],
     }

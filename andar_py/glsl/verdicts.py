@@ -33,7 +33,14 @@ from ..profiles.rules import Rule, Scope
 from .driver import DriverVerdict
 from .report import Phase, ProgramReport, Severity
 
-__all__ = ["DRIVER_COMPARABLE", "OWNER", "Disagreement", "VerdictSource", "compare"]
+__all__ = [
+    "DRIVER_COMPARABLE",
+    "OWNER",
+    "Disagreement",
+    "VerdictSource",
+    "by_source",
+    "compare",
+]
 
 
 class VerdictSource(str, enum.Enum):
@@ -137,3 +144,32 @@ def _disagreement(stage: str, ours: bool, theirs: bool, mine: list[Any], log: st
         first = next((ln for ln in log.splitlines() if ln.strip()), "")
         detail = f"driver log: {first}" if first else "the driver gave no log"
     return Disagreement(stage, verb[0] if ours else verb[1], verb[0] if theirs else verb[1], detail)
+
+
+def _outcome(diagnostics: list[Any]) -> str:
+    if not diagnostics:
+        return "pass"
+    if any(d.phase == Phase.COMPILE.value for d in diagnostics):
+        return "compile_fail"
+    return "link_fail"
+
+
+def by_source(report: ProgramReport) -> dict[str, str]:
+    """Each source's own verdict on a program: ``{"glslang": ..., "project": ...,
+    "driver": ...}``, each ``"pass"``, ``"compile_fail"`` or ``"link_fail"`` (``"driver"``
+    only when the driver was asked)."""
+    errors = [d for d in report.diagnostics if d.severity == Severity.ERROR.value]
+    out = {
+        source.value: _outcome([d for d in errors if _owner(d.rule) is source])
+        for source in (VerdictSource.GLSLANG, VerdictSource.PROJECT)
+    }
+    if report.driver is not None:
+        out[VerdictSource.DRIVER.value] = report.driver.outcome
+    return out
+
+
+def _owner(rule: str) -> VerdictSource:
+    try:
+        return OWNER[Rule(rule)]
+    except (ValueError, KeyError):
+        return VerdictSource.PROJECT

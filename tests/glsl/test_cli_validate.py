@@ -139,6 +139,7 @@ def test_json_reports_each_programs_driver_verdict_and_what_each_source_owns(cap
     assert doc["programs"], "one entry per applicable program"
     for program in doc["programs"]:
         assert program["outcome"] == "pass" and program["disagreements"] == []
+        assert program["verdicts"] == {"glslang": "pass", "project": "pass", "driver": "pass"}
         assert program["driver"]["outcome"] == "pass"
         assert set(program["driver"]["stages"]) == {"vertex", "fragment"}
 
@@ -193,6 +194,7 @@ def test_a_disagreement_with_the_driver_is_flagged_but_does_not_fail(monkeypatch
     assert main(["validate", str(path), "--device", "droid"]) == 0
     out = capsys.readouterr().out
     assert "driver (test driver): does not compile" in out
+    assert "verdicts: glslang pass, project pass, driver compile_fail" in out
     assert (
         "DISAGREEMENT fragment: the validator says it compiles, the driver says it does not" in out
     )

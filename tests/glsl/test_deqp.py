@@ -79,9 +79,12 @@ def test_every_case_expands_to_a_program_without_template_parameters(programs):
         assert "${" not in vs and "${" not in fs
 
 
-def test_validator_agrees_with_deqp_on_at_least_99_percent_of_judged_cases(cases, reports):
+def test_validator_agrees_with_deqp_on_at_least_99_percent_of_judged_cases(
+    cases, reports, record_property
+):
     result = agreement(judge(c, r.outcome) for c, r in zip(cases, reports))
     print(f"\nvalidator vs dEQP GLES2 on {PROFILE.name}: {result.summary()}")
+    record_property("deqp_agreement", result.summary())
     assert set(result.skipped) <= {SKIP_FULL_SUPPORT}, result.skipped
     assert result.judged + sum(result.skipped.values()) == len(cases)
     wrong = [
@@ -102,13 +105,14 @@ def test_validator_fails_deqp_cases_for_the_right_phase(cases, reports):
     assert by_expect["link_fail"] == 10
 
 
-def test_real_driver_agrees_with_deqp_on_at_least_99_percent(cases, programs):
+def test_real_driver_agrees_with_deqp_on_at_least_99_percent(cases, programs, record_property):
     driver = require_gles_driver()
     verdicts = driver.check_many(programs)
     result = agreement(
         judge(c, v.outcome, es3_context=True, draw_buffers=4) for c, v in zip(cases, verdicts)
     )
     print(f"\n{driver.info.describe()} vs dEQP GLES2: {result.summary()}")
+    record_property("driver_deqp_agreement", result.summary())
     assert set(result.skipped) <= {SKIP_ONLY_ES100, SKIP_DRAW_BUFFERS}
     assert result.rate >= 0.99, [j.case.full_name for j in result.disagreements]
 

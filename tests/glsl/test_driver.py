@@ -72,6 +72,7 @@ def test_the_drivers_context_is_never_current_on_the_callers_thread():
     egl = ctypes.CDLL("libEGL.so.1")
     egl.eglGetCurrentContext.restype = ctypes.c_void_p
     seen = []
+    before = egl.eglGetCurrentContext()  # e.g. a moderngl context another test left current
 
     def worker() -> None:
         d.check(VS, FS + "// " + threading.current_thread().name)
@@ -82,8 +83,9 @@ def test_the_drivers_context_is_never_current_on_the_callers_thread():
         t.start()
     for t in threads:
         t.join()
+    d.check(VS, FS + "// main thread")
     assert seen == [None, None, None]
-    assert egl.eglGetCurrentContext() is None
+    assert egl.eglGetCurrentContext() == before
 
 
 def test_missing_libraries_raise_driver_unavailable_with_the_install_hint(monkeypatch):
@@ -199,3 +201,20 @@ def test_compare_flags_a_link_verdict_only_when_both_stages_compile():
     assert (d.validator, d.driver) == ("does not link", "links") and d.detail.startswith(
         "invariance"
     )
+
+
+def test_each_source_gives_its_own_verdict():
+    from andar_py.glsl.verdicts import by_source
+
+    loop = (
+        "precision mediump float;\nuniform int n;\nvarying float v;\nvoid main() { float s = 0.0;"
+        " for (int i = 0; i < n; i++) s += v; gl_FragColor = vec4(s); }\n"
+    )
+    report = _report(VS.replace("varying float v", "invariant varying float v"), loop)
+    # Appendix A is glslang's (a compile error), invariance the project's (a link error)
+    assert by_source(report) == {
+        "glslang": "compile_fail",
+        "project": "link_fail",
+        "driver": report.driver.outcome,
+    }
+    assert report.driver.outcome == "link_fail"  # the driver sees the invariance, not the loop

@@ -47,7 +47,7 @@ def _glslang_rejects(words: list[str]) -> set[str]:
         name = f"w{i}.frag"
         (folder / name).write_text(
             f"precision mediump float;\nfloat {word} = 1.0;\nvoid main() {{ gl_FragColor = "
-            "vec4({word}); }}\n"
+            f"vec4({word}); }}\n"
         )
         names.append(name)
     _, out = _tool.run_glslang(names, cwd=folder)
@@ -68,7 +68,7 @@ def test_the_renamed_words_are_exactly_those_glslang_wrongly_reserves_in_es_100(
 def test_each_renamed_word_is_a_valid_es_100_identifier_for_the_validator(word):
     fs = ShaderSource.from_text(
         f"precision mediump float;\nfloat {word} = 1.0;\nvoid main() {{ gl_FragColor = "
-        "vec4({word}); }}\n",
+        f"vec4({word}); }}\n",
         "fragment",
         "w.frag",
     )
