@@ -134,15 +134,28 @@ def _prepare(source: ShaderSource, profile: Any) -> _Stage:
     return _Stage(source, pp, decls, inp)
 
 
+_REQUIRED_EXTENSION = re.compile(r"required extension not requested: (\S+)")
+
+
 def _record_front_end(out: Collector, stage: str, st: _Stage) -> None:
     for m in st.pp.messages:
         out.add(stage, (m.string, m.line), m.rule, m.message, Severity(m.severity))
     if st.result is None or st.inp is None:
         return
+    enabled = {e.name for e in st.pp.extensions if e.behavior != "disable"}
     for raw in st.result.diagnostics:
         rule = gl.classify(raw, st.inp)
         severity = Severity.ERROR if raw.severity == "error" else Severity.WARNING
-        out.add(stage, (raw.string, raw.line), rule, gl.explain(raw, rule, st.inp), severity)
+        message = gl.explain(raw, rule, st.inp)
+        needed = _REQUIRED_EXTENSION.search(raw.message)
+        if rule is Rule.EXTENSION_NOT_ENABLED and needed and needed.group(1) in enabled:
+            # the shader enabled it; the device does not have it (a device limit, §3.4)
+            rule = Rule.EXTENSION_UNSUPPORTED
+            message = (
+                f"'{raw.token}' needs {needed.group(1)}, which the shader enables but "
+                f"{out.profile.name!r} does not have ({message})"
+            )
+        out.add(stage, (raw.string, raw.line), rule, message, severity)
     language.note_prefix_loops(out, stage, st.inp)
 
 

@@ -62,3 +62,14 @@ def test_every_program_has_a_variant_for_every_profile():
             assert any(
                 all(profile.has_extension(r) for r in v["requires"]) for v in entry["variants"]
             ), f"program {program!r} has no variant usable on {device!r}"
+
+
+def test_shipped_shaders_keep_version_100_on_line_1_as_house_style():
+    # house style for the project's own files only: a user's shader without #version is
+    # GLSL ES 1.00 (section 3.4) and validates as such
+    from glsl_es import SHADER_DIR
+
+    shaders = sorted([*SHADER_DIR.glob("*.vert"), *SHADER_DIR.glob("*.frag")])
+    assert len(shaders) >= 10
+    for path in shaders:
+        assert path.read_text(encoding="utf-8").split("\n", 1)[0].strip() == "#version 100", path
