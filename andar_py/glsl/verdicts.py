@@ -168,8 +168,9 @@ def by_source(report: ProgramReport) -> dict[str, str]:
     return out
 
 
+_BY_VALUE = {r.value: r for r in Rule}
+
+
 def _owner(rule: str) -> VerdictSource:
-    try:
-        return OWNER[Rule(rule)]
-    except (ValueError, KeyError):
-        return VerdictSource.PROJECT
+    found = _BY_VALUE.get(rule)
+    return OWNER.get(found, VerdictSource.PROJECT) if found is not None else VerdictSource.PROJECT
