@@ -33,14 +33,15 @@ import os
 import re
 import threading
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
 from glsl_es import SHADER_DIR
 
-from .._io import is_file, load_yaml
+from .._io import is_file, load_yaml, read_limited
 from ..errors import FormatError, ShaderError
+from ..limits import MAX_SHADER_FILE_BYTES
 
 __all__ = [
     "INCLUDE_DIR",
@@ -125,6 +126,32 @@ class ShaderSource:
         if 0 <= string < len(self.files):
             return self.files[string], line
         return self.path, line
+
+    @classmethod
+    def from_text(cls, text: str, stage: Stage, name: str = "<text>") -> ShaderSource:
+        """A source that is not a file (a generated or downloaded shader): ``text`` as given.
+
+        Parameters
+        ----------
+        text : str
+        stage : {"vertex", "fragment"}
+        name : str
+            What diagnostics call it (``file`` of each :class:`~andar_py.glsl.Diagnostic`).
+        """
+        if stage not in ("vertex", "fragment"):
+            raise ShaderError(f"stage must be 'vertex' or 'fragment', got {stage!r}")
+        if not isinstance(text, str):
+            raise ShaderError(f"shader text for {name!r} must be a str, got {type(text).__name__}")
+        path = Path(name)
+        count = text.count("\n") + 1
+        return cls(
+            text=text,
+            path=path,
+            stage=stage,
+            defines=(),
+            line_map=tuple((path, i) for i in range(1, count + 1)),
+            files=(path,),
+        )
 
     def physical_origin(self, physical_line: int) -> Origin | None:
         """(file, line) of 1-based physical line ``physical_line`` of :attr:`text`, or None."""
@@ -217,12 +244,20 @@ def _resolve_shader(name_or_path: str | os.PathLike[str]) -> Path:
 
 
 def _read(path: Path, *, context: str) -> str:
+    data = read_limited(
+        path,
+        what=f"shader ({context})",
+        limit=MAX_SHADER_FILE_BYTES,
+        limit_name="MAX_SHADER_FILE_BYTES",
+        error=ShaderError,
+    )
     try:
-        return path.read_text(encoding="utf-8")
+        # NUL bytes and non-ASCII characters decode: the validator reports them (§3.1)
+        return data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ShaderError(f"{context}: {str(path)!r} is not UTF-8 text ({exc})") from None
-    except OSError as exc:
-        raise ShaderError(f"{context}: cannot read {str(path)!r}: {exc.strerror}") from None
+        raise ShaderError(
+            f"{context}: {str(path)!r} is not UTF-8 text ({exc})", path=path
+        ) from None
 
 
 class _Builder:
@@ -365,8 +400,15 @@ def load_source(
     key: _CacheKey = (path, _mtime(path), defs, prof, tuple(dirs))
     with _cache_lock:
         hit = _cache.get(key)
+        # the text does not depend on the profile: a source built for another profile serves
+        built = next((v for k, v in _cache.items() if k[:3] == key[:3] and k[4] == key[4]), None)
     if hit is not None and all(_mtime(p) == m for p, m in hit[0].items()):
         return hit[1]
+    if built is not None and all(_mtime(p) == m for p, m in built[0].items()):
+        source = replace(built[1], profile=prof)
+        with _cache_lock:
+            _cache[key] = (built[0], source)
+        return source
 
     text = _read(path, context=f"shader {path.name!r}")
     builder = _Builder(path, dirs)
