@@ -23,9 +23,18 @@ def _fresh(name: str, profile: str):
 
 @pytest.fixture
 def no_glslang(monkeypatch, tmp_path):
-    """glslangValidator neither on PATH nor beside the interpreter (where it is looked for)."""
+    """glslangValidator neither on PATH nor beside the interpreter (where it is looked for).
+
+    The validator's caches are emptied too: results are cached by the preprocessed text, which a
+    unique unused define does not change.
+    """
+    from andar_py.glsl.validate import clear_cache
+
+    clear_cache()
     monkeypatch.setenv("PATH", str(tmp_path))
     monkeypatch.setattr(sys, "executable", str(tmp_path / "python"))
+    yield
+    clear_cache()
 
 
 @pytest.mark.parametrize("mode", ["strict", "emulate"])
