@@ -244,7 +244,6 @@ TRACK = ("track", "--camera", CAMERA, "--marker", f"hiro={HIRO}")
 _SEGFAULT = "tracking: non-UTF-8 frame names reach OpenCV as surrogate escapes (segfault)"
 _FRAME_SIZE = "tracking: the declared image size is not checked before decoding"
 _CAMERA_SIZE = "track: a tracker is built for the camera file's own (65536x65536) size"
-_SHADER_LIMIT = "glsl: shader files are read without MAX_SHADER_FILE_BYTES"
 _LIBPNG = "tracking: libpng prints its own 'libpng error' line for a corrupt PNG"
 
 
@@ -314,9 +313,7 @@ CASES = [
     Case(
         "validate-2mb-shader",
         ("validate", "{in}/huge.frag"),
-        fault=_SHADER_LIMIT,
         expect=b"MAX_SHADER_FILE_BYTES",
-        timeout_s=KNOWN_SLOW_S,
     ),
     # names that are not UTF-8
     Case("track-latin1-frame", _track(LATIN1_FRAME), fault=_SEGFAULT),
