@@ -108,7 +108,7 @@ def test_load_refuses_what_is_not_a_path(bad: object) -> None:
 def test_load_takes_bytes_paths_and_refuses_nul_bytes(fixtures_dir: Path) -> None:
     path = _art(fixtures_dir, "andar/camera_para.dat")
     assert CameraParams.load(bytes(path)) == CameraParams.load(path)
-    with pytest.raises(FormatError, match=r"cannot read camera file .*embedded null byte"):
+    with pytest.raises(ConfigError, match=r"camera file .* holds a NUL byte"):
         CameraParams.load(str(path) + "\0.dat")
 
 

@@ -132,7 +132,8 @@ def test_a_broken_egl_driver_is_one_stderr_line_from_the_cli(tmp_path):
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
     line = lines[0]
     assert line.startswith("andar demo: error: no EGL OpenGL context could be created")
-    assert "libEGL" in line  # what the driver printed, folded into the one line
+    # The CLI quiets EGL's own logging (EGL_LOG_LEVEL), so the one line is andar's alone.
+    assert "no EGL OpenGL context could be created" in line and "GALLIUM_DRIVER" in line
     assert "apt-get install libegl-mesa0 libgl1-mesa-dri" in line
     assert "unset GALLIUM_DRIVER (now 'bogus')" in line
     assert not (tmp_path / "out").exists()
