@@ -231,14 +231,195 @@ def tracking_cost(
     return min(_f(w) * _f(h) * cpp / (mhz * 1e6 * speed) * 1e3, _MAX_MS)
 
 
+@dataclass(frozen=True)
+class _Rates:
+    """The profile numbers the model divides or multiplies by, in SI units (re-checked)."""
+
+    clock_hz: float
+    pipes: float
+    fill: float  # pixels / s
+    texel: float  # texels / s
+    tri: float  # triangles / s
+    bw: float  # bytes / s
+    upload_bps: float  # bytes / s
+    dbg: float  # debug-driver factor
+    draw_us: float  # per-event CPU / GPU overheads, µs
+    call_us: float
+    frame_us: float
+    flush_us: float
+    stall_us: float
+    refresh: float  # Hz
+    cores: float
+    tiler: bool
+
+    @classmethod
+    def of(cls, p: DeviceProfile) -> _Rates:
+        def us(key: str) -> float:
+            return _rate(p, key, zero_ok=True)
+
+        return cls(
+            clock_hz=_rate(p, "gpu.clock_mhz") * 1e6,
+            pipes=_rate(p, "gpu.pipes"),
+            fill=_rate(p, "gpu.fill_rate_mpix_s") * 1e6,
+            texel=_rate(p, "gpu.texel_rate_mtex_s") * 1e6,
+            tri=_rate(p, "gpu.triangle_rate_mtri_s") * 1e6,
+            bw=_rate(p, "gpu.bandwidth_gb_s") * 1e9,
+            upload_bps=_rate(p, "driver.upload_mb_s") * 1e6,
+            dbg=_rate(p, "driver.debug_factor"),
+            draw_us=us("driver.draw_overhead_us"),
+            call_us=us("driver.call_overhead_us"),
+            frame_us=us("driver.frame_overhead_us"),
+            flush_us=us("driver.tile_flush_us"),
+            stall_us=us("driver.readback_stall_us"),
+            refresh=_rate(p, "display.refresh_hz"),
+            cores=_rate(p, "cpu.cores"),
+            tiler=p.tiler,
+        )
+
+
+def _pixels(size: tuple[int, int]) -> float:
+    return _f(size[0]) * _f(size[1])
+
+
+class _Walk:
+    """One pass over a trace's events, accumulating the breakdown (ms) and the counts.
+
+    Framebuffer state: the bound target, which targets were drawn since bound, and on a tiler
+    the screen stored mid-frame, reloaded by the first non-clearing touch after it is bound
+    again (see ``tile_switch`` in the module docstring).
+    """
+
+    def __init__(self, rates: _Rates) -> None:
+        self.r = rates
+        self.b = dict.fromkeys(BREAKDOWN_KEYS, 0.0)
+        self.draws = self.calls = self.switches = self.after_screen = self.readbacks = 0
+        self.fragments = self.up_bytes = self.rb_bytes = 0.0
+        self.current: FramebufferBind | None = None
+        self.drawn: dict[str, bool] = {}
+        self.stored: dict[str, FramebufferBind] = {}
+        self.pending_reload: FramebufferBind | None = None
+        self.screen_bind: FramebufferBind | None = None
+
+    def _first_touch(self, whole_clear: bool) -> None:
+        fb, self.pending_reload = self.pending_reload, None
+        if fb is not None and not whole_clear:  # a full clear takes the fast path: no reload
+            bpp = fb.color_bytes_per_pixel + fb.depth_bytes_per_pixel
+            self.b["tile_switch"] += _pixels(fb.size) * bpp / self.r.bw * 1e3
+
+    def bind(self, ev: FramebufferBind) -> None:
+        self.calls += 1
+        cur, r = self.current, self.r
+        if cur is not None and ev.target == cur.target:
+            return
+        if cur is not None and self.drawn.get(cur.target):
+            self.switches += 1
+            self.b["flush"] += r.flush_us / 1e3
+            px = _pixels(cur.size)
+            if cur.target == SCREEN:
+                self.after_screen += 1
+                if r.tiler:
+                    bpp = cur.color_bytes_per_pixel + cur.depth_bytes_per_pixel
+                    self.b["tile_switch"] += px * bpp / r.bw * 1e3
+                    self.stored[SCREEN] = cur
+            elif r.tiler:
+                self.b["resolve"] += px * cur.color_bytes_per_pixel / r.bw * 1e3
+            self.drawn[cur.target] = False
+        self.current = ev
+        if ev.target == SCREEN:
+            self.screen_bind = ev
+        self.pending_reload = self.stored.pop(ev.target, None) if r.tiler else None
+
+    def clear(self, ev: Clear) -> None:
+        self.calls += 1
+        self._first_touch(ev.whole and ev.color and ev.depth)
+        px = _f(ev.pixels)
+        if not ev.whole:
+            self.b["clear"] += px / self.r.fill * 1e3
+        elif not self.r.tiler:
+            self.b["clear"] += IMR_CLEAR_FACTOR * px / self.r.fill * 1e3
+        self.drawn[ev.target] = True
+
+    def draw(self, ev: Draw) -> None:
+        self.draws += 1
+        self._first_touch(False)
+        r, frags = self.r, _f(ev.fragments)
+        self.fragments += frags
+        terms = {
+            "gpu_alu": frags * _f(ev.cycles_per_fragment) / (r.pipes * r.clock_hz) * 1e3,
+            "gpu_texel": frags * _f(ev.texture_lookups_per_fragment) / r.texel * 1e3,
+            "gpu_fill": frags / r.fill * 1e3,
+            "gpu_vertex": _f(ev.primitives) / r.tri * 1e3,
+        }
+        key = max(terms, key=lambda k: terms[k])  # the draw's limit takes its whole time
+        self.b[key] += terms[key]
+        self.drawn[ev.target] = True
+
+    def upload(self, ev: Upload) -> None:
+        self.calls += 1
+        self.up_bytes += _f(ev.bytes)
+        self.b["upload"] += _f(ev.bytes) / self.r.upload_bps * 1e3 * self.r.dbg
+
+    def readback(self, ev: Readback) -> None:
+        self.calls += 1
+        self.readbacks += 1
+        self.rb_bytes += _f(ev.bytes)
+        self.b["readback"] += _f(ev.bytes) / self.r.bw * 1e3 + self.r.stall_us / 1e3
+
+    def call(self, ev: Any) -> None:
+        self.calls += 1
+
+    def per_frame(self, meta: Mapping[str, Any]) -> None:
+        """The terms paid once per frame or per call count, after the last event."""
+        r, b = self.r, self.b
+        b["driver_draw"] = self.draws * r.draw_us / 1e3 * r.dbg
+        b["driver_calls"] = self.calls * r.call_us / 1e3 * r.dbg
+        b["frame"] = r.frame_us / 1e3 * r.dbg
+        if r.tiler:
+            sb = self.screen_bind or FramebufferBind(SCREEN, tuple(meta.get("size", (0, 0))))  # type: ignore[arg-type]
+            b["screen_store"] = _pixels(sb.size) * sb.color_bytes_per_pixel / r.bw * 1e3
+
+    def counts(self) -> dict[str, int]:
+        return {
+            "draws": self.draws,
+            "fragments": int(min(self.fragments, 2**62)),
+            "framebuffer_switches": self.switches,
+            "switches_after_screen": self.after_screen,
+            "upload_bytes": int(min(self.up_bytes, 2**62)),
+            "readback_bytes": int(min(self.rb_bytes, 2**62)),
+        }
+
+
+#: What each event kind adds (TraceWarning: nothing; it records an emulated rule).
+_ON_EVENT: Mapping[type, Any] = MappingProxyType(
+    {
+        FramebufferBind: _Walk.bind,
+        Clear: _Walk.clear,
+        Draw: _Walk.draw,
+        Upload: _Walk.upload,
+        Readback: _Walk.readback,
+        ProgramBind: _Walk.call,
+        TextureBind: _Walk.call,
+        Create: _Walk.call,
+    }
+)
+
+
+def _camera_size(meta: Mapping[str, Any]) -> tuple[int, int]:
+    cam = meta.get("camera_size", DEFAULT_CAMERA_SIZE)
+    try:
+        return (int(cam[0]), int(cam[1]))
+    except (TypeError, ValueError, IndexError):
+        return DEFAULT_CAMERA_SIZE
+
+
 def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
     """Model the cost of ``trace`` on ``profile`` (see the module docstring for every term).
 
     Parameters
     ----------
     trace : FrameTrace
-        Recorded by a DeviceContext or built by hand (:class:`~andar_py.device.TraceBuilder`).
-        Draws carry the cycles per fragment of the profile they were recorded under.
+        Recorded by a DeviceContext (or built with :class:`~andar_py.device.TraceBuilder` in
+        tests). Draws carry the cycles per fragment of the profile they were recorded under.
     profile : DeviceProfile or str
 
     Returns
@@ -252,149 +433,41 @@ def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
         A rate the model divides by is missing, zero or negative (names the key).
     """
     p = load_profile(profile)
-    clock_hz = _rate(p, "gpu.clock_mhz") * 1e6
-    pipes = _rate(p, "gpu.pipes")
-    fill = _rate(p, "gpu.fill_rate_mpix_s") * 1e6
-    texel = _rate(p, "gpu.texel_rate_mtex_s") * 1e6
-    tri = _rate(p, "gpu.triangle_rate_mtri_s") * 1e6
-    bw = _rate(p, "gpu.bandwidth_gb_s") * 1e9
-    upload_bps = _rate(p, "driver.upload_mb_s") * 1e6
-    dbg = _rate(p, "driver.debug_factor")
-    draw_us = _rate(p, "driver.draw_overhead_us", zero_ok=True)
-    call_us = _rate(p, "driver.call_overhead_us", zero_ok=True)
-    frame_us = _rate(p, "driver.frame_overhead_us", zero_ok=True)
-    flush_us = _rate(p, "driver.tile_flush_us", zero_ok=True)
-    stall_us = _rate(p, "driver.readback_stall_us", zero_ok=True)
-    refresh = _rate(p, "display.refresh_hz")
-    tiler = p.tiler
-
-    b = dict.fromkeys(BREAKDOWN_KEYS, 0.0)
-    n_draws = n_calls = switches = after_screen = readbacks = 0
-    fragments = 0.0
-    up_bytes = rb_bytes = 0.0
-    # framebuffer state
-    current: FramebufferBind | None = None
-    drawn: dict[str, bool] = {}  # target → drawn since bound
-    stored: dict[str, FramebufferBind] = {}  # screen stored mid-frame, awaiting reload
-    pending_reload: FramebufferBind | None = None
-    screen_bind: FramebufferBind | None = None
-
-    def first_touch(whole_clear: bool) -> None:
-        nonlocal pending_reload
-        if pending_reload is not None:
-            if not whole_clear:  # a full clear takes the fast path: nothing to reload
-                fb = pending_reload
-                px = _f(fb.size[0]) * _f(fb.size[1])
-                b["tile_switch"] += (
-                    px * (fb.color_bytes_per_pixel + fb.depth_bytes_per_pixel) / bw * 1e3
-                )
-            pending_reload = None
-
+    rates = _Rates.of(p)
+    walk = _Walk(rates)
     for ev in trace.events:
-        if isinstance(ev, FramebufferBind):
-            n_calls += 1
-            if current is not None and ev.target == current.target:
-                continue
-            if current is not None and drawn.get(current.target):
-                switches += 1
-                b["flush"] += flush_us / 1e3
-                px = _f(current.size[0]) * _f(current.size[1])
-                if current.target == SCREEN:
-                    after_screen += 1
-                    if tiler:
-                        bpp = current.color_bytes_per_pixel + current.depth_bytes_per_pixel
-                        b["tile_switch"] += px * bpp / bw * 1e3
-                        stored[SCREEN] = current
-                elif tiler:
-                    b["resolve"] += px * current.color_bytes_per_pixel / bw * 1e3
-                drawn[current.target] = False
-            current = ev
-            if ev.target == SCREEN:
-                screen_bind = ev
-            pending_reload = stored.pop(ev.target, None) if tiler else None
-        elif isinstance(ev, Clear):
-            n_calls += 1
-            first_touch(ev.whole and ev.color and ev.depth)
-            px = _f(ev.pixels)
-            if not ev.whole:
-                b["clear"] += px / fill * 1e3
-            elif not tiler:
-                b["clear"] += IMR_CLEAR_FACTOR * px / fill * 1e3
-            drawn[ev.target] = True
-        elif isinstance(ev, Draw):
-            n_draws += 1
-            first_touch(False)
-            frags = _f(ev.fragments)
-            fragments += frags
-            terms = {
-                "gpu_alu": frags * _f(ev.cycles_per_fragment) / (pipes * clock_hz) * 1e3,
-                "gpu_texel": frags * _f(ev.texture_lookups_per_fragment) / texel * 1e3,
-                "gpu_fill": frags / fill * 1e3,
-                "gpu_vertex": _f(ev.primitives) / tri * 1e3,
-            }
-            key = max(terms, key=lambda k: terms[k])
-            b[key] += terms[key]
-            drawn[ev.target] = True
-        elif isinstance(ev, Upload):
-            n_calls += 1
-            up_bytes += _f(ev.bytes)
-            b["upload"] += _f(ev.bytes) / upload_bps * 1e3 * dbg
-        elif isinstance(ev, Readback):
-            n_calls += 1
-            readbacks += 1
-            rb_bytes += _f(ev.bytes)
-            b["readback"] += _f(ev.bytes) / bw * 1e3 + stall_us / 1e3
-        elif isinstance(ev, (ProgramBind, TextureBind, Create)):
-            n_calls += 1
-    b["driver_draw"] = n_draws * draw_us / 1e3 * dbg
-    b["driver_calls"] = n_calls * call_us / 1e3 * dbg
-    b["frame"] = frame_us / 1e3 * dbg
-    if tiler:
-        sb = screen_bind or FramebufferBind(SCREEN, tuple(trace.meta.get("size", (0, 0))))  # type: ignore[arg-type]
-        b["screen_store"] = _f(sb.size[0]) * _f(sb.size[1]) * sb.color_bytes_per_pixel / bw * 1e3
+        on_event = _ON_EVENT.get(type(ev))
+        if on_event is not None:
+            on_event(walk, ev)
+    walk.per_frame(trace.meta)
+    track_ms = tracking_cost(p, _camera_size(trace.meta))
+    shared_core = rates.cores < 2  # AndAR's tracking thread and the render thread share it
+    if shared_core:
+        walk.b["tracking_shared_core"] = track_ms
 
-    cam = trace.meta.get("camera_size", DEFAULT_CAMERA_SIZE)
-    try:
-        cam_size = (int(cam[0]), int(cam[1]))
-    except (TypeError, ValueError, IndexError):
-        cam_size = DEFAULT_CAMERA_SIZE
-    track_ms = tracking_cost(p, cam_size)
-    cores = _rate(p, "cpu.cores")
-    if cores < 2:
-        b["tracking_shared_core"] = track_ms
-
-    b = {k: min(v, _MAX_MS) for k, v in b.items()}
+    b = {k: min(v, _MAX_MS) for k, v in walk.b.items()}
     gpu = min(math.fsum(v for k, v in b.items() if k in _GPU_KEYS), _MAX_MS)
     cpu = min(math.fsum(v for k, v in b.items() if k not in _GPU_KEYS), _MAX_MS)
-    b["cpu_gpu_overlap"] = 0.0 if readbacks else -min(cpu, gpu)
+    b["cpu_gpu_overlap"] = 0.0 if walk.readbacks else -min(cpu, gpu)
     ms = min(max(cpu + gpu + b["cpu_gpu_overlap"], 0.0), _MAX_MS)
-    fps = refresh if ms <= 0 else min(refresh, 1e3 / ms)
+    fps = rates.refresh if ms <= 0 else min(rates.refresh, 1e3 / ms)
     fps = max(fps, 1e3 / _MAX_MS)
-    if cores < 2:
+    if shared_core:
         tracking_fps = min(CAMERA_FPS, fps)
     else:
         tracking_fps = CAMERA_FPS if track_ms <= 0 else min(CAMERA_FPS, 1e3 / track_ms)
-    tracking_fps = max(tracking_fps, 1e3 / _MAX_MS)
-    counts = {
-        "draws": n_draws,
-        "fragments": int(min(fragments, 2**62)),
-        "framebuffer_switches": switches,
-        "switches_after_screen": after_screen,
-        "upload_bytes": int(min(up_bytes, 2**62)),
-        "readback_bytes": int(min(rb_bytes, 2**62)),
-    }
     return FrameCost(
         device=p.name,
         ms=ms,
         fps=fps,
         frame_ms=1e3 / fps,
-        vsync_capped=fps >= refresh,
+        vsync_capped=fps >= rates.refresh,
         breakdown=MappingProxyType(b),
         gpu_ms=gpu,
         cpu_ms=cpu,
         tracking_ms=track_ms,
-        tracking_fps=tracking_fps,
-        counts=MappingProxyType(counts),
+        tracking_fps=max(tracking_fps, 1e3 / _MAX_MS),
+        counts=MappingProxyType(walk.counts()),
     )
 
 
