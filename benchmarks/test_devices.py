@@ -1,7 +1,11 @@
-"""Frame-cost benchmarks per device: the model on the paper's workloads, and a recorded frame.
+"""Frame-cost benchmarks per device: the model on the recorded bench frames, and a frame's
+recording itself.
 
-Each benchmark asserts its output is right. Timings compare variants within one run (ratios),
-never against a fixed number of milliseconds. Run: ``pytest benchmarks/test_devices.py``.
+The priced frames are the ones ``andar bench devices`` prices (:mod:`andar_py.bench.workloads`:
+the bench scene of each effect rendered under the device's profile at its screen size, the
+steady-state trace). Each benchmark asserts its output is right. Timings compare variants
+within one run (ratios), never against a fixed number of milliseconds. Run:
+``pytest benchmarks/test_devices.py``.
 """
 
 from __future__ import annotations
@@ -9,17 +13,29 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from andar_py.bench import EFFECTS, Workbench, bench_trace
 from andar_py.device import estimate, load_profile
 from andar_py.device.cost import PAPER_FPS, PAPER_TOLERANCE
 from andar_py.device.trace import FrameTrace
-from andar_py.device.workloads import EFFECTS, effect_trace
 
 DEVICES = ("droid", "harmony", "xoom")
 
 
+@pytest.fixture(scope="module")
+def traces():
+    """Every bench effect's recorded frame on every device, in both pass orders."""
+    with Workbench() as bench:
+        yield {
+            (d, e, o): bench_trace(e, d, order=o, bench=bench)
+            for d in DEVICES
+            for e in EFFECTS
+            for o in (None, "paper")
+        }
+
+
 @pytest.mark.parametrize("device", DEVICES)
-def test_bench_reflection_frame_cost(benchmark, device):
-    trace = effect_trace("reflection", device)
+def test_bench_reflection_frame_cost(benchmark, traces, device):
+    trace = traces[device, "reflection", None]
     profile = load_profile(device)
     cost = benchmark(estimate, trace, profile)
     assert abs(cost.fps / PAPER_FPS[device] - 1) <= PAPER_TOLERANCE
@@ -29,12 +45,12 @@ def test_bench_reflection_frame_cost(benchmark, device):
 
 
 @pytest.mark.parametrize("device", DEVICES)
-def test_bench_every_effect_per_device(benchmark, device):
-    traces = [effect_trace(e, device) for e in EFFECTS]
+def test_bench_every_effect_per_device(benchmark, traces, device):
+    frames = [traces[device, e, None] for e in EFFECTS]
     profile = load_profile(device)
 
     def run():
-        return [estimate(t, profile) for t in traces]
+        return [estimate(t, profile) for t in frames]
 
     costs = benchmark(run)
     gpu = [c.gpu_ms for c in costs]
@@ -42,8 +58,21 @@ def test_bench_every_effect_per_device(benchmark, device):
     benchmark.extra_info.update({e: c.fps for e, c in zip(EFFECTS, costs)})
 
 
-def test_bench_cost_scales_linearly_with_trace_length(benchmark):
-    one = effect_trace("reflection", "droid", order="paper")
+@pytest.mark.parametrize("device", DEVICES)
+def test_bench_recording_a_bench_frame(benchmark, device):
+    # What pricing one frame costs here: two renders (resources, then the steady state) on a
+    # renderer kept by the workbench, at the device's screen size on llvmpipe.
+    with Workbench() as bench:
+        bench_trace("reflection", device, bench=bench)  # warm-up: the renderer, its programs
+        trace = benchmark(bench_trace, "reflection", device, bench=bench)
+    cost = estimate(trace, device)
+    assert abs(cost.fps / PAPER_FPS[device] - 1) <= PAPER_TOLERANCE
+    assert trace.meta["source"] == "render" and all(d.measured for d in trace.draws)
+    benchmark.extra_info.update({"draws": len(trace.draws), "fragments": trace.fragments})
+
+
+def test_bench_cost_scales_linearly_with_trace_length(benchmark, traces):
+    one = traces["droid", "reflection", "paper"]
     many = FrameTrace(one.events * 200, one.meta)
     profile = load_profile("droid")
     cost = benchmark(estimate, many, profile)

@@ -1,9 +1,10 @@
 """Frame cost of each effect relative to the background alone, on llvmpipe, in one run.
 
-Method: one Renderer ("xoom" profile, emulate) at 640x480 with 256-texel cube faces renders the
-bundled Hiro frame (synth.default_frame, ground-truth pose, so no tracking is timed) with four
-scenes: no object (background only), a diffuse sphere, a reflective sphere and a refractive
-sphere (r = 30 mm, 48 x 24 segments, resting on the marker). A timed call is one whole
+Method: one Renderer ("xoom" profile, emulate) at 640x480 renders the bundled Hiro frame
+(synth.default_frame, ground-truth pose, so no tracking is timed) with the bench scene of each
+effect (andar_py.bench.scenes: no object, then one sphere per material kind of the planner --
+diffuse, reflective, refractive; r = 30 mm, 48 x 24 segments, resting on the marker, the
+library's default render options: 256-texel cube faces, no shadows). A timed call is one whole
 ``Renderer.render``: plan, camera upload, every pass, the screen read-back and
 ``ctx.finish()``. After a warm-up, the four scenes are timed interleaved (round-robin, 21
 rounds); the ratio of an effect is the median over rounds of its time over that round's
@@ -20,14 +21,14 @@ import time
 import numpy as np
 import pytest
 
-from andar_py.bench.scenes import bench_frame, bench_scene
-from andar_py.render import Renderer
+from andar_py.bench.scenes import EFFECTS, bench_frame, bench_scene
+from andar_py.render import PASSES_FOR_MATERIAL, Renderer
 
 SIZE = (640, 480)
 ROUNDS = 21
 TARGETS = {"diffuse": 1.2, "reflection": 2.5, "refraction": 4.0}
-EFFECTS = ("background", "diffuse", "reflection", "refraction")
-DRAW_PASS = {"diffuse": "diffuse", "reflection": "reflection", "refraction": "refraction"}
+#: The pass that draws each effect's object, from the planner's table.
+DRAW_PASS = {kind.value: need.draw.kind for kind, need in PASSES_FOR_MATERIAL.items()}
 
 
 @pytest.fixture(scope="module")

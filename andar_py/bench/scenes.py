@@ -1,54 +1,85 @@
-"""Recorded traces of real renders for the device cost model (``andar bench devices``).
+"""The bench scenes: what ``andar bench devices``, the calibration and the benchmarks render.
 
-:func:`bench_trace` renders one effect on the bundled Hiro frame under a profile, with the
-pass order forced, and returns the frame's :class:`~andar_py.device.FrameTrace`.
+The bench effects are ``background`` (the camera frame alone) plus one per material kind the
+planner knows (:data:`andar_py.render.plan.PASSES_FOR_MATERIAL`), so a new material effect
+appears here, in ``andar bench devices`` and in the calibration checks without an edit.
+
+A bench scene is the README's quick-start scene: one 30 mm sphere (the primitive's default
+tessellation) resting on the bundled Hiro marker, with the effect's material and the library's
+default render options. Contact shadows are off by default, as in the library
+(``RenderOptions.shadows``) and in the paper's application, which drew none; ``shadows=True``
+gives the same frame with them. The camera frame is the bundled Hiro frame with its
+ground-truth pose, so no tracking error enters a render.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import lru_cache
 from typing import Any
 
 from ..errors import ConfigError
+from ..render import PASSES_FOR_MATERIAL
+from ..scene import Scene
 
-__all__ = ["BENCH_EFFECTS", "bench_trace"]
+__all__ = ["BACKGROUND", "EFFECTS", "SPHERE_RADIUS_MM", "bench_frame", "bench_scene"]
 
-_SPHERE = {"primitive": "sphere", "radius": 30, "segments": 48, "rings": 24}
+#: The effect with no object: the camera frame drawn to the screen.
+BACKGROUND = "background"
+#: Every bench effect: the background, then the planner's material kinds in table order.
+EFFECTS: tuple[str, ...] = (BACKGROUND, *(kind.value for kind in PASSES_FOR_MATERIAL))
 
-#: Effect → the scene's one object (None: background only).
-BENCH_EFFECTS: dict[str, dict[str, Any] | None] = {
-    "background": None,
-    "diffuse": {"type": "diffuse"},
-    "reflection": {"type": "reflection"},
-    "refraction": {"type": "refraction"},
-}
+#: The bench object: the quick start's sphere (mm), resting on the marker plane.
+SPHERE_RADIUS_MM = 30.0  # mm
+_SPHERE: Mapping[str, Any] = {"primitive": "sphere", "radius": SPHERE_RADIUS_MM}
 
 
-def bench_scene(effect: str) -> Any:
-    """The one-sphere scene of ``effect`` (cube faces 256, as the benchmarks use)."""
-    from ..scene import Scene
+def bench_scene(effect: str, *, shadows: bool = False) -> Scene:
+    """The bench scene of ``effect``: one sphere on ``hiro`` with that material, or none.
 
-    if effect not in BENCH_EFFECTS:
-        raise ConfigError(f"effect must be one of {list(BENCH_EFFECTS)}, got {effect!r}")
-    material = BENCH_EFFECTS[effect]
+    Parameters
+    ----------
+    effect : str
+        One of :data:`EFFECTS`; the object (if any) is named after it.
+    shadows : bool
+        Draw a contact shadow under the sphere (``render: {shadows: true}``).
+
+    Raises
+    ------
+    ConfigError
+        ``effect`` is not one of :data:`EFFECTS`.
+    """
+    if effect not in EFFECTS:
+        raise ConfigError(
+            f"effect must be one of {list(EFFECTS)}, got {effect!r}", key="effect", value=effect
+        )
     objects = []
-    if material is not None:
+    if effect != BACKGROUND:
         objects.append(
             {
                 "name": effect,
-                "mesh": _SPHERE,
-                "transform": {"translate": [0, 0, 30]},
-                "material": material,
+                "mesh": dict(_SPHERE),
+                "transform": {"translate": [0.0, 0.0, SPHERE_RADIUS_MM]},
+                "material": {"type": effect},
             }
         )
     return Scene.from_dict(
-        {"render": {"cube_face": 256}, "objects": objects}, source=f"<bench:{effect}>"
+        {"render": {"shadows": bool(shadows)}, "objects": objects},
+        source=f"<bench:{effect}{'+shadows' if shadows else ''}>",
     )
 
 
 @lru_cache(maxsize=1)
 def bench_frame() -> tuple[Any, Any]:
-    """The bundled Hiro frame, (H, W, 3) uint8 BGR, and its ground-truth TrackingResult."""
+    """The bundled Hiro frame and its ground-truth tracking (no tracking error enters).
+
+    Returns
+    -------
+    image : (480, 640, 3) uint8
+        BGR (:func:`andar_py.bench.synth.default_frame`).
+    tracking : TrackingResult
+        The frame's ground-truth pose of ``hiro``, with the frame's camera.
+    """
     from ..geometry import modelview_from_pose
     from ..tracking import MarkerPose, TrackingResult
     from .synth import default_camera, default_frame
@@ -59,32 +90,3 @@ def bench_frame() -> tuple[Any, Any]:
     pose = MarkerPose("hiro", 1.0, synth.corners, synth.rotation, synth.translation, mv, 0.0)
     h, w = synth.image.shape[:2]
     return synth.image, TrackingResult((pose,), w, h, 0.0, cam)
-
-
-def bench_trace(effect: str, profile: Any, *, order: str = "fbo_first", ctx: Any = None) -> Any:
-    """The trace of one real frame of ``effect`` on ``profile``.
-
-    Parameters
-    ----------
-    effect : {"background", "diffuse", "reflection", "refraction"}
-        One sphere on the Hiro marker with that material (or none).
-    profile : DeviceProfile or str
-        Rendered at the profile's display size, the 640x480 camera frame stretched to it
-        (``camera_size`` in the trace's meta).
-    order : {"fbo_first", "paper"}
-        Every FBO pass before the screen draw, or the background first (the paper's app).
-    ctx : moderngl.Context, optional
-        Share a context; default a new headless one (released afterwards).
-
-    Returns
-    -------
-    FrameTrace
-    """
-    from ..device import load_profile
-    from ..render import Renderer
-
-    p = load_profile(profile)
-    scene = bench_scene(effect)
-    frame, tracking = bench_frame()
-    with Renderer(p, p.display.size, "emulate", ctx=ctx) as r:
-        return r.render(scene, frame, tracking, order=order).trace

@@ -1,24 +1,36 @@
 """``andar bench devices|tradeoffs``: modelled frame costs per device, or the accuracy studies.
 
-``andar bench devices`` costs one frame of each effect (background only, diffuse, reflection,
-refraction) on each device with :func:`andar_py.device.estimate`, prints model FPS and ms with
-the breakdown, the paper's figure beside the reflection rows, and what drawing every FBO pass
-before the screen saves (``order="paper"`` versus ``"fbo_first"``). The traces are real renders
-when the renderer provides ``andar_py.bench.bench_trace``, else the hand-built traces of
-:mod:`andar_py.device.workloads`; each row says which (``trace``).
+``andar bench devices`` renders every bench effect (the background alone, then one sphere per
+material the planner knows) under each device's profile, costs the recorded frame with
+:func:`andar_py.device.estimate` (:func:`andar_py.bench.price_effects`) and prints model FPS and
+ms with the largest terms, the paper's figure beside the reflection rows, what drawing every FBO
+pass before the screen saves, and the calibration against the paper. ``--fit`` re-fits the two
+calibrated profile numbers; ``--shadows`` prices the frames with contact shadows. ``--json``::
 
-``--json``::
+    {"devices": [{"device", "effect", "shadows", "order", "fps_model", "ms", "fps_paper"
+                  (or null), "breakdown": {...}, ...}], "calibration": {...}, "fit"?: {...}}
 
-    {"devices": [{"device", "effect", "fps_model", "ms", "fps_paper" (or null),
-                  "breakdown": {...}, ...}], "calibration": {...}}
+``andar bench tradeoffs`` runs the accuracy-versus-time studies
+(:func:`andar_py.studies.run_tradeoffs`) and writes their report folder (``--out``, default
+``tradeoffs/``): ``tradeoffs.md``, ``.json``, ``.png`` and ``.svg``, swapped in as one set. A
+progress bar goes to stderr when it is a terminal (never with ``--json``); ``--json`` prints
+``{"studies": [{"name", "knob", "settings": [{"value", "error", "error_unit", "ms",
+"ms_model"}]}]}``.
 
-``andar bench tradeoffs`` runs ``andar_py.studies.run_tradeoffs(args)``.
+Every argument is checked before the work starts: an unknown device, a flag of the other
+benchmark, an ``--out`` that cannot or must not be replaced. A failing renderer, shader
+validator or glslang ends the command with its error (exit 2), never with other numbers.
+SIGTERM unwinds like an interrupt, so no temporary folder is left behind.
 """
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+import contextlib
+import signal
+import sys
+import threading
+from collections.abc import Iterator
 from typing import Any
 
 from ..errors import ConfigError
@@ -26,12 +38,21 @@ from ..errors import ConfigError
 HELP = "benchmarks: 'devices' (modelled FPS per device and effect) or 'tradeoffs' (studies)"
 
 DEFAULT_DEVICES = ("droid", "harmony", "xoom")
+DEFAULT_TRADEOFFS_OUT = "tradeoffs"  # folder, replaced whole
+DEVICES_MARKER = "bench_devices.json"
+#: Flags that belong to one of the two benchmarks only (refused on the other, not ignored).
+ONLY_FOR = {"quick": "tradeoffs", "study": "tradeoffs", "fit": "devices", "shadows": "devices"}
+EXIT_SIGTERM = 128 + signal.SIGTERM  # the status a shell reports for a process killed by it
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("what", choices=("devices", "tradeoffs"), help="which benchmark")
-    parser.add_argument("--out", metavar="DIR", default=None, help="also write results here")
-    parser.add_argument("--quick", action="store_true", help="fewer samples (tradeoffs)")
+    parser.add_argument(
+        "--out",
+        metavar="DIR",
+        default=None,
+        help="write the report folder here, replaced whole (tradeoffs default: tradeoffs/)",
+    )
     parser.add_argument(
         "--device",
         action="append",
@@ -39,86 +60,118 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="NAME",
         help="device profile (repeatable; 'all' for every profile; default droid, harmony, xoom)",
     )
+    parser.add_argument("--quick", action="store_true", help="tradeoffs: fewer samples")
+    parser.add_argument(
+        "--study",
+        action="append",
+        default=None,
+        metavar="NAME",
+        help="tradeoffs: run only this study (repeatable; default all)",
+    )
     parser.add_argument(
         "--fit",
         action="store_true",
-        help="also re-fit the calibrated profile numbers to the paper and print them",
+        help="devices: also re-fit the calibrated profile numbers to the paper and print them",
     )
     parser.add_argument(
-        "--hand-built",
+        "--shadows",
         action="store_true",
-        help="cost the hand-built traces even when the renderer can provide real ones",
+        help="devices: price the frames with contact shadows (the paper drew none)",
     )
+
+
+def _devices(args: argparse.Namespace) -> list[str]:
+    """The profiles named by ``--device`` (loaded, so an unknown name fails now)."""
+    from ..profiles import load_profile, profile_names
+
+    names = args.device or list(DEFAULT_DEVICES)
+    if "all" in names:
+        names = profile_names()
+    return list(dict.fromkeys(load_profile(n).name for n in names))
+
+
+def _check_flags(args: argparse.Namespace) -> None:
+    for flag, owner in ONLY_FOR.items():
+        if owner != args.what and getattr(args, flag):
+            raise ConfigError(f"--{flag} applies to 'andar bench {owner}' only", key=f"--{flag}")
+
+
+@contextlib.contextmanager
+def _sigterm_unwinds() -> Iterator[None]:
+    """While the benchmark runs, SIGTERM raises ``SystemExit(143)`` so that every ``finally``
+    and context manager (the report's temporary folder) cleans up, as an interrupt does."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def terminate(signum: int, frame: Any) -> None:
+        raise SystemExit(EXIT_SIGTERM)
+
+    previous = signal.signal(signal.SIGTERM, terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def run(args: argparse.Namespace) -> int:
+    _check_flags(args)
+    devices = _devices(args)
+    with _sigterm_unwinds():
+        if args.what == "tradeoffs":
+            return _tradeoffs(args, devices)
+        return _bench_devices(args, devices)
+
+
+# ---------------------------------------------------------------------------------- devices
 
 
 def bench_devices(
-    devices: list[str] | tuple[str, ...] = DEFAULT_DEVICES, *, prefer_render: bool = True
+    devices: list[str] | tuple[str, ...] = DEFAULT_DEVICES,
+    *,
+    shadows: bool = False,
+    fit: bool = False,
 ) -> dict[str, Any]:
     """The ``andar bench devices --json`` object (see the module docstring)."""
-    from ..device.cost import PAPER_FPS, calibration_report, estimate
-    from ..device.workloads import EFFECTS, bench_trace
-    from ..profiles import load_profile
+    from ..bench import Workbench, check_calibration, fit_calibration, price_effects
+    from ..device.cost import PAPER_FPS
 
-    rows = []
-    reflection: dict[str, Any] = {}
-    for name in devices:
-        p = load_profile(name)
-        for effect in EFFECTS:
-            trace = bench_trace(effect, p, order="fbo_first", prefer_render=prefer_render)
-            paper_order = bench_trace(effect, p, order="paper", prefer_render=prefer_render)
-            cost = estimate(trace, p)
-            cost_paper = estimate(paper_order, p)
-            if effect == "reflection" and p.name in PAPER_FPS:
-                reflection[p.name] = trace
-            rows.append(
-                {
-                    "device": p.name,
-                    "effect": effect,
-                    "fps_model": round(cost.fps, 3),
-                    "ms": round(cost.ms, 3),
-                    "fps_paper": PAPER_FPS.get(p.name) if effect == "reflection" else None,
-                    "breakdown": {k: round(v, 3) for k, v in cost.breakdown.items()},
-                    "gpu_ms": round(cost.gpu_ms, 3),
-                    "cpu_ms": round(cost.cpu_ms, 3),
-                    "vsync_capped": cost.vsync_capped,
-                    "tracking_ms": round(cost.tracking_ms, 3),
-                    "tracking_fps": round(cost.tracking_fps, 3),
-                    "fps_paper_order": round(cost_paper.fps, 3),
-                    "ms_paper_order": round(cost_paper.ms, 3),
-                    "reorder_saves_ms": round(cost_paper.ms - cost.ms, 3) + 0.0,
-                    "reorder_saves_gpu_ms": round(cost_paper.gpu_ms - cost.gpu_ms, 3) + 0.0,
-                    "switches_after_screen_paper_order": cost_paper.counts["switches_after_screen"],
-                    "trace": str(trace.meta.get("source", "render")),
-                }
-            )
-    out: dict[str, Any] = {"devices": rows}
-    if reflection:
-        out["calibration"] = calibration_report(reflection).to_json()
+    with Workbench() as bench:
+        rows = price_effects(devices, shadows=shadows, bench=bench)
+        out: dict[str, Any] = {"devices": [r.to_json() for r in rows]}
+        paper_devices = [d for d in devices if d in PAPER_FPS]
+        if paper_devices:
+            out["calibration"] = check_calibration(paper_devices, bench=bench).to_json()
+        if fit:
+            out["fit"] = {k: v.to_json() for k, v in fit_calibration(bench=bench).items()}
     return out
 
 
 def _table(result: dict[str, Any]) -> str:
     lines = [
-        f"{'device':<9} {'effect':<11} {'fps':>7} {'ms':>8} {'paper':>6} {'gpu ms':>7} "
-        f"{'cpu ms':>7} {'track Hz':>8} {'reorder saves':>14}  top terms"
+        f"{'device':<11} {'effect':<11} {'order':<9} {'fps':>7} {'ms':>8} {'paper':>6} "
+        f"{'gpu ms':>7} {'cpu ms':>7} {'track Hz':>8} {'reorder saves':>14}  top terms"
     ]
+    if any(r["shadows"] for r in result["devices"]):
+        lines.insert(0, "frames with a contact shadow under every object (--shadows)")
     for r in result["devices"]:
-        top = sorted(((k, v) for k, v in r["breakdown"].items() if v > 0), key=lambda kv: -kv[1])[
-            :3
-        ]
+        top = sorted(((k, v) for k, v in r["breakdown"].items() if v > 0), key=lambda kv: -kv[1])
         paper = f"{r['fps_paper']:.0f}" if r["fps_paper"] is not None else "-"
         saves = f"{r['reorder_saves_ms']:.2f} ms"
         if r["reorder_saves_gpu_ms"] != r["reorder_saves_ms"]:
             saves += f" ({r['reorder_saves_gpu_ms']:.2f} gpu)"
         lines.append(
-            f"{r['device']:<9} {r['effect']:<11} {r['fps_model']:7.2f} {r['ms']:8.2f} "
-            f"{paper:>6} {r['gpu_ms']:7.2f} {r['cpu_ms']:7.2f} {r['tracking_fps']:8.2f} "
-            f"{saves:>14}  " + ", ".join(f"{k} {v:.1f}" for k, v in top)
+            f"{r['device']:<11} {r['effect']:<11} {r['order']:<9} {r['fps_model']:7.2f} "
+            f"{r['ms']:8.2f} {paper:>6} {r['gpu_ms']:7.2f} {r['cpu_ms']:7.2f} "
+            f"{r['tracking_fps']:8.2f} {saves:>14}  "
+            + ", ".join(f"{k} {v:.1f}" for k, v in top[:3])
         )
     cal = result.get("calibration")
     if cal:
         lines.append("")
-        lines.append(f"calibration (reflection, tolerance ±{cal['tolerance']:.0%}):")
+        lines.append(
+            f"calibration (reflection without shadows, tolerance ±{cal['tolerance']:.0%}):"
+        )
         for row in cal["rows"]:
             lines.append(
                 f"  {row['device']:<8} model {row['fps_model']:6.2f} FPS, paper "
@@ -126,8 +179,6 @@ def _table(result: dict[str, Any]) -> str:
                 f"{'' if row['within'] else '  OUTSIDE'}  fitted: "
                 f"{', '.join(row['calibrated']) or '-'}"
             )
-    sources = sorted({r["trace"] for r in result["devices"]})
-    lines.append(f"traces: {', '.join(sources)}")
     for key, row in result.get("fit", {}).items():
         lines.append(
             f"fit {key}: {row['fitted']:.4g} (profile file: {row['profile']:.4g}; "
@@ -136,55 +187,79 @@ def _table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def _fit() -> dict[str, Any]:
-    """The calibrated numbers re-fitted on the hand-built reflection traces, beside the files'."""
-    from ..device.workloads import fit_calibration
-    from ..profiles import load_profile
+def _bench_devices(args: argparse.Namespace, devices: list[str]) -> int:
+    import json
 
-    out = {}
-    for key, value in fit_calibration().items():
-        device, section, name = key.split(".")
-        p = load_profile(device)
-        out[key] = {
-            "fitted": value,
-            "profile": float(getattr(getattr(p, section), name)),
-            "fitted_to": p.calibrated[f"{section}.{name}"].fitted_to,
-        }
-    return out
-
-
-def run(args: argparse.Namespace) -> int:
     from .._output import emit_json
+    from ..bench.report_folder import check_report_folder, write_report_folder
 
-    if args.what == "tradeoffs":
-        return _tradeoffs(args)
-    from ..profiles import profile_names
-
-    devices = args.device or list(DEFAULT_DEVICES)
-    if "all" in devices:
-        devices = profile_names()
-    result = bench_devices(devices, prefer_render=not args.hand_built)
-    if args.fit:
-        result["fit"] = _fit()
     if args.out:
-        from .._io import write_json_atomic, write_text_atomic
-
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        write_json_atomic(out / "bench_devices.json", result)
-        write_text_atomic(out / "bench_devices.txt", _table(result) + "\n")
+        check_report_folder(args.out, marker=DEVICES_MARKER)
+    result = bench_devices(devices, shadows=args.shadows, fit=args.fit)
+    table = _table(result)
+    if args.out:
+        files = {
+            DEVICES_MARKER: (json.dumps(result, indent=2) + "\n").encode("utf-8"),
+            "bench_devices.txt": (table + "\n").encode("utf-8"),
+        }
+        write_report_folder(args.out, files, marker=DEVICES_MARKER)
     if args.json:
         emit_json(result)
     else:
-        print(_table(result))
+        print(table)
     return 0
 
 
-def _tradeoffs(args: argparse.Namespace) -> int:
+# ---------------------------------------------------------------------------------- tradeoffs
+
+
+def _tradeoffs(args: argparse.Namespace, devices: list[str]) -> int:
     try:
-        from ..studies import run_tradeoffs  # type: ignore[attr-defined]
+        from ..studies import STUDY_NAMES, check_output_folder, run_tradeoffs, study_steps
     except ImportError as exc:
         raise ConfigError(
             f"'andar bench tradeoffs' needs the andar_py.studies package ({exc})"
         ) from exc
-    return int(run_tradeoffs(args) or 0)
+    from .._output import emit_json
+
+    out = args.out or DEFAULT_TRADEOFFS_OUT
+    names = args.study or list(STUDY_NAMES)
+    check_output_folder(out)  # before minutes of work
+    bar = _Progress(study_steps(names, quick=args.quick), enabled=not args.json)
+    try:
+        run = run_tradeoffs(out, quick=args.quick, studies=names, devices=devices, on_step=bar)
+    finally:
+        bar.close()
+    if args.json:
+        emit_json(run.to_json())
+        return 0
+    for name, row in run.defaults_on_front().items():
+        flags = ", ".join(f"{k}: {'on' if v else 'OFF'}" for k, v in row.items() if v is not None)
+        print(f"{name:10s} default on the Pareto front: {flags or 'n/a'}")
+    print("wrote " + ", ".join(str(p) for p in run.files))
+    sys.stdout.flush()
+    return 0
+
+
+class _Progress:
+    """A tqdm bar on stderr, advanced by each finished study step (off when stderr is not a
+    terminal, or when asked)."""
+
+    def __init__(self, total: int, *, enabled: bool) -> None:
+        from tqdm import tqdm
+
+        self._bar = tqdm(
+            total=total,
+            file=sys.stderr,
+            disable=not (enabled and sys.stderr.isatty()),
+            desc="tradeoffs",
+            unit="step",
+            dynamic_ncols=True,
+        )
+
+    def __call__(self, label: str) -> None:
+        self._bar.set_postfix_str(label[:40], refresh=False)
+        self._bar.update(1)
+
+    def close(self) -> None:
+        self._bar.close()

@@ -13,36 +13,49 @@ code under test (see each module's docstring):
 ``precision``  fragment precision highp vs mediump vs Tegra 2 FP20
 =============  =======================================================================
 
-:func:`run_tradeoffs` runs them for ``andar bench tradeoffs``. The independent references live
-in ``ref_optics`` (analytic sphere, exact two-interface refraction), ``ref_fold`` (exact per-texel
-Ropinski fold), ``ref_cubemap`` (GL cube-map addressing and sampling) and ``ref_precision``
-(fp16 / FP20 rounding, depth quantisation, RGBA8 packing).
+:func:`run_tradeoffs` runs them and writes the report folder of ``andar bench tradeoffs``
+(Markdown, JSON, PNG and SVG, swapped in as one set); it prints nothing. The independent
+references live in ``ref_optics`` (analytic sphere, exact two-interface refraction),
+``ref_fold`` (exact per-texel Ropinski fold), ``ref_cubemap`` (GL cube-map addressing and
+sampling) and ``ref_precision`` (fp16 / FP20 rounding, depth quantisation, RGBA8 packing).
+The modelled device times price the same recorded frames as ``andar bench devices``
+(:mod:`andar_py.bench.workloads`).
 """
 
 from __future__ import annotations
 
 from ._core import (
     DEVICES,
-    Progress,
     Setting,
     StudyConfig,
     StudyResult,
-    StudyUnavailable,
     median_ms,
     pareto_front,
 )
-from ._runner import STUDY_NAMES, run_studies, run_tradeoffs
+from ._runner import (
+    OUTPUT_FILES,
+    STUDY_NAMES,
+    Tradeoffs,
+    check_output_folder,
+    run_studies,
+    run_tradeoffs,
+    study_steps,
+    write_tradeoffs,
+)
 
 __all__ = [
     "DEVICES",
+    "OUTPUT_FILES",
     "STUDY_NAMES",
-    "Progress",
     "Setting",
     "StudyConfig",
     "StudyResult",
-    "StudyUnavailable",
+    "Tradeoffs",
+    "check_output_folder",
     "median_ms",
     "pareto_front",
     "run_studies",
     "run_tradeoffs",
+    "study_steps",
+    "write_tradeoffs",
 ]

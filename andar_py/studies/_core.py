@@ -1,4 +1,4 @@
-"""The study framework: measured settings, timing, Pareto fronts and progress.
+"""The study framework: measured settings, timing and Pareto fronts.
 
 A study sweeps one knob of the library, measures for every setting an error against a reference
 that does not share the code under test, the time the setting takes here (median of repeats
@@ -8,25 +8,22 @@ after warm-up) and, for GPU knobs, the frame cost the device model predicts on e
 from __future__ import annotations
 
 import statistics
-import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import Any
 
 __all__ = [
     "DEVICES",
     "ModelledMs",
-    "Progress",
     "Setting",
     "StudyConfig",
     "StudyResult",
-    "StudyUnavailable",
     "median_ms",
     "pareto_front",
 ]
 
-#: Device profiles every GPU study models, in report order.
+#: Device profiles the GPU studies model by default (the paper's three), in report order.
 DEVICES: tuple[str, ...] = ("droid", "harmony", "xoom")
 
 WARMUP = 3  # untimed calls before timing (caches, shader compilation, first-touch allocations)
@@ -52,10 +49,6 @@ class ModelledMs(dict):  # type: ignore[type-arg]
             {d: (v if keep.get(d, True) else None) for d, v in self.items()},
             {d: (v if keep.get(d, True) else None) for d, v in self.gpu.items()},
         )
-
-
-class StudyUnavailable(RuntimeError):
-    """A study cannot run because a part of the library it measures is not available."""
 
 
 @dataclass(frozen=True)
@@ -96,7 +89,7 @@ class Setting:
             "ms": _finite(self.ms),
             "ms_model": None
             if self.ms_model is None
-            else {d: _finite(self.ms_model.get(d)) for d in DEVICES},
+            else {d: _finite(v) for d, v in self.ms_model.items()},
         }
 
 
@@ -127,6 +120,11 @@ class StudyResult:
             "knob": self.knob,
             "settings": [s.to_json() for s in self.settings],
         }
+
+    @property
+    def devices(self) -> tuple[str, ...]:
+        """The devices the settings' times are modelled on (empty for a CPU-only knob)."""
+        return tuple(dict.fromkeys(d for s in self.settings if s.ms_model for d in s.ms_model))
 
     def times(self, device: str | None) -> list[float | None]:
         """The time of every setting here (``device`` None) or modelled on ``device``."""
@@ -180,13 +178,16 @@ def median_ms(fn: Callable[[], object], *, repeats: int = REPEATS, warmup: int =
     return float(statistics.median(samples))
 
 
-@dataclass
+@dataclass(frozen=True)
 class StudyConfig:
-    """How hard a study tries: ``quick`` shrinks frames, sizes and repeats for CI."""
+    """How a study runs: ``quick`` shrinks frames, sizes and repeats for CI; ``devices`` are
+    the profiles its GPU settings are modelled on; ``on_step`` hears of every finished step
+    (its label), for a progress display."""
 
     quick: bool = False
     seed: int = 2011
-    progress: Progress | None = None
+    devices: tuple[str, ...] = DEVICES
+    on_step: Callable[[str], None] | None = None
 
     @property
     def repeats(self) -> int:
@@ -218,42 +219,6 @@ class StudyConfig:
         return [float(statistics.median(x)) for x in samples]
 
     def tick(self, label: str) -> None:
-        """Advance the progress bar by one step."""
-        if self.progress is not None:
-            self.progress.step(label)
-
-
-class Progress:
-    """A one-line progress bar on a text stream (stderr), redrawn in place."""
-
-    WIDTH = 28  # characters of the bar
-
-    def __init__(self, total: int, stream: TextIO | None = None, *, enabled: bool = True) -> None:
-        self.total = max(1, total)
-        self.done = 0
-        self.stream = sys.stderr if stream is None else stream
-        self.enabled = enabled
-        self.t0 = time.perf_counter()
-
-    def add(self, n: int) -> None:
-        """Announce ``n`` more steps."""
-        self.total += n
-
-    def step(self, label: str) -> None:
-        """Mark one step done and redraw."""
-        self.done = min(self.total, self.done + 1)
-        if not self.enabled:
-            return
-        filled = int(self.WIDTH * self.done / self.total)
-        bar = "#" * filled + "." * (self.WIDTH - filled)
-        elapsed = time.perf_counter() - self.t0
-        self.stream.write(
-            f"\r[{bar}] {self.done:3d}/{self.total:<3d} {elapsed:6.1f} s  {label[:40]:<40}"
-        )
-        self.stream.flush()
-
-    def close(self) -> None:
-        """End the bar's line."""
-        if self.enabled:
-            self.stream.write("\n")
-            self.stream.flush()
+        """Report one finished step."""
+        if self.on_step is not None:
+            self.on_step(label)

@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from ._core import DEVICES, ModelledMs, Setting, StudyConfig, StudyUnavailable
+from ..bench.workloads import Workbench
+from ._core import ModelledMs, Setting, StudyConfig
 from ._shader_model import Arith, BackMaps, back_maps, refract_model
 from .ref_optics import normalize
 from .ref_precision import Precision
@@ -30,9 +31,11 @@ __all__ = [
     "eye_dirs",
     "image_error",
     "modelled_ms",
+    "release",
     "render_frame",
     "rig",
     "sphere_scene",
+    "workbench",
 ]
 
 SPHERE_RADIUS_MM = 30.0  # mm
@@ -82,11 +85,9 @@ class Rig:
 @functools.lru_cache(maxsize=1)
 def rig() -> Rig:
     """The default rig (cached)."""
-    try:
-        from ..bench import synth
-        from ..geometry import modelview_from_pose
-    except ImportError as exc:
-        raise StudyUnavailable(f"rig: {exc}") from exc
+    from ..bench import synth
+    from ..geometry import modelview_from_pose
+
     fr = synth.default_frame()
     cam = synth.default_camera()
     mv = modelview_from_pose(fr.rotation, fr.translation)
@@ -98,10 +99,8 @@ def rig() -> Rig:
 def defaults() -> Any:
     """The library's default render options (:class:`andar_py.scene.RenderOptions`), read live
     so the studies' notion of "the default" follows the library."""
-    try:
-        from ..scene import RenderOptions
-    except ImportError as exc:
-        raise StudyUnavailable(f"scene: {exc}") from exc
+    from ..scene import RenderOptions
+
     return RenderOptions()
 
 
@@ -218,10 +217,8 @@ def sphere_mask(r: Rig, dirs: np.ndarray, erode: int = MASK_ERODE_PX) -> np.ndar
 
 def sphere_scene(material: Mapping[str, Any], render: Mapping[str, Any]) -> Any:
     """The one-sphere scene on marker ``hiro`` with ``material`` and ``render`` options."""
-    try:
-        from ..scene import Scene
-    except ImportError as exc:
-        raise StudyUnavailable(f"scene: {exc}") from exc
+    from ..scene import Scene
+
     return Scene.from_dict(
         {
             "render": dict(render),
@@ -262,29 +259,28 @@ def tracking_result(r: Rig) -> Any:
     return TrackingResult(markers=(mp,), width=w, height=h, ms=0.0, camera=r.camera)
 
 
-_live: dict[str, Any] = {}
+_bench: Workbench | None = None
+
+
+def workbench() -> Workbench:
+    """The renderers of the studies (made on first use, released by :func:`release`)."""
+    global _bench
+    if _bench is None:
+        _bench = Workbench()
+    return _bench
+
+
+def release() -> None:
+    """Release the studies' renderers and their GL contexts."""
+    global _bench
+    bench, _bench = _bench, None
+    if bench is not None:
+        bench.close()
 
 
 def renderer(device: str) -> Any:
-    """The Renderer for ``device`` in emulate mode at the rig's size.
-
-    One renderer is alive at a time, made afresh when the device changes: with several
-    renderers alive in one process the cost model has been seen to get different fragment
-    counts from the same scene (the background's fragments went missing after another
-    device's renderer had drawn), so the modelled numbers would depend on the study order.
-    """
-    if device not in _live:
-        try:
-            from ..render import Renderer
-        except ImportError as exc:
-            raise StudyUnavailable(f"renderer: {exc}") from exc
-        for old in _live.values():
-            close = getattr(old, "close", None)
-            if callable(close):
-                close()
-        _live.clear()
-        _live[device] = Renderer(device=device, size=rig().size, mode="emulate")
-    return _live[device]
+    """The Renderer for ``device`` in emulate mode at the rig's size."""
+    return workbench().renderer(device, rig().size)
 
 
 def render_frame(scene: Any, *, device: str = REFERENCE_DEVICE, keep: bool = False) -> Any:
@@ -320,30 +316,33 @@ def render_ms(cfg: StudyConfig, scene: Any, *, device: str = REFERENCE_DEVICE) -
     return cfg.time(lambda: render_frame(scene, device=device))
 
 
-def modelled_ms(scene: Any, available: Callable[[Any], bool] | None = None) -> ModelledMs:
-    """Frame ms the cost model gives on each device for a render of ``scene`` under that
-    device's profile (emulate mode); None where ``available(profile)`` is False.
+def modelled_ms(
+    cfg: StudyConfig, scene: Any, available: Callable[[Any], bool] | None = None
+) -> ModelledMs:
+    """Frame ms the cost model gives on each of ``cfg.devices`` for ``scene``; None where
+    ``available(profile)`` is False.
 
-    The second frame's trace is costed, so one-off resource creation does not count. The GPU
-    part of each frame is kept in the result's ``gpu``.
+    Each device's frame is the one ``andar bench devices`` prices
+    (:meth:`andar_py.bench.workloads.Workbench.record`): the rig's frame and pose rendered under
+    the device's profile at its screen size, the steady-state (second) frame's trace costed.
+    The GPU part of each frame is kept in the result's ``gpu``.
     """
-    try:
-        from ..device import estimate, load_profile
-    except ImportError as exc:
-        raise StudyUnavailable(f"device cost model: {exc}") from exc
+    from ..device import estimate, load_profile
+
+    r = rig()
     out: dict[str, float | None] = {}
     gpu: dict[str, float | None] = {}
-    for dev in DEVICES:
+    for dev in cfg.devices:
         prof = load_profile(dev)
         if available is not None and not available(prof):
             out[dev] = gpu[dev] = None
             continue
-        render_frame(scene, device=dev)  # first frame: resource creation, not steady state
-        fr = render_frame(scene, device=dev)
-        cost = estimate(fr.trace, prof)
+        trace = workbench().record(
+            scene, prof, frame=r.image, tracking=tracking_result(r), camera=r.camera
+        )
+        cost = estimate(trace, prof)
         out[dev] = float(cost.ms) if math.isfinite(cost.ms) else None
-        g = float(getattr(cost, "gpu_ms", float("nan")))
-        gpu[dev] = g if math.isfinite(g) else None
+        gpu[dev] = float(cost.gpu_ms) if math.isfinite(cost.gpu_ms) else None
     return ModelledMs(out, gpu)
 
 

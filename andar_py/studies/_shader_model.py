@@ -27,10 +27,8 @@ SAFE_EPS = 1.0e-3  # glsl_es/include/safe.glsl: largest component below which a 
 
 def fragment_units_per_mm() -> float:
     """The length unit of the object shaders' varyings per mm (object.vert: dm, 0.01)."""
-    try:
-        from ..render.constants import FRAGMENT_UNITS_PER_MM
-    except ImportError:  # an older renderer: varyings in mm
-        return 1.0
+    from ..render.constants import FRAGMENT_UNITS_PER_MM
+
     return float(FRAGMENT_UNITS_PER_MM)
 
 

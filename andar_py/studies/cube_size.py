@@ -52,7 +52,7 @@ def run(cfg: StudyConfig) -> StudyResult:
         images[face] = np.asarray(frame.image, dtype=np.float64)
         if reference is None:
             reference = _rig.reference_reflection(_rig.fold_regions_of(frame, scene))
-        timing[face] = (float("nan"), _rig.modelled_ms(scene, _fits(face)))  # timed below
+        timing[face] = (float("nan"), _rig.modelled_ms(cfg, scene, _fits(face)))  # timed below
         scenes.append(scene)
         cfg.tick(f"cube_size: {face}")
     assert reference is not None  # sizes is never empty

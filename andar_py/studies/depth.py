@@ -18,13 +18,16 @@ precision, fp16 the Droid's mediump).
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..camera import FAR_MM, NEAR_MM
+from ..profiles import DeviceProfile, load_profile
 from . import _rig
-from ._core import DEVICES, ModelledMs, Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._core import ModelledMs, Setting, StudyConfig, StudyResult
 from ._shader_model import Arith
 from .ref_optics import trace_sphere
 from .ref_precision import (
@@ -42,6 +45,7 @@ __all__ = ["NAME", "run"]
 NAME = "depth"
 ETA = 1.2
 PAD_MM = 1.0  # the renderer's padding of the object depth range (render.constants.NEAR_PAD_MM)
+Decode = Callable[[np.ndarray], np.ndarray]  # true eye distance (mm) → stored and decoded
 
 
 def _range(r: _rig.Rig, near: float) -> tuple[float, float]:
@@ -56,7 +60,7 @@ def _range(r: _rig.Rig, near: float) -> tuple[float, float]:
     return lo, hi
 
 
-def _texture(bits: int, near: float, far: float) -> Callable[[np.ndarray], np.ndarray]:
+def _texture(bits: int, near: float, far: float) -> Decode:
     def decode(dist: np.ndarray) -> np.ndarray:
         d = window_depth_quantised(-dist, near, far, bits)
         return linear_from_window_depth(d, near, far)
@@ -64,12 +68,72 @@ def _texture(bits: int, near: float, far: float) -> Callable[[np.ndarray], np.nd
     return decode
 
 
-def _packed(fmt: FloatFormat, lo: float, hi: float) -> Callable[[np.ndarray], np.ndarray]:
+def _packed(fmt: FloatFormat, lo: float, hi: float) -> Decode:
     def decode(dist: np.ndarray) -> np.ndarray:
         d = (dist - lo) / (hi - lo)
         return lo + unpack_rgba8(pack_rgba8(d, fmt), fmt) * (hi - lo)
 
     return decode
+
+
+def _has_depth_texture(p: DeviceProfile) -> bool:
+    return bool(p.has_extension("GL_OES_depth_texture"))
+
+
+@dataclass(frozen=True)
+class _Mode:
+    """One depth storage: its name, the scene's ``depth`` option that runs it, how a distance
+    comes back from it, which profiles offer it, and whether llvmpipe runs it as such."""
+
+    value: str
+    storage: str  # "texture" | "packed"
+    decode: Decode
+    offered: Callable[[DeviceProfile], bool]
+    on_gpu: bool
+    bits: int = 24  # depth-texture bits (texture modes)
+    precision: Precision = Precision.HIGHP  # packing arithmetic (packed modes)
+
+
+def _modes(lo: float, hi: float) -> tuple[_Mode, ...]:
+    """Every storage the study measures, in table order."""
+    offered = _rig.PRECISION_OFFERED
+    packed = [
+        ("packed-fp32", Precision.HIGHP, True),
+        ("packed-fp16", Precision.MEDIUMP, False),
+        ("packed-fp20", Precision.TEGRA2, False),
+    ]
+    return (
+        _Mode("texture-24", "texture", _texture(24, NEAR_MM, FAR_MM), _has_depth_texture, True),
+        _Mode(
+            "texture-16", "texture", _texture(16, NEAR_MM, FAR_MM), _has_depth_texture, False, 16
+        ),
+        *(
+            _Mode(v, "packed", _packed(FORMATS[prec], lo, hi), offered[prec], gpu, 24, prec)
+            for v, prec, gpu in packed
+        ),
+    )
+
+
+def _default_for(mode: _Mode, sources: tuple[str, ...]) -> tuple[str, ...]:
+    """The sources ("here" or a device) where the library's depth option picks ``mode``.
+
+    ``auto`` takes a depth texture where the profile has GL_OES_depth_texture (at the
+    profile's depth bits), else packs at the precision ``refraction_back.frag`` runs at.
+    """
+    option = _rig.defaults().depth.value  # "auto" | "texture" | "packed"
+    picked = []
+    for src in sources:
+        p = load_profile(_rig.REFERENCE_DEVICE if src == "here" else src)
+        texture = option == "texture" or (option == "auto" and _has_depth_texture(p))
+        if mode.storage == "texture":
+            hit = texture and (int(p.depth_bits) <= 16) == (mode.bits == 16)
+        else:
+            hit = (
+                not texture and _rig.shader_precision(src, "refraction_back.frag") is mode.precision
+            )
+        if hit:
+            picked.append(src)
+    return tuple(picked)
 
 
 def steps(cfg: StudyConfig) -> int:
@@ -79,131 +143,59 @@ def steps(cfg: StudyConfig) -> int:
 
 def run(cfg: StudyConfig) -> StudyResult:
     """Run the depth study (see the module docstring)."""
-    try:
-        from ..camera import FAR_MM, NEAR_MM
-    except ImportError as exc:
-        raise StudyUnavailable(f"depth: {exc}") from exc
-    # What the library's depth option picks on each source (RenderOptions().depth).
-    default_mode = _rig.defaults().depth.value  # "auto" | "texture" | "packed"
     r = _rig.rig()
     fr = _rig.fragments()
     _, mask, _ = _rig.analytic()
-    back = _rig.back()
     lo, hi = _range(r, NEAR_MM)
     exact = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, ETA).direction[:, 0]
-    true_dist = back.distance[fr.pixels[:, 1], fr.pixels[:, 0]]
-    from ..device import load_profile
-
-    f32, f16, f20 = FORMATS[Precision.HIGHP], FORMATS[Precision.MEDIUMP], FORMATS[Precision.TEGRA2]
-    highp = _rig.PRECISION_OFFERED[Precision.HIGHP]
-    mediump16 = _rig.PRECISION_OFFERED[Precision.MEDIUMP]
-    fp20 = _rig.PRECISION_OFFERED[Precision.TEGRA2]
-    nowhere = lambda p: bool(p.has_extension("GL_OES_depth_texture"))  # noqa: E731
-    # value, decode, GPU depth mode timed, availability, emulated on llvmpipe, default on
-    sources = ("here", *DEVICES)
-    profiles = {
-        src: load_profile(_rig.REFERENCE_DEVICE if src == "here" else src) for src in sources
-    }
-    has_tex = {src: p.has_extension("GL_OES_depth_texture") for src, p in profiles.items()}
-    packs_at = {src: _rig.shader_precision(src, "refraction_back.frag") for src in sources}
-    uses_tex = {
-        src: default_mode == "texture" or (default_mode == "auto" and has_tex[src])
-        for src in sources
-    }
-    depth_bits = {src: int(p.depth_bits) for src, p in profiles.items()}
-
-    def packed_default(prec: Precision) -> tuple[str, ...]:
-        return tuple(s for s in sources if not uses_tex[s] and packs_at[s] is prec)
-
-    def texture_default(bits: int) -> tuple[str, ...]:
-        return tuple(s for s in sources if uses_tex[s] and (depth_bits[s] <= 16) == (bits == 16))
-
-    table: list[tuple[str, Callable[[np.ndarray], np.ndarray], str, Any, bool, tuple[str, ...]]] = [
-        (
-            "texture-24",
-            _texture(24, NEAR_MM, FAR_MM),
-            "texture",
-            nowhere,
-            True,
-            texture_default(24),
-        ),
-        (
-            "texture-16",
-            _texture(16, NEAR_MM, FAR_MM),
-            "texture",
-            nowhere,
-            False,
-            texture_default(16),
-        ),
-        (
-            "packed-fp32",
-            _packed(f32, lo, hi),
-            "packed",
-            highp,
-            True,
-            packed_default(Precision.HIGHP),
-        ),
-        (
-            "packed-fp16",
-            _packed(f16, lo, hi),
-            "packed",
-            mediump16,
-            False,
-            packed_default(Precision.MEDIUMP),
-        ),
-        (
-            "packed-fp20",
-            _packed(f20, lo, hi),
-            "packed",
-            fp20,
-            False,
-            packed_default(Precision.TEGRA2),
-        ),
-    ]
-    face = _rig.face_px(cfg)
+    true_dist = _rig.back().distance[fr.pixels[:, 1], fr.pixels[:, 0]]
+    sources = ("here", *cfg.devices)
     material = {"type": "refraction", "eta": ETA, "fresnel": False}
-    timing: dict[str, tuple[float, ModelledMs, Any]] = {}
-    mode_scenes: dict[str, Any] = {}
-    reference: Any = None
+    # One render (and one modelled frame per device) per storage option the renderer has.
+    scenes: dict[str, Any] = {}
+    frames: dict[str, Any] = {}
+    models: dict[str, ModelledMs] = {}
+    for storage in ("texture", "packed"):
+        scenes[storage] = _rig.sphere_scene(
+            material, {"depth": storage, "cube_face": _rig.face_px(cfg)}
+        )
+        frames[storage] = _rig.render_frame(scenes[storage])
+        models[storage] = _rig.modelled_ms(cfg, scenes[storage])
+    first = frames["texture"]
+    reference, _ = _rig.reference_refraction(_rig.fold_regions_of(first, scenes["texture"]), ETA)
     settings = []
-    for value, decode, mode, avail, on_gpu, default_for in table:
-        scene = _rig.sphere_scene(material, {"depth": mode, "cube_face": face})
-        if mode not in timing:
-            frame = _rig.render_frame(scene)
-            timing[mode] = (float("nan"), _rig.modelled_ms(scene), frame)
-            mode_scenes[mode] = scene
-        ms, model, frame = timing[mode]
-        if reference is None:
-            reference, _ = _rig.reference_refraction(_rig.fold_regions_of(frame, scene), ETA)
-        stored = decode(true_dist)
-        err_mm = float(np.sqrt(np.mean((stored - true_dist) ** 2)))
+    for mode in _modes(lo, hi):
+        stored = mode.decode(true_dist)
         out, _ = _rig.model_refraction(
             Arith(None),
             ETA,
             thickness_n=_rig.default_thickness_n(len(fr.pixels)),
-            decode_distance=decode,
+            decode_distance=mode.decode,
         )
-        details: dict[str, float | str] = {
-            "direction deg": float(np.nanmean(_rig.angle_deg(out, exact))),
-            "image (GPU) levels": _rig.image_error(frame.image, reference, mask) if on_gpu else "–",
-        }
+        image = frames[mode.storage].image
+        default_for = _default_for(mode, sources)
+        model = models[mode.storage]
         settings.append(
             Setting(
-                value=value,
-                error=err_mm,
+                value=mode.value,
+                error=float(np.sqrt(np.mean((stored - true_dist) ** 2))),
                 error_unit="mm",
-                ms=ms,
-                ms_model=model.restricted({d: avail(load_profile(d)) for d in model}),
+                ms=float("nan"),  # timed below, round-robin
+                ms_model=model.restricted({d: mode.offered(load_profile(d)) for d in model}),
                 default=bool(default_for),
                 default_for=default_for,
-                details=details,
+                details={
+                    "direction deg": float(np.nanmean(_rig.angle_deg(out, exact))),
+                    "image (GPU) levels": (
+                        _rig.image_error(image, reference, mask) if mode.on_gpu else "–"
+                    ),
+                },
             )
         )
-        cfg.tick(f"depth: {value}")
-    modes = list(mode_scenes)
-    timed = _rig.with_render_times(cfg, [settings[0]] * len(modes), [mode_scenes[m] for m in modes])
-    times = {m: t.ms for m, t in zip(modes, timed, strict=True)}
-    by_value = {row[0]: row[2] for row in table}
+        cfg.tick(f"depth: {mode.value}")
+    timed = _rig.with_render_times(cfg, settings[:2], list(scenes.values()))
+    times: Mapping[str, float] = {s: t.ms for s, t in zip(scenes, timed, strict=True)}
+    by_value = {m.value: m.storage for m in _modes(lo, hi)}
     settings = [dataclasses.replace(s, ms=times[by_value[s.value]]) for s in settings]
     return StudyResult(
         name=NAME,

@@ -71,7 +71,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 error=err,
                 error_unit="levels",
                 ms=float("nan"),  # timed below, round-robin
-                ms_model=_rig.modelled_ms(scene),
+                ms_model=_rig.modelled_ms(cfg, scene),
                 default=projective == opts.projective and n == opts.front_triangles,
                 details={
                     "side faces": float(diff[list(SIDE_FACES)].mean()),

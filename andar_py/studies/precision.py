@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _rig
-from ._core import DEVICES, Setting, StudyConfig, StudyResult
+from ._core import Setting, StudyConfig, StudyResult
 from ._shader_model import Arith, reflect_model
 from .ref_fold import fold_lookup
 from .ref_optics import reflect, trace_sphere
@@ -58,11 +58,11 @@ def run(cfg: StudyConfig) -> StudyResult:
     exact = reflect(fr.ray, fr.normal) @ rot.T
     exact_colour = fold_lookup(r.image, regions, exact)
     ms = _rig.render_ms(cfg, scene)
-    per_device = _rig.modelled_ms(scene)
+    per_device = _rig.modelled_ms(cfg, scene)
     cfg.tick("precision: render")
     exact_t = trace_sphere(fr.ray[:, None, :], r.centre, r.radius, ETA).direction[:, 0]
     avail = _rig.PRECISION_OFFERED
-    sources = ("here", *DEVICES)
+    sources = ("here", *cfg.devices)
     runs_at = {src: _rig.shader_precision(src, "reflection.frag") for src in sources}
     default_for = {
         prec: tuple(src for src in sources if runs_at[src] is prec) for prec in Precision

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from . import _rig
-from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._core import Setting, StudyConfig, StudyResult
 
 __all__ = ["NAME", "run"]
 
@@ -53,11 +53,7 @@ def _ssbb_call(mode: str, obj: Any, r: _rig.Rig) -> Callable[[], object]:
 
 def run(cfg: StudyConfig) -> StudyResult:
     """Run the SSBB study (see the module docstring)."""
-    try:
-        from ..geometry import ssbb_approximate, ssbb_exact  # noqa: F401  (fail early)
-        from ..render.fold import fold_layout, fold_rect
-    except ImportError as exc:
-        raise StudyUnavailable(f"ssbb: {exc}") from exc
+    from ..render.fold import fold_layout, fold_rect
     from .ref_fold import FoldRegions
 
     r = _rig.rig()
@@ -97,7 +93,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 error=_rig.image_error(frame.image, reference, mask),
                 error_unit="levels",
                 ms=float("nan"),  # timed below, round-robin
-                ms_model=_rig.modelled_ms(scene),
+                ms_model=_rig.modelled_ms(cfg, scene),
                 default=mode == default,
                 details={
                     "texels wasted %": wasted,

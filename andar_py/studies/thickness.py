@@ -73,7 +73,7 @@ def run(cfg: StudyConfig) -> StudyResult:
                 error=_rig.image_error(frame.image, reference, mask),
                 error_unit="levels",
                 ms=float("nan"),  # timed below, round-robin
-                ms_model=_rig.modelled_ms(scene),
+                ms_model=_rig.modelled_ms(cfg, scene),
                 default=mode == default,
                 details=model_errors(mode),
             )

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ._core import Setting, StudyConfig, StudyResult, StudyUnavailable
+from ._core import Setting, StudyConfig, StudyResult
 
 __all__ = ["NAME", "run"]
 
@@ -148,11 +148,8 @@ def run(cfg: StudyConfig) -> StudyResult:
     """Run the tracking study (see the module docstring)."""
     import time
 
-    try:
-        from ..bench import synth
-        from ..tracking import MarkerSpec, Pattern, Tracker
-    except ImportError as exc:  # the tracker is not in this build
-        raise StudyUnavailable(f"tracking: {exc}") from exc
+    from ..bench import synth
+    from ..tracking import MarkerSpec, Pattern, Tracker
 
     defaults = _tracker_defaults()
     camera, frames = _frames(QUICK_FRAMES if cfg.quick else FRAMES, cfg.seed)

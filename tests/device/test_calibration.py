@@ -1,24 +1,27 @@
-"""The model reproduces the paper's reflection rates: Droid 3, Harmony 12, Xoom 60 (±15 %)."""
+"""The model reproduces the paper's reflection rates on the recorded bench frames: Droid 3,
+Harmony 12, Xoom 60 (±15 %); the profiles hold the values a fresh fit finds."""
 
 from __future__ import annotations
 
 import pytest
 
+from andar_py.bench import EFFECTS, Workbench, bench_trace, check_calibration, fit_calibration
 from andar_py.device import load_profile
 from andar_py.device.cost import PAPER_FPS, PAPER_TOLERANCE, calibration_report, estimate
 from andar_py.device.trace import FrameTrace
-from andar_py.device.workloads import (
-    EFFECTS,
-    effect_trace,
-    fit_calibration,
-    reflection_traces,
-)
 from andar_py.errors import ConfigError, ProfileError
 
 
+@pytest.fixture(scope="module")
+def bench(gl_context):
+    with Workbench(ctx=gl_context) as wb:
+        yield wb
+
+
 @pytest.mark.parametrize("order", ["fbo_first", "paper"])
-def test_reflection_workload_matches_the_paper_within_tolerance(order):
-    report = calibration_report(reflection_traces(order))
+def test_reflection_workload_matches_the_paper_within_tolerance(bench, order):
+    traces = {d: bench_trace("reflection", d, order=order, bench=bench) for d in PAPER_FPS}
+    report = calibration_report(traces)
     print(report.to_text())  # the residuals, visible with -s
     assert {r.device for r in report.rows} == set(PAPER_FPS)
     for row in report.rows:
@@ -26,36 +29,49 @@ def test_reflection_workload_matches_the_paper_within_tolerance(order):
     assert report.ok
 
 
-def test_xoom_is_gpu_bound_near_the_vsync_cap():
-    cost = estimate(effect_trace("reflection", "xoom"), "xoom")
+def test_xoom_is_gpu_bound_near_the_vsync_cap(bench):
+    cost = estimate(bench_trace("reflection", "xoom", bench=bench), "xoom")
     assert cost.gpu_ms > cost.cpu_ms
     assert cost.fps >= 60.0 * (1 - PAPER_TOLERANCE)
-    assert estimate(effect_trace("background", "xoom"), "xoom").vsync_capped
+    assert estimate(bench_trace("background", "xoom", bench=bench), "xoom").vsync_capped
 
 
-def test_harmony_is_slow_because_of_its_debug_driver_not_its_gpu():
-    trace = effect_trace("reflection", "harmony")
+def test_harmony_is_slow_because_of_its_debug_driver_not_its_gpu(bench):
+    trace = bench_trace("reflection", "harmony", bench=bench)
     cost = estimate(trace, "harmony")
     assert cost.cpu_ms > 4 * cost.gpu_ms
     assert cost.breakdown["driver_draw"] + cost.breakdown["upload"] > cost.gpu_ms
 
 
-def test_fitted_parameters_in_the_profiles_match_a_fresh_fit():
-    fitted = fit_calibration()
+def test_fitted_parameters_in_the_profiles_match_a_fresh_fit(bench):
+    fitted = fit_calibration(bench=bench)
     droid, harmony = load_profile("droid"), load_profile("harmony")
-    assert fitted["droid.tracking.cycles_per_pixel"] == pytest.approx(
+    assert list(fitted) == ["droid.tracking.cycles_per_pixel", "harmony.driver.debug_factor"]
+    assert fitted["droid.tracking.cycles_per_pixel"].fitted == pytest.approx(
         droid.tracking.cycles_per_pixel, rel=0.02
     )
-    assert fitted["harmony.driver.debug_factor"] == pytest.approx(
+    assert fitted["harmony.driver.debug_factor"].fitted == pytest.approx(
         harmony.driver.debug_factor, rel=0.02
     )
+    for row in fitted.values():
+        assert row.profile == pytest.approx(row.fitted, rel=0.02) and "paper" in row.fitted_to
     # the tracking cost is an algorithm property: every profile carries the same value
     for name in ("harmony", "xoom", "es2-minimum", "desktop"):
         assert load_profile(name).tracking.cycles_per_pixel == droid.tracking.cycles_per_pixel
 
 
-def test_report_names_the_fitted_parameters_and_flags_misses():
-    report = calibration_report(reflection_traces())
+def test_a_fit_on_the_given_frames_records_only_the_missing_ones(bench):
+    droid = bench_trace("reflection", "droid", bench=bench)
+    slower = FrameTrace(droid.events * 2, droid.meta)  # twice the draws: less tracking fits
+    fitted = fit_calibration({"droid": slower}, bench=bench)
+    fresh = fit_calibration(bench=bench)
+    key = "droid.tracking.cycles_per_pixel"
+    assert fitted[key].fitted < fresh[key].fitted
+    assert fitted["harmony.driver.debug_factor"] == fresh["harmony.driver.debug_factor"]
+
+
+def test_report_names_the_fitted_parameters_and_flags_misses(bench):
+    report = check_calibration(bench=bench)
     rows = {r.device: r for r in report.rows}
     assert any("debug_factor" in c for c in rows["harmony"].calibrated)
     assert rows["xoom"].calibrated == ()
@@ -67,50 +83,48 @@ def test_report_names_the_fitted_parameters_and_flags_misses():
     assert "OUTSIDE ±1%" in miss.to_text()
 
 
-def test_calibration_report_rejects_devices_without_a_paper_figure():
+def test_calibration_report_rejects_devices_without_a_paper_figure(bench):
     with pytest.raises(ProfileError, match="no paper figure for device 'desktop'"):
         calibration_report({"desktop": FrameTrace()})
+    with pytest.raises(ProfileError, match="no paper figure for device 'desktop'"):
+        check_calibration(["desktop"], bench=bench)
 
 
 @pytest.mark.parametrize("device", ["droid", "harmony", "xoom"])
-def test_effects_cost_more_as_they_add_passes(device):
-    ms = [estimate(effect_trace(e, device), device).gpu_ms for e in EFFECTS]
+def test_effects_cost_more_as_they_add_passes(bench, device):
+    ms = [estimate(bench_trace(e, device, bench=bench), device).gpu_ms for e in EFFECTS]
     assert ms == sorted(ms)
 
 
-def test_effect_trace_rejects_bad_arguments():
+def test_bench_trace_rejects_bad_arguments(bench):
     with pytest.raises(ConfigError, match="effect must be one of"):
-        effect_trace("bloom", "droid")
+        bench_trace("bloom", "droid", bench=bench)
     with pytest.raises(ConfigError, match="order must be"):
-        effect_trace("reflection", "droid", order="random")  # type: ignore[arg-type]
-    with pytest.raises(ConfigError, match="coverage must be in"):
-        effect_trace("reflection", "droid", coverage=1.5)
+        bench_trace("reflection", "droid", order="random", bench=bench)
+    with pytest.raises(ProfileError, match="unknown device profile 'nexus'"):
+        bench_trace("reflection", "nexus", bench=bench)
 
 
-def test_reordering_fbo_passes_saves_gpu_time_on_the_tiler():
-    paper = estimate(effect_trace("reflection", "droid", order="paper"), "droid")
-    first = estimate(effect_trace("reflection", "droid", order="fbo_first"), "droid")
+def test_reordering_fbo_passes_saves_gpu_time_on_the_tiler(bench):
+    paper = estimate(bench_trace("reflection", "droid", order="paper", bench=bench), "droid")
+    first = estimate(bench_trace("reflection", "droid", order="fbo_first", bench=bench), "droid")
     assert paper.counts["switches_after_screen"] == 1
     assert paper.gpu_ms - first.gpu_ms > 1.0
-    xp = estimate(effect_trace("reflection", "xoom", order="paper"), "xoom")
-    xf = estimate(effect_trace("reflection", "xoom", order="fbo_first"), "xoom")
+    xp = estimate(bench_trace("reflection", "xoom", order="paper", bench=bench), "xoom")
+    xf = estimate(bench_trace("reflection", "xoom", order="fbo_first", bench=bench), "xoom")
     assert 0 <= xp.gpu_ms - xf.gpu_ms < paper.gpu_ms - first.gpu_ms
 
 
-def test_bench_trace_uses_the_renderer_hook_when_present(monkeypatch):
-    import andar_py.device.workloads as workloads
-    from andar_py.device.trace import TraceBuilder
-
-    def hook(effect, profile, *, order):
-        b = TraceBuilder(meta={"source": "render", "effect": effect, "order": order})
-        b.bind_framebuffer("screen", profile.display.size)
-        b.draw("bg", fragments=10, cycles_per_fragment=1)
-        b.readback("screen", 40, "rgba8", (5, 2))
-        return b.build()
-
-    monkeypatch.setattr(workloads, "_render_hook", lambda: hook)
-    t = workloads.bench_trace("diffuse", "xoom", order="paper")
-    assert t.meta["source"] == "render" and t.meta["order"] == "paper"
-    assert t.counts().get("readback", 0) == 0  # the display stand-in is dropped
-    hand = workloads.bench_trace("diffuse", "xoom", prefer_render=False)
-    assert hand.meta["source"] == "hand-built"
+def test_contact_shadows_add_a_draw_and_lower_the_harmony_fit(bench):
+    plain = bench_trace("reflection", "harmony", bench=bench)
+    shadowed = bench_trace("reflection", "harmony", shadows=True, bench=bench)
+    assert shadowed.meta["shadows"] and not plain.meta["shadows"]
+    assert len(shadowed.draws) == len(plain.draws) + 1
+    assert "shadow" in {d.program for d in shadowed.draws}
+    p = load_profile("harmony")
+    assert estimate(shadowed, p).cpu_ms > estimate(plain, p).cpu_ms
+    with_shadow = fit_calibration({"harmony": shadowed}, bench=bench)
+    without = fit_calibration({"harmony": plain}, bench=bench)
+    key = "harmony.driver.debug_factor"
+    # the paper's frame had no shadow: fitting one would charge its draw to the debug driver
+    assert with_shadow[key].fitted < without[key].fitted

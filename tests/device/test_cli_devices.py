@@ -51,7 +51,7 @@ def test_unknown_device_is_one_error_line_and_exit_2(capsys):
 
 
 def test_bench_devices_json_has_the_documented_shape(capsys, tmp_path):
-    assert main(["bench", "devices", "--json", "--hand-built", "--out", str(tmp_path)]) == 0
+    assert main(["bench", "devices", "--json", "--out", str(tmp_path)]) == 0
     data = _json(capsys)
     rows = data["devices"]
     assert len(rows) == 3 * 4
@@ -73,7 +73,7 @@ def test_bench_devices_json_has_the_documented_shape(capsys, tmp_path):
 
 
 def test_bench_devices_table_shows_the_paper_figures(capsys):
-    assert main(["bench", "devices", "--hand-built", "--device", "droid"]) == 0
+    assert main(["bench", "devices", "--device", "droid"]) == 0
     out = capsys.readouterr().out
     assert "reflection" in out and "residual" in out and "droid" in out
 
@@ -83,9 +83,9 @@ def test_bench_tradeoffs_dispatches_to_the_studies(monkeypatch, capsys):
 
     seen = {}
 
-    def fake(args):
-        seen["quick"] = args.quick
-        return 0
+    def fake(out, *, quick, **kwargs):
+        seen["quick"] = quick
+        return studies.Tradeoffs((), quick, ("droid", "harmony", "xoom"))
 
     monkeypatch.setattr(studies, "run_tradeoffs", fake, raising=False)
     assert main(["bench", "tradeoffs", "--quick"]) == 0
@@ -106,7 +106,7 @@ def test_bench_needs_devices_or_tradeoffs(bad, capsys):
 
 
 def test_bench_fit_reproduces_the_profile_numbers(capsys):
-    assert main(["bench", "devices", "--fit", "--hand-built", "--json"]) == 0
+    assert main(["bench", "devices", "--fit", "--json"]) == 0
     fit = _json(capsys)["fit"]
     assert set(fit) == {"droid.tracking.cycles_per_pixel", "harmony.driver.debug_factor"}
     for row in fit.values():

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pytest
 
 from andar_py.errors import ConfigError
 from andar_py.studies import Setting, StudyResult, median_ms, pareto_front, run_studies
-from andar_py.studies._report import render_markdown, render_plot, to_json
+from andar_py.studies._report import plot_figure, render_markdown, render_plot, to_json
 
 
 def test_pareto_front_drops_dominated_and_untimed_points() -> None:
@@ -64,9 +65,39 @@ def test_public_json_has_exactly_the_documented_keys() -> None:
 def test_report_renders_tables_and_a_plot() -> None:
     md = render_markdown([_result()], command="andar bench tradeoffs", quick=True)
     assert "| demo | `b` | yes | yes | **no** |" in md
-    img = render_plot([_result()])
+    img = cv2.imdecode(np.frombuffer(render_plot([_result()]), np.uint8), cv2.IMREAD_COLOR)
     assert img.dtype == np.uint8 and img.ndim == 3 and img.shape[2] == 3
     assert (img < 250).any()
+
+
+def test_plot_has_the_axes_labels_and_legend_a_reader_expects() -> None:
+    fig = plot_figure([_result(), _result()])
+    panels = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
+    assert len(panels) == 2
+    for ax in panels:
+        assert ax.get_xscale() == "log"
+        assert ax.get_xlabel() == "time (ms, log scale)"
+        assert ax.get_ylabel() == "error (deg)"
+        assert ax.get_title() == "demo: k"
+        assert ax.get_ylim()[0] == 0.0
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+    assert len(legends) == 1
+    labels = [t.get_text() for t in legends[0].get_texts()]
+    assert labels[:4] == ["here", "droid", "harmony", "xoom"]
+    assert "library default" in labels
+    # the spare cell holds the legend, not an empty frame of axes
+    assert not legends[0].axes.axison
+
+
+def test_plot_files_are_png_and_svg_and_repeatable() -> None:
+    png = render_plot([_result()], "png")
+    svg = render_plot([_result()], "svg")
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    assert b"<svg" in svg[:500] and svg.rstrip().endswith(b"</svg>")
+    assert render_plot([_result()], "png") == png  # no date or random ids in the files
+    assert render_plot([_result()], "svg") == svg
+    with pytest.raises(ConfigError, match=r"format must be one of \['png', 'svg'\], got 'gif'"):
+        render_plot([_result()], "gif")
 
 
 def test_unknown_study_is_refused() -> None:
