@@ -18,7 +18,14 @@ from ._core import StudyResult
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["defaults_summary", "plot_figure", "render_markdown", "render_plot", "to_json"]
+__all__ = [
+    "defaults_summary",
+    "plot_figure",
+    "render_markdown",
+    "render_plot",
+    "render_plots",
+    "to_json",
+]
 
 
 def _name(source: str | None) -> str:
@@ -304,21 +311,33 @@ def _panel(ax: Any, r: StudyResult, sources: Sequence[str | None]) -> None:
     ax.set_ylim(bottom=0.0)
 
 
-def render_plot(results: Sequence[StudyResult], fmt: str = "png") -> bytes:
-    """The ``tradeoffs.png`` (or ``.svg``) file: :func:`plot_figure` saved as ``fmt``.
+def render_plots(
+    results: Sequence[StudyResult], formats: Sequence[str] = ("png", "svg")
+) -> dict[str, bytes]:
+    """The plot files (``tradeoffs.png``, ``tradeoffs.svg``): one :func:`plot_figure` saved in
+    each of ``formats``.
 
     Metadata that would differ between runs (dates, random ids) is left out, so the same
-    results give the same bytes.
+    results give the same bytes. SVG text stays text (searchable, small), in the figure's font.
     """
     import matplotlib
 
-    if fmt not in PLOT_FORMATS:
-        raise ConfigError(f"plot format must be one of {list(PLOT_FORMATS)}, got {fmt!r}")
-    buf = io.BytesIO()
-    with matplotlib.rc_context({"svg.hashsalt": "andar-tradeoffs", "svg.fonttype": "path"}):
+    for fmt in formats:
+        if fmt not in PLOT_FORMATS:
+            raise ConfigError(f"plot format must be one of {list(PLOT_FORMATS)}, got {fmt!r}")
+    out = {}
+    with matplotlib.rc_context({"svg.hashsalt": "andar-tradeoffs", "svg.fonttype": "none"}):
         fig = plot_figure(results)
-        fig.savefig(buf, format=fmt, dpi=PLOT_DPI, metadata=PLOT_FORMATS[fmt])
-    return buf.getvalue()
+        for fmt in formats:
+            buf = io.BytesIO()
+            fig.savefig(buf, format=fmt, dpi=PLOT_DPI, metadata=PLOT_FORMATS[fmt])
+            out[fmt] = buf.getvalue()
+    return out
+
+
+def render_plot(results: Sequence[StudyResult], fmt: str = "png") -> bytes:
+    """One plot file: :func:`render_plots` in the single format ``fmt``."""
+    return render_plots(results, (fmt,))[fmt]
 
 
 #: Plot formats and the metadata each is saved with (None drops a key matplotlib would add).

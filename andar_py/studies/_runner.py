@@ -182,13 +182,14 @@ def write_tradeoffs(run: Tradeoffs, out: str | os.PathLike[str], *, command: str
         ``out`` is refused (:func:`check_output_folder`) or cannot be written; a previous
         report is then left as it was.
     """
+    plots = _report.render_plots(run.results, ("png", "svg"))
     data = {
         "tradeoffs.md": _report.render_markdown(
             run.results, command=command, quick=run.quick
         ).encode("utf-8"),
         "tradeoffs.json": (json.dumps(run.to_json(full=True), indent=2) + "\n").encode("utf-8"),
-        "tradeoffs.png": _report.render_plot(run.results, "png"),
-        "tradeoffs.svg": _report.render_plot(run.results, "svg"),
+        "tradeoffs.png": plots["png"],
+        "tradeoffs.svg": plots["svg"],
     }
     dest = write_report_folder(out, {n: data[n] for n in OUTPUT_FILES}, marker=MARKER)
     return Tradeoffs(run.results, run.quick, run.devices, dest)

@@ -94,6 +94,8 @@ def test_plot_files_are_png_and_svg_and_repeatable() -> None:
     svg = render_plot([_result()], "svg")
     assert png.startswith(b"\x89PNG\r\n\x1a\n")
     assert b"<svg" in svg[:500] and svg.rstrip().endswith(b"</svg>")
+    for label in (b"time (ms, log scale)", b"error (deg)", b"library default", b"harmony"):
+        assert label in svg  # text stays text in the SVG: searchable, selectable
     assert render_plot([_result()], "png") == png  # no date or random ids in the files
     assert render_plot([_result()], "svg") == svg
     with pytest.raises(ConfigError, match=r"format must be one of \['png', 'svg'\], got 'gif'"):
