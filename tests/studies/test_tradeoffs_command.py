@@ -285,3 +285,62 @@ def test_sigterm_during_the_studies_leaves_no_temporary_files(tmp_path: Path) ->
     assert "Traceback" not in err
     assert _leftovers(tmp_path) == [] and not (tmp_path / "report").exists()
     assert list((tmp_path / "tmp").iterdir()) == []
+
+
+_CANNED_WITH_STEPS = """
+from andar_py.studies import Setting, StudyResult, _runner
+_canned = StudyResult("precision", "k", "Canned", "deg", "ref", "t",
+                      (Setting("a", 1.0, "deg", 2.0, default=True),))
+def _run(names, *, quick, devices, on_step):
+    for label in ("precision: render", "precision: fp32"):
+        on_step(label)
+    return (_canned,)
+_runner.run_studies = _run
+"""
+
+
+def _on_a_terminal(tmp_path: Path, *extra: str) -> tuple[int, str, str]:
+    """Run the canned tradeoffs with stderr on a pseudo-terminal; (status, stdout, terminal)."""
+    import fcntl
+    import pty
+    import struct
+    import termios
+
+    script = textwrap.dedent(_CANNED_WITH_STEPS) + (
+        "import sys\nfrom andar_py.cli import main\nsys.exit(main(sys.argv[1:]))\n"
+    )
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # rows, cols
+    argv = ["bench", "tradeoffs", "--quick", "--study", "precision", "--out", "report", *extra]
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script, *argv],
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+        stdout=subprocess.PIPE,
+        stderr=slave,
+        text=True,
+    )
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 4096)
+        except OSError:  # the terminal closed with the process
+            break
+        if not data:
+            break
+        chunks.append(data)
+    out, _ = proc.communicate(timeout=300)
+    os.close(master)
+    return proc.returncode, out, b"".join(chunks).decode("utf-8", "replace")
+
+
+def test_the_progress_bar_is_tqdm_on_a_terminal_stderr_and_off_with_json(tmp_path: Path) -> None:
+    code, out, terminal = _on_a_terminal(tmp_path)
+    assert code == 0, terminal
+    assert "tradeoffs:" in terminal and "step" in terminal  # tqdm's "desc: n/total [.. step/s]"
+    assert "precision: fp32" in terminal  # the last step's label
+    assert "wrote report/tradeoffs.md" in out and "tradeoffs:" not in out
+    code, out, terminal = _on_a_terminal(tmp_path, "--json")
+    assert code == 0 and json.loads(out)["studies"][0]["name"] == "precision"
+    assert terminal == ""
