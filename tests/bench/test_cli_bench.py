@@ -44,7 +44,7 @@ def _one_error_line(capsys: pytest.CaptureFixture[str]) -> str:
     return lines[0]
 
 
-def test_the_effect_rows_are_the_planners_effects(capsys):
+def test_the_effect_rows_are_the_planners_effects(capsys, gl_context):
     assert main(["bench", "devices", "--device", "xoom", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)["devices"]
     assert [r["effect"] for r in rows] == list(EFFECTS)
@@ -52,7 +52,7 @@ def test_the_effect_rows_are_the_planners_effects(capsys):
     assert all(r["shadows"] is False for r in rows)
 
 
-def test_shadows_price_the_same_frames_with_a_contact_shadow(capsys):
+def test_shadows_price_the_same_frames_with_a_contact_shadow(capsys, gl_context):
     assert main(["bench", "devices", "--device", "harmony", "--json"]) == 0
     plain = json.loads(capsys.readouterr().out)
     assert main(["bench", "devices", "--device", "harmony", "--shadows", "--json"]) == 0
@@ -91,7 +91,9 @@ def _break_the_analyser(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 @DEVICE_LAYER_FALLBACK
-def test_a_broken_shader_analyser_is_one_error_line_not_other_numbers(monkeypatch, capsys):
+def test_a_broken_shader_analyser_is_one_error_line_not_other_numbers(
+    monkeypatch, capsys, gl_context
+):
     _break_the_analyser(monkeypatch)
     assert main(["bench", "devices", "--device", "xoom"]) == 2
     assert "shader analyser failed (test)" in _one_error_line(capsys)
@@ -129,7 +131,7 @@ def test_tradeoffs_flags_are_refused_not_ignored(capsys):
 
 
 def test_the_report_folder_is_one_set_and_a_foreign_folder_is_refused_first(
-    tmp_path, monkeypatch, capsys
+    tmp_path, monkeypatch, capsys, gl_context
 ):
     out = tmp_path / "report"
     assert main(["bench", "devices", "--device", "xoom", "--out", str(out)]) == 0
