@@ -32,7 +32,7 @@ import secrets
 import shutil
 import stat
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any, BinaryIO
 
@@ -47,6 +47,7 @@ __all__ = [
     "check_output_file",
     "commit_section",
     "raise_after_commit",
+    "write_folder",
 ]
 
 #: The file :func:`atomic_dir` writes into every output folder (a signed list of its files).
@@ -572,3 +573,22 @@ def atomic_dir(path: str | os.PathLike[str], *, kind: str | None = None) -> Iter
             shutil.rmtree(tmp, ignore_errors=True)
         _remove_made(created)
         raise
+
+
+def write_folder(
+    path: str | os.PathLike[str], files: Mapping[str, bytes], *, kind: str | None = None
+) -> Path:
+    """Write ``files`` (name → bytes) as the folder ``path``, one set replacing the old whole.
+
+    A kill or a failure between two files leaves the previous folder, never files of two runs
+    (:func:`atomic_dir`, with the same checks and ``kind``).
+    """
+    with atomic_dir(path, kind=kind) as tmp:
+        for name, data in files.items():
+            _write_file(tmp / name, data)
+    return Path(path)
+
+
+def _write_file(path: Path, data: bytes) -> None:
+    with atomic_open(path) as fh:
+        fh.write(data)

@@ -37,6 +37,7 @@ from ._atomic import (
     check_output_file,
     commit_section,
     raise_after_commit,
+    write_folder,
 )
 from .errors import AndarError, ConfigError, FormatError
 
@@ -58,6 +59,7 @@ __all__ = [
     "raise_after_commit",
     "read_limited",
     "write_bytes_atomic",
+    "write_folder",
     "write_json_atomic",
     "write_png_atomic",
     "write_text_atomic",

@@ -39,7 +39,7 @@ HELP = "benchmarks: 'devices' (modelled FPS per device and effect) or 'tradeoffs
 
 DEFAULT_DEVICES = ("droid", "harmony", "xoom")
 DEFAULT_TRADEOFFS_OUT = "tradeoffs"  # folder, replaced whole
-DEVICES_MARKER = "bench_devices.json"
+DEVICES_KIND = "bench-devices"  # the kind of andar output folder --out holds
 #: Flags that belong to one of the two benchmarks only (refused on the other, not ignored).
 ONLY_FOR = {"quick": "tradeoffs", "study": "tradeoffs", "fit": "devices", "shadows": "devices"}
 EXIT_SIGTERM = 128 + signal.SIGTERM  # the status a shell reports for a process killed by it
@@ -190,19 +190,19 @@ def _table(result: dict[str, Any]) -> str:
 def _bench_devices(args: argparse.Namespace, devices: list[str]) -> int:
     import json
 
+    from .._io import check_output_dir, write_folder
     from .._output import emit_json
-    from ..bench.report_folder import check_report_folder, write_report_folder
 
     if args.out:
-        check_report_folder(args.out, marker=DEVICES_MARKER)
+        check_output_dir(args.out, kind=DEVICES_KIND)
     result = bench_devices(devices, shadows=args.shadows, fit=args.fit)
     table = _table(result)
     if args.out:
         files = {
-            DEVICES_MARKER: (json.dumps(result, indent=2) + "\n").encode("utf-8"),
+            "bench_devices.json": (json.dumps(result, indent=2) + "\n").encode("utf-8"),
             "bench_devices.txt": (table + "\n").encode("utf-8"),
         }
-        write_report_folder(args.out, files, marker=DEVICES_MARKER)
+        write_folder(args.out, files, kind=DEVICES_KIND)
     if args.json:
         emit_json(result)
     else:

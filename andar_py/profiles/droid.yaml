@@ -93,7 +93,7 @@ driver:
   readback_stall_us: {value: 3000, source: "unverified ([S42]-style full flush on glReadPixels)"}
 
 tracking:
-  cycles_per_pixel: {value: 564.7, source: calibrated, fitted_to: "paper: reflection about 3 FPS on the Droid, on the recorded reflection frame of the bench scene at 854x480 without shadows (single core shared by the tracking and render threads; andar bench devices --fit)"}
+  cycles_per_pixel: {value: 563.9, source: calibrated, fitted_to: "paper: reflection about 3 FPS on the Droid, on the recorded reflection frame of the bench scene at 854x480 without shadows (single core shared by the tracking and render threads; andar bench devices --fit)"}
   neon_speedup: {value: 1.0, source: "ARToolKit's C labelling is scalar code; NEON left unused (unverified)"}
 
 sources:

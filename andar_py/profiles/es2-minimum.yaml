@@ -71,7 +71,7 @@ driver:
   readback_stall_us: {value: 2000, source: unverified}
 
 tracking:
-  cycles_per_pixel: {value: 564.7, source: calibrated, fitted_to: "paper: reflection about 3 FPS on the Droid (shared by every profile; andar bench devices --fit)"}
+  cycles_per_pixel: {value: 563.9, source: calibrated, fitted_to: "paper: reflection about 3 FPS on the Droid (shared by every profile; andar bench devices --fit)"}
   neon_speedup: {value: 1.0, source: unverified}
 
 sources:

@@ -39,4 +39,4 @@ display:
 
 driver:
   debug_build: {value: true, source: paper}
-  debug_factor: {value: 21.75, source: calibrated, fitted_to: "paper: reflection 12 FPS on the Harmony in debug mode, on the recorded reflection frame of the bench scene at 1024x600 without shadows (andar bench devices --fit)"}
+  debug_factor: {value: 21.25, source: calibrated, fitted_to: "paper: reflection 12 FPS on the Harmony in debug mode, on the recorded reflection frame of the bench scene at 1024x600 without shadows (andar bench devices --fit)"}

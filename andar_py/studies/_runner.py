@@ -19,7 +19,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from ..bench.report_folder import check_report_folder, write_report_folder
+from .._io import check_output_dir, write_folder
 from ..errors import ConfigError
 from ..profiles import load_profile
 from . import _report, _rig
@@ -48,7 +48,7 @@ STUDY_NAMES: tuple[str, ...] = (
 )
 #: The files of a report folder; ``tradeoffs.json`` also marks a folder as a previous report.
 OUTPUT_FILES: tuple[str, ...] = ("tradeoffs.md", "tradeoffs.json", "tradeoffs.png", "tradeoffs.svg")
-MARKER = "tradeoffs.json"
+OUTPUT_KIND = "tradeoffs"  # the kind of andar output folder --out holds
 
 
 def _module(name: str) -> ModuleType:
@@ -119,14 +119,14 @@ def check_output_folder(out: str | os.PathLike[str]) -> Path:
     """Refuse a report folder that cannot or must not be replaced (before any work).
 
     It must be new, empty or a previous report (holding ``tradeoffs.json``); see
-    :func:`andar_py.bench.report_folder.check_report_folder`.
+    :func:`andar_py._io.check_output_dir`.
 
     Raises
     ------
     FileAccessError
         Naming ``out`` and why.
     """
-    return check_report_folder(out, marker=MARKER)
+    return check_output_dir(out, kind=OUTPUT_KIND)
 
 
 @dataclass(frozen=True)
@@ -191,7 +191,7 @@ def write_tradeoffs(run: Tradeoffs, out: str | os.PathLike[str], *, command: str
         "tradeoffs.png": plots["png"],
         "tradeoffs.svg": plots["svg"],
     }
-    dest = write_report_folder(out, {n: data[n] for n in OUTPUT_FILES}, marker=MARKER)
+    dest = write_folder(out, {n: data[n] for n in OUTPUT_FILES}, kind=OUTPUT_KIND)
     return Tradeoffs(run.results, run.quick, run.devices, dest)
 
 

@@ -136,7 +136,8 @@ def test_the_report_folder_is_one_set_and_a_foreign_folder_is_refused_first(
     out = tmp_path / "report"
     assert main(["bench", "devices", "--device", "xoom", "--out", str(out)]) == 0
     capsys.readouterr()
-    assert sorted(p.name for p in out.iterdir()) == ["bench_devices.json", "bench_devices.txt"]
+    names = sorted(p.name for p in out.iterdir())
+    assert names == [".andar-output.json", "bench_devices.json", "bench_devices.txt"]
     doc = json.loads((out / "bench_devices.json").read_text())
     assert [r["device"] for r in doc["devices"]] == ["xoom"] * len(EFFECTS)
     mine = tmp_path / "mine"
@@ -150,6 +151,6 @@ def test_the_report_folder_is_one_set_and_a_foreign_folder_is_refused_first(
     monkeypatch.setattr(devices, "bench_trace", never)
     assert main(["bench", "devices", "--out", str(mine)]) == 2
     line = _one_error_line(capsys)
-    assert "not a previous report (it has no 'bench_devices.json')" in line
+    assert "not an unchanged previous andar output" in line
     assert (mine / "notes.txt").read_text() == "keep me"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "report"]

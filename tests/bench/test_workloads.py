@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from andar_py._io import OUTPUT_MARKER, check_output_dir, write_folder
 from andar_py.bench import (
     BACKGROUND,
     EFFECTS,
@@ -19,7 +20,6 @@ from andar_py.bench import (
     price_effects,
     record_trace,
 )
-from andar_py.bench.report_folder import check_report_folder, write_report_folder
 from andar_py.device import load_profile
 from andar_py.device.trace import Create, Readback
 from andar_py.errors import ConfigError, FileAccessError, ProfileError
@@ -170,14 +170,14 @@ def test_the_device_layer_knows_nothing_of_render_bench_or_studies():
 
 def test_a_report_folder_replaces_only_a_previous_report(tmp_path):
     out = tmp_path / "report"
-    write_report_folder(out, {"r.json": b"1", "r.txt": b"one"}, marker="r.json")
-    write_report_folder(out, {"r.json": b"2"}, marker="r.json")
-    assert sorted(p.name for p in out.iterdir()) == ["r.json"]  # replaced whole
+    write_folder(out, {"r.json": b"1", "r.txt": b"one"}, kind="r")
+    write_folder(out, {"r.json": b"2"}, kind="r")
+    assert sorted(p.name for p in out.iterdir()) == [OUTPUT_MARKER, "r.json"]  # replaced whole
     assert (out / "r.json").read_bytes() == b"2"
     (tmp_path / "mine").mkdir()
     (tmp_path / "mine" / "essay.md").write_text("keep me")
-    with pytest.raises(FileAccessError, match=r"not a previous report \(it has no 'r\.json'\)"):
-        write_report_folder(tmp_path / "mine", {"r.json": b"3"}, marker="r.json")
+    with pytest.raises(FileAccessError, match=r"not an unchanged previous andar output"):
+        write_folder(tmp_path / "mine", {"r.json": b"3"}, kind="r")
     assert (tmp_path / "mine" / "essay.md").read_text() == "keep me"
-    assert check_report_folder(tmp_path / "new" / "deeper", marker="r.json").name == "deeper"
+    assert check_output_dir(tmp_path / "new" / "deeper", kind="r").name == "deeper"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "report"]

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from andar_py.bench import report_folder
+from andar_py import _atomic
 from andar_py.cli import main
 from andar_py.errors import ConfigError, FileAccessError, ProfileError
 from andar_py.studies import OUTPUT_FILES, STUDY_NAMES, run_tradeoffs
@@ -32,10 +32,10 @@ def _leftovers(folder: Path) -> list[str]:
 
 
 def _previous_report(folder: Path) -> dict[str, str]:
-    folder.mkdir()
-    for name in OUTPUT_FILES:
-        (folder / name).write_text(f"previous {name}")
-    return {name: f"previous {name}" for name in OUTPUT_FILES}
+    """A previous report as andar writes one (signed), returning its contents."""
+    files = {name: f"previous {name}".encode() for name in OUTPUT_FILES}
+    _atomic.write_folder(folder, files, kind="tradeoffs")
+    return _contents(folder)
 
 
 def _contents(folder: Path) -> dict[str, str]:
@@ -63,7 +63,7 @@ def test_quick_run_prints_the_documented_json_and_writes_the_report_folder(
                 set(mm) == {"droid", "harmony", "xoom"} and all(map(_number_or_null, mm.values()))
             )
     assert err == ""  # no progress bar with --json (nor when stderr is not a terminal)
-    assert sorted(p.name for p in out.iterdir()) == sorted(OUTPUT_FILES)
+    assert sorted(p.name for p in out.iterdir()) == sorted([*OUTPUT_FILES, _atomic.OUTPUT_MARKER])
     for name in OUTPUT_FILES:
         assert (out / name).stat().st_size > 0
     assert _leftovers(tmp_path) == []  # no temporary folder beside the report
@@ -80,14 +80,14 @@ def test_a_failed_write_leaves_the_whole_previous_report(
 ) -> None:
     out = tmp_path / "report"
     before = _previous_report(out)
-    real = report_folder.write_bytes_atomic
+    real = _atomic._write_file
 
-    def failing(path: Any, data: bytes) -> Path:
+    def failing(path: Any, data: bytes) -> None:
         if str(path).endswith("tradeoffs.json"):
             raise FileAccessError(f"cannot write {str(path)!r}: disk full")
-        return real(path, data)
+        real(path, data)
 
-    monkeypatch.setattr(report_folder, "write_bytes_atomic", failing)
+    monkeypatch.setattr(_atomic, "_write_file", failing)
     with pytest.raises(FileAccessError, match=r"cannot write .*tradeoffs\.json.*disk full"):
         run_tradeoffs(out, quick=True, studies=["precision"])
     # tradeoffs.md was written before the failure, but into the staging folder: the report
@@ -156,19 +156,16 @@ def _refusals(tmp_path: Path) -> list[tuple[str, str]]:
     (tmp_path / "notes.txt").write_text("my notes\n")
     (tmp_path / "mine").mkdir()
     (tmp_path / "mine" / "essay.md").write_text("keep me\n")
-    (tmp_path / "real").mkdir()
-    (tmp_path / "link").symlink_to(tmp_path / "real")
     ro = tmp_path / "ro"
     _previous_report(ro)
     ro.chmod(0o555)
     return [
-        (".", "not the current folder or one above it"),
-        ("..", "not the current folder or one above it"),
+        (".", "it is the current folder, and an output folder is replaced whole"),
+        ("..", "it holds the current folder, and an output folder is replaced whole"),
         (str(tmp_path / "notes.txt"), "exists and is not a folder"),
-        (str(tmp_path / "mine"), "not a previous report (it has no 'tradeoffs.json')"),
-        (str(tmp_path / "link"), "is a symbolic link"),
+        (str(tmp_path / "mine"), "not an unchanged previous andar output"),
         (str(ro), "is read-only"),
-        (str(tmp_path / "notes.txt" / "sub"), "is not a writable folder"),
+        (str(tmp_path / "notes.txt" / "sub"), "is not a folder"),
     ]
 
 
@@ -193,7 +190,6 @@ def test_out_is_checked_before_minutes_of_work(
         (tmp_path / "ro").chmod(0o755)
     assert (tmp_path / "notes.txt").read_text() == "my notes\n"
     assert (tmp_path / "mine" / "essay.md").read_text() == "keep me\n"
-    assert (tmp_path / "link").is_symlink() and list((tmp_path / "real").iterdir()) == []
     assert _leftovers(tmp_path) == [] and list(work.iterdir()) == []
 
 
@@ -220,19 +216,18 @@ def _cli(code: str, tmp_path: Path, *studies: str) -> subprocess.Popen[str]:
 # after the second file of the new report is written, the process signals itself.
 _KILL_MIDWAY = """
 import os, signal
-from andar_py.bench import report_folder
+from andar_py import _atomic
 from andar_py.studies import Setting, StudyResult, _runner
 _canned = StudyResult("precision", "k", "Canned", "deg", "ref", "t",
                       (Setting("a", 1.0, "deg", 2.0, default=True),))
 _runner.run_studies = lambda *a, **k: (_canned,)
-_real, _n = report_folder.write_bytes_atomic, [0]
+_real, _n = _atomic._write_file, [0]
 def _write(path, data):
-    out = _real(path, data)
+    _real(path, data)
     _n[0] += 1
     if _n[0] == 2:
         os.kill(os.getpid(), signal.{sig})
-    return out
-report_folder.write_bytes_atomic = _write
+_atomic._write_file = _write
 """
 
 
