@@ -248,10 +248,9 @@ def test_bench_results_survive_a_failed_rewrite(nth, tmp_path, monkeypatch):
     monkeypatch.setattr(aio.os, "fsync", fail_on_call(nth, os.fsync))
     run_failing(argv)
     after = snapshot(out)
-    assert set(after) == set(before) and leftovers(out) == []
-    # each file is either the previous one or a complete new one, never a torn mix
-    for name, data in after.items():
-        assert data == before[name] or (nth == 2 and name.endswith(".json")), name
+    # the report folder is replaced as one set: the failed rewrite leaves the previous one whole
+    assert after == before
+    assert leftovers(tmp_path) == [] and leftovers(out) == [".andar-output.json"]
 
 
 # --------------------------------------------------------------------------- andar bundle
