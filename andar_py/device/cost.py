@@ -58,7 +58,8 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from ..errors import ProfileError
+from .._io import brief
+from ..errors import ConfigError, ProfileError
 from ..profiles import DeviceProfile, load_profile
 from .trace import (
     SCREEN,
@@ -432,6 +433,13 @@ def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
     ProfileError
         A rate the model divides by is missing, zero or negative (names the key).
     """
+    if not isinstance(trace, FrameTrace):
+        raise ConfigError(
+            f"estimate: trace must be a FrameTrace (Frame.trace, FrameTrace.load), got "
+            f"{type(trace).__name__} {brief(trace)}",
+            key="trace",
+            value=trace,
+        )
     p = load_profile(profile)
     rates = _Rates.of(p)
     walk = _Walk(rates)

@@ -28,7 +28,7 @@ from types import MappingProxyType
 from typing import Any, ClassVar
 
 from .. import limits
-from .._io import load_json, parse_json, write_text_atomic
+from .._io import as_path, load_json, parse_json, write_text_atomic
 from ..errors import FormatError
 
 __all__ = [
@@ -355,12 +355,12 @@ class FrameTrace:
 
     def save(self, path: str | Path) -> None:
         """Write the trace as JSON (atomically)."""
-        write_text_atomic(Path(path), self.dumps())
+        write_text_atomic(as_path(path, what="trace file", key="path"), self.dumps())
 
     @classmethod
     def load(cls, path: str | Path) -> FrameTrace:
         """Read a trace written by :meth:`save`."""
-        p = Path(path)
+        p = as_path(path, what="trace file", key="path")
         data = load_json(
             p, what="trace", limit=limits.MAX_TRACE_FILE_BYTES, limit_name="MAX_TRACE_FILE_BYTES"
         )

@@ -39,7 +39,7 @@ from typing import Any, Literal
 
 from glsl_es import SHADER_DIR
 
-from .._io import is_file, load_yaml, read_limited
+from .._io import as_path, brief, is_file, load_yaml, read_limited
 from ..errors import FormatError, ShaderError
 from ..limits import MAX_SHADER_FILE_BYTES
 
@@ -179,7 +179,15 @@ def normalize_defines(
     """
     if defines is None:
         return ()
-    items = list(defines.items()) if isinstance(defines, Mapping) else list(defines)
+    if isinstance(defines, Mapping):
+        items = list(defines.items())
+    elif isinstance(defines, (str, bytes)) or not isinstance(defines, Iterable):
+        raise ShaderError(
+            f"{where}: expected a mapping of NAME to value (or NAME=VALUE pairs), got "
+            f"{type(defines).__name__} {brief(defines)}"
+        )
+    else:
+        items = list(defines)
     out: dict[str, str] = {}
     for item in items:
         try:
@@ -232,7 +240,7 @@ def stage_of(path: str | os.PathLike[str]) -> Stage:
 
 
 def _resolve_shader(name_or_path: str | os.PathLike[str]) -> Path:
-    raw = Path(name_or_path)
+    raw = as_path(name_or_path, what="shader", key="path")
     # "reflection.frag" (a shipped name), a path, or "glsl_es/reflection.frag" from anywhere
     candidates = [raw] if raw.is_absolute() else [SHADER_DIR / raw, raw, SHADER_DIR.parent / raw]
     for cand in candidates:
@@ -471,7 +479,7 @@ def load_manifest(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
         The file is missing, is not YAML, or a key is missing or has a bad value (the message
         names the key path, e.g. ``programs.background.variants[1].defines``).
     """
-    mpath = Path(path) if path is not None else MANIFEST_PATH
+    mpath = as_path(path, what="shader manifest", key="path") if path is not None else MANIFEST_PATH
     raw = load_yaml(mpath, what="shader manifest")
     where = str(mpath)
     if not isinstance(raw, dict) or "programs" not in raw:

@@ -62,9 +62,6 @@ def _fault(where: str, *types: type[BaseException]) -> pytest.MarkDecorator:
 
 
 _PATTERN = "tracking/patterns.py: Pattern.load calls Path(path) before _io.as_path"
-_TRACE = "device/trace.py: FrameTrace.load/save call Path(path) before _io.as_path"
-_GLSL = "glsl/source.py: load_manifest/load_source call Path(path) before _io.as_path"
-_VALIDATE = "glsl/validate.py: validate_shader resolves the name with Path() first"
 
 
 def _camera():
@@ -128,17 +125,17 @@ PATH_TAKERS: list[tuple[str, Callable[[Any], Any], dict[str, str]]] = [
     (
         "FrameTrace.load",
         ar.FrameTrace.load,
-        dict.fromkeys(("None", "int", "float", "bytes", "list"), _TRACE),
+        {},
     ),
     (
         "FrameTrace.save",
         lambda v: _trace().save(v),
-        dict.fromkeys(("None", "int", "float", "bytes", "list"), _TRACE),
+        {},
     ),
     (
         "validate_shader",
         ar.validate_shader,
-        dict.fromkeys(("None", "int", "float", "bytes", "list"), _VALIDATE),
+        {},
     ),
     ("verify_bundle", _bundle_verify, {}),
     ("build_bundle", _bundle_build, {}),
@@ -163,8 +160,8 @@ def _load_source(v: Any) -> Any:
 
 PATH_TAKERS += [
     # None is load_manifest's default (the shipped programs.yaml), not a wrong type
-    ("load_manifest", _load_manifest, {k: _GLSL for k in ("int", "float", "bytes", "list")}),
-    ("load_source", _load_source, dict.fromkeys(("None", "int", "float", "bytes", "list"), _GLSL)),
+    ("load_manifest", _load_manifest, {}),
+    ("load_source", _load_source, {}),
 ]
 
 
@@ -201,12 +198,12 @@ OTHER_CASES: list[tuple[str, Callable[[], Any], str | None]] = [
     (
         "estimate(None)",
         lambda: ar.estimate(None, "droid"),
-        "device/cost.py: estimate reads trace.events unchecked",
+        None,
     ),
     (
         "estimate(int)",
         lambda: ar.estimate(5, "droid"),
-        "device/cost.py: estimate reads trace.events unchecked",
+        None,
     ),
     ("estimate(profile=int)", lambda: ar.estimate(_trace(), 5), None),
     ("Tracker(camera=None)", lambda: ar.Tracker(None, []), None),
@@ -255,7 +252,7 @@ OTHER_CASES: list[tuple[str, Callable[[], Any], str | None]] = [
     (
         "validate_shader(defines=int)",
         lambda: ar.validate_shader("reflection.frag", defines=5),
-        "glsl: validate_shader iterates defines unchecked",
+        None,
     ),
     ("_io.parse_yaml(None)", lambda: _io.parse_yaml(None, "<x>"), None),
     ("_io.parse_json(int)", lambda: _io.parse_json(5, "<x>"), None),
