@@ -1,7 +1,7 @@
 """Synthetic camera frames of a square marker at a known pose.
 
 :func:`render_marker_frame` ray-casts every output pixel onto the marker's plane: observed pixel →
-ideal pixel (the camera's undistortion, through :class:`~andar_py.tracking.candidates.Lens`'s
+ideal pixel (the camera's undistortion, through :class:`~andar_py.tracking.lens.Lens`'s
 table) → plane point through the inverse of ``K [r1 r2 t]`` → the marker image, a white paper
 margin around it, and beyond that the background (a screen-space image, a procedural wooden
 table lying in the marker's plane, or flat grey). Rendering is supersampled and area-averaged, so
@@ -26,7 +26,7 @@ import cv2
 import numpy as np
 
 from ..errors import ConfigError
-from ..tracking.candidates import as_lens
+from ..tracking.lens import as_lens
 from ..tracking.pose import marker_points
 
 if TYPE_CHECKING:

@@ -3,23 +3,30 @@
 The pipeline follows ARToolKit 2.72's ``arDetectMarker2`` (``lib/SRC/AR/arDetectMarker2.c``) and
 ``arGetLine`` (``lib/SRC/AR/arUtil.c``), with OpenCV doing the pixel loops:
 
-1. :func:`binarize` — ``arLabeling``'s "dark" test ``pix <= thresh`` (fixed, default 100 as in
-   AndAR), or ARToolKit5's Otsu / adaptive modes.
-2. :func:`find_quads` — ``arLabeling`` + ``arGetContour`` + ``check_square``: outer boundaries of
+1. :func:`detection_image` — the image the squares are searched in: the frame itself, or the
+   frame shrunk by an integer factor (ARToolKit's ``AR_IMAGE_PROC_IN_HALF`` /
+   ``AR_IMAGE_PROC_FIELD_IMAGE`` labelling; the same pyramid step ArUco 3 takes, Romero-Ramirez
+   et al., "Speeded up detection of squared fiducial markers", IVC 76, 2018). Corners are
+   always refined in the full frame.
+2. :func:`binarize` — ``arLabeling``'s "dark" test ``pix <= thresh`` (fixed, 100 as in AndAR),
+   Otsu's level (ARToolKit5 ``AR_LABELING_THRESH_MODE_AUTO_OTSU``), or a local-mean threshold
+   (``AR_LABELING_THRESH_MODE_AUTO_ADAPTIVE``, the default: it follows dim light,
+   over-exposure and lighting gradients).
+3. :func:`find_quads` — ``arLabeling`` + ``arGetContour`` + ``check_square``: outer boundaries of
    dark regions (``cv2.findContours``, 8-connected like ``labeling2``), area bounds
-   (``AR_AREA_MIN`` / ``AR_AREA_MAX``), rejection of regions touching the image frame, and
-   polygon fitting by recursive chord splitting (Douglas–Peucker, the same farthest-point split as
-   ``get_vertex`` with ARToolKit's tolerance ``d² <= area / 75``). A five-sided outline whose
-   shortest side is small (a corner cut off by glare or a thumb) keeps its four long sides. When a
-   region's outline is not a quad (two markers touching, a marker running off the frame) the
-   *inner* edge of its black border, if that is a quad, stands in for it (:attr:`Candidate.inner`).
-3. :func:`fit_side_lines` — port of ``arGetLine``: each side's contour points minus
-   ``(n + 1) · 0.05 + 0.5`` at both ends, undistorted (``arParamObserv2Ideal``), a principal-axis
-   line fit (``arMatrixPCA``); corners are neighbouring lines' intersections.
-4. :func:`refine_edges` — subpixel: grey profiles across each side (bilinear, sampled in ideal
-   coordinates and mapped through the distortion), the edge placed at the centroid of the
-   dark→light derivative, a robust line refit. ARToolKit stops at step 3, whose lines run
-   through the dark pixels' centres, about half a pixel inside the true edge.
+   (``AR_AREA_MIN`` / ``AR_AREA_MAX``), rejection of regions touching the image frame and of
+   outlines too long for their area, and polygon fitting by recursive chord splitting
+   (Douglas–Peucker, the same farthest-point split as ``get_vertex`` with ARToolKit's tolerance
+   ``d² <= area / 75``). A five-sided outline whose shortest side is small (a corner cut off by
+   glare or a thumb) keeps its four long sides. When a region's outline is not a quad (two
+   markers touching, a marker running off the frame) the *inner* edge of its black border, if
+   that is a quad, stands in for it (:attr:`Quad.inner`).
+4. :func:`refine_quad` — :func:`~.edges.side_lines` (``arGetLine``) and, by default,
+   :func:`~.edges.refine_edges` (subpixel edges from grey profiles): a :class:`Candidate`.
+
+:func:`find_candidates` runs all four on every quad. The :class:`~.tracker.Tracker` screens the
+quads first (:mod:`.screen`: border contrast and a coarse pattern score on the unrefined
+corners) and refines only those that can be a registered marker.
 
 Conventions: image origin top-left, x right, y down, pixel centres at integers. Corners are in
 screen-clockwise order (y down); which corner comes first is decided by pattern matching later.
@@ -28,8 +35,6 @@ screen-clockwise order (y down); which corner comes first is decided by pattern 
 from __future__ import annotations
 
 import enum
-import functools
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -37,6 +42,14 @@ import cv2
 import numpy as np
 
 from ..errors import ConfigError
+from .edges import (
+    intersect_lines,
+    outer_from_inner,
+    quad_area,
+    refine_edges,
+    side_lines,
+)
+from .lens import Lens, as_lens
 from .patterns import BORDER_FRACTION
 
 if TYPE_CHECKING:
@@ -51,29 +64,36 @@ __all__ = [
     "Quad",
     "ThresholdMode",
     "as_lens",
+    "auto_detect_scale",
     "binarize",
+    "coarse_corners",
+    "detection_image",
     "find_candidates",
     "find_quads",
     "fit_side_lines",
     "intersect_lines",
+    "parse_detect_scale",
     "parse_threshold",
     "refine_edges",
+    "refine_quad",
 ]
 
 DEFAULT_THRESHOLD = 100  # grey level; AndAR's fixed `thresh` (AR_DEFAULT_LABELING_THRESH)
 MIN_AREA_PX = 100.0  # px², smallest quad kept (a 10×10 px marker)
 MAX_AREA_FRACTION = 0.95  # of the image area, largest quad kept
-MAX_CANDIDATES = 30  # quads kept per frame, largest first (AR_SQUARE_MAX)
+MAX_CANDIDATES = 30  # quads refined per frame (AR_SQUARE_MAX)
 FRAME_MARGIN_PX = 1  # a region reaching this close to the image edge is cut off (arDetectMarker2)
 VERTEX_TOLERANCE = 1.0 / 75.0  # check_square: squared chord distance <= area · this
-LINE_END_DROP = 0.05  # arGetLine: fraction of a side's points dropped at each end
 CHAMFER_MAX = 0.35  # a 5th side shorter than this × mean side is a cut-off corner
 ADAPTIVE_BIAS = 7  # grey levels below the local mean that count as dark (AR5 bias -7)
-EDGE_SEARCH_PX = 3.0  # px, half-length of the profiles across an edge (first pass)
-EDGE_STEP_PX = 0.5  # px between profile samples
-EDGE_MIN_STEP = 4.0  # grey levels per EDGE_STEP_PX: weaker profiles carry no edge
-EDGE_SAMPLES_MAX = 48  # profiles per side
-LENS_TABLE_MAX_PX = 1_500_000  # undistortion-table entries at most (larger frames: every k px)
+ADAPTIVE_WINDOW_FRACTION = 1.0 / 8.0  # local-mean window, × the shorter image side
+# A quad of area A has a perimeter of at least 4 sqrt(A); an outline much longer than that
+# (a torn, textured blob) cannot be a marker's square: 8-connected chains of a square seen at
+# up to ~80° of tilt stay under 9 sqrt(A) points.
+MAX_OUTLINE_PER_SQRT_AREA = 9.0
+MAX_DETECT_SCALE = 4  # largest shrink factor of the detection image
+HALF_SCALE_MIN_SIDE_PX = 480  # frames at least this tall (and wide) are labelled at half size
+MIN_CANDIDATE_AREA_FRACTION = 0.5  # of min_area: a refined quad smaller than this is dropped
 
 
 class ThresholdMode(enum.Enum):
@@ -103,6 +123,39 @@ def parse_threshold(threshold: int | str | ThresholdMode) -> int | ThresholdMode
     return int(threshold)
 
 
+def parse_detect_scale(scale: int | None) -> int | None:
+    """Validate a detection scale: None (automatic) or an integer 1..``MAX_DETECT_SCALE``."""
+    if scale is None:
+        return None
+    if isinstance(scale, bool) or not isinstance(scale, (int, np.integer)):
+        raise ConfigError(
+            f"detect_scale must be None (automatic) or an integer 1..{MAX_DETECT_SCALE}, "
+            f"got {scale!r}"
+        )
+    if not 1 <= int(scale) <= MAX_DETECT_SCALE:
+        raise ConfigError(f"detect_scale must be 1..{MAX_DETECT_SCALE}, got {scale!r}")
+    return int(scale)
+
+
+def auto_detect_scale(width: int, height: int) -> int:
+    """The automatic detection scale of a frame: 2 (half size) from ``HALF_SCALE_MIN_SIDE_PX``
+    on (a 640×480 camera frame is labelled at 320×240, as ARToolKit's field mode does), else 1.
+    """
+    return 2 if min(int(width), int(height)) >= HALF_SCALE_MIN_SIDE_PX else 1
+
+
+def detection_image(gray: np.ndarray, scale: int) -> np.ndarray:
+    """The frame shrunk by ``scale`` (area average), (H // scale, W // scale) uint8.
+
+    Detection pixel ``(i, j)`` averages frame pixels ``scale·i .. scale·i + scale - 1``, so its
+    centre is frame pixel ``scale·i + (scale - 1) / 2`` (:attr:`Quad.points`).
+    """
+    if scale == 1:
+        return gray
+    h, w = gray.shape[:2]
+    return cv2.resize(gray, (w // scale, h // scale), interpolation=cv2.INTER_AREA)
+
+
 def binarize(
     gray: np.ndarray, threshold: int | str | ThresholdMode = DEFAULT_THRESHOLD
 ) -> np.ndarray:
@@ -113,7 +166,8 @@ def binarize(
     gray : (H, W) uint8
     threshold : int, "otsu" or "adaptive"
         Fixed grey level (AndAR: 100), Otsu's level for the frame, or a local-mean threshold
-        (pixels ``ADAPTIVE_BIAS`` below the mean of a window ~1/8 of the frame).
+        (pixels ``ADAPTIVE_BIAS`` below the mean of a window ``ADAPTIVE_WINDOW_FRACTION`` of the
+        shorter side).
 
     Returns
     -------
@@ -124,7 +178,7 @@ def binarize(
     if t is ThresholdMode.OTSU:
         _, mask = cv2.threshold(gray, 0, 255, cv2.THRESH_BINARY_INV | cv2.THRESH_OTSU)
     elif t is ThresholdMode.ADAPTIVE:
-        block = max(9, (min(gray.shape[:2]) // 8) | 1)
+        block = max(9, int(min(gray.shape[:2]) * ADAPTIVE_WINDOW_FRACTION) | 1)
         mask = cv2.adaptiveThreshold(
             gray, 255, cv2.ADAPTIVE_THRESH_MEAN_C, cv2.THRESH_BINARY_INV, block, ADAPTIVE_BIAS
         )
@@ -139,25 +193,35 @@ def binarize(
 
 @dataclass(frozen=True)
 class Quad:
-    """A four-sided outline found in the binary image.
+    """A four-sided outline found in the (possibly shrunk) binary image.
 
     Attributes
     ----------
     contour : (n, 2) int32
-        The boundary pixels (x, y) in chain order.
+        The boundary pixels (x, y) of the detection image, in chain order.
     sides : (4, 2) int64
         ``[start, end]`` contour indices of each side in cyclic order (``end`` may exceed ``n``,
         indices wrap).
     area : float
-        px², polygon area of the contour.
+        px² of the frame, polygon area of the contour (for an inner edge: of the marker it
+        implies).
     inner : bool
         The outline is the inner edge of a black border (dark outside, light inside).
+    scale : int
+        Frame pixels per detection pixel (:func:`detection_image`).
     """
 
     contour: np.ndarray
     sides: np.ndarray
     area: float
     inner: bool = False
+    scale: int = 1
+
+    def points(self) -> np.ndarray:
+        """(n, 2) float64 chain points in frame pixels."""
+        s = self.scale
+        pts = self.contour.astype(np.float64)
+        return pts if s == 1 else pts * s + 0.5 * (s - 1)
 
 
 @dataclass(frozen=True)
@@ -183,131 +247,13 @@ class Candidate:
     inner: bool = False
 
 
-# ---------------------------------------------------------------------- lens mappings
-class Lens:
-    """Observed ↔ ideal pixel mappings of a camera, with an undistortion table.
-
-    ``CameraParams.observed_to_ideal`` is an iterative inverse; contour points are integer
-    pixels, so the tracker looks them up in a table computed once per camera (exact at the
-    pixel centres, bilinear between them) instead of iterating per frame. Frames over
-    :data:`LENS_TABLE_MAX_PX` pixels get a table every ``step`` pixels (bilinear: the error is
-    the distortion's curvature over a few pixels, far below 0.01 px).
-
-    Parameters
-    ----------
-    camera : CameraParams or None
-        None means no distortion (ideal = observed).
-    """
-
-    def __init__(self, camera: CameraParams | None) -> None:
-        self.camera = camera
-        self.distorted = _has_distortion(camera)
-        self._lut: np.ndarray | None = None
-        self.step = 1
-        if camera is not None:
-            area = int(camera.width) * int(camera.height)
-            self.step = max(1, math.ceil(math.sqrt(area / LENS_TABLE_MAX_PX)))
-
-    def table(self) -> np.ndarray:
-        """(h, w, 2) float64 ideal coordinates of the observed pixels ``(step·i, step·j)``.
-
-        Covers the whole image (the last row / column may lie past the edge); built lazily.
-        """
-        if self._lut is None:
-            assert self.camera is not None
-            s = self.step
-            w = (int(self.camera.width) - 1) // s + 2 if s > 1 else int(self.camera.width)
-            h = (int(self.camera.height) - 1) // s + 2 if s > 1 else int(self.camera.height)
-            ys, xs = np.mgrid[0:h, 0:w]
-            pts = np.stack([xs.ravel(), ys.ravel()], axis=1).astype(np.float64) * s
-            ideal = np.asarray(self.camera.observed_to_ideal(pts), dtype=np.float64)
-            self._lut = ideal.reshape(h, w, 2)
-        return self._lut
-
-    def ideal_grid(self, gx: np.ndarray, gy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Ideal coordinates of a dense grid of observed points (bilinear, for rendering)."""
-        lut = self.table().astype(np.float32)
-        s = float(self.step)
-        m = cv2.remap(
-            lut,
-            (gx / s).astype(np.float32),
-            (gy / s).astype(np.float32),
-            cv2.INTER_LINEAR,
-            borderMode=cv2.BORDER_REPLICATE,
-        )
-        return m[..., 0].astype(np.float64), m[..., 1].astype(np.float64)
-
-    def to_ideal(self, pts: np.ndarray) -> np.ndarray:
-        """(N, 2) observed px → (N, 2) float64 ideal px."""
-        p = np.asarray(pts, dtype=np.float64)
-        if not self.distorted or p.size == 0:
-            return p
-        assert self.camera is not None
-        lut = self.table()
-        s = self.step
-        h, w = lut.shape[:2]
-        q = p / s
-        inside = (q[:, 0] >= 0) & (q[:, 1] >= 0) & (q[:, 0] <= w - 1) & (q[:, 1] <= h - 1)
-        out = np.empty_like(p)
-        if inside.any():
-            qi = q[inside]
-            if s == 1 and np.all(qi == np.round(qi)):
-                ii = qi.astype(np.int64)
-                out[inside] = lut[ii[:, 1], ii[:, 0]]
-            else:  # bilinear in float64 (cv2.remap would round positions to 1/32 px)
-                x0 = np.minimum(np.floor(qi[:, 0]).astype(np.int64), w - 2)
-                y0 = np.minimum(np.floor(qi[:, 1]).astype(np.int64), h - 2)
-                fx = (qi[:, 0] - x0)[:, None]
-                fy = (qi[:, 1] - y0)[:, None]
-                top = lut[y0, x0] * (1 - fx) + lut[y0, x0 + 1] * fx
-                bot = lut[y0 + 1, x0] * (1 - fx) + lut[y0 + 1, x0 + 1] * fx
-                out[inside] = top * (1 - fy) + bot * fy
-        if not inside.all():
-            out[~inside] = self.camera.observed_to_ideal(p[~inside])
-        return out
-
-    def to_observed(self, pts: np.ndarray) -> np.ndarray:
-        """(N, 2) ideal px → (N, 2) float64 observed px (closed form)."""
-        p = np.asarray(pts, dtype=np.float64)
-        if not self.distorted or p.size == 0:
-            return p
-        assert self.camera is not None
-        return np.asarray(self.camera.ideal_to_observed(p), dtype=np.float64)
-
-
-def _has_distortion(camera: CameraParams | None) -> bool:
-    if camera is None:
-        return False
-    flag = getattr(camera, "has_distortion", None)
-    if isinstance(flag, bool):
-        return flag
-    return bool(np.any(np.asarray(getattr(camera, "dist", np.zeros(5))) != 0.0))
-
-
-@functools.lru_cache(maxsize=8)
-def _cached_lens(camera: CameraParams) -> Lens:
-    return Lens(camera)
-
-
-def as_lens(camera: CameraParams | Lens | None) -> Lens:
-    """Wrap a camera (or None) as a :class:`Lens`; a Lens is returned as is.
-
-    The Lens of a camera is cached (its undistortion table costs one Newton solve per pixel),
-    so the tracker, the renderer and repeated :func:`find_candidates` calls share one.
-    """
-    if isinstance(camera, Lens):
-        return camera
-    if camera is None:
-        return Lens(None)
-    try:
-        return _cached_lens(camera)
-    except TypeError:  # an unhashable camera-like object
-        return Lens(camera)
-
-
 # ---------------------------------------------------------------------- quads
 def _polygon_sides(contour: np.ndarray, area: float) -> np.ndarray | None:
-    """Four side index ranges of a contour, or None (``check_square``'s role)."""
+    """Four side index ranges of a contour, or None (``check_square``'s role).
+
+    ``contour`` is (n, 1, 2) int32 as ``cv2.findContours`` returns it; ``area`` its area in the
+    same pixels.
+    """
     eps = max(1.0, float(np.sqrt(area * VERTEX_TOLERANCE)))
     approx = cv2.approxPolyDP(contour, eps, True)
     k = len(approx)
@@ -315,15 +261,16 @@ def _polygon_sides(contour: np.ndarray, area: float) -> np.ndarray | None:
         return None
     if not cv2.isContourConvex(approx):
         return None
-    # Map polygon vertices back to contour indices (approxPolyDP keeps original points).
-    pts = contour.reshape(-1, 2)
-    verts = approx.reshape(-1, 2)
-    idx = np.empty(k, dtype=np.int64)
-    for i, v in enumerate(verts):
-        hits = np.flatnonzero((pts[:, 0] == v[0]) & (pts[:, 1] == v[1]))
-        if hits.size == 0:  # pragma: no cover - approxPolyDP returns contour points
-            return None
-        idx[i] = hits[0]
+    # Map polygon vertices back to contour indices (approxPolyDP keeps original points): one
+    # integer key per point, compared with all vertices at once.
+    pts = contour.reshape(-1, 2).astype(np.int64)
+    verts = approx.reshape(-1, 2).astype(np.int64)
+    keys = (pts[:, 0] << 32) | pts[:, 1]
+    vkeys = (verts[:, 0] << 32) | verts[:, 1]
+    hit = keys[:, None] == vkeys[None, :]
+    if not hit.any(axis=0).all():  # pragma: no cover - approxPolyDP returns contour points
+        return None
+    idx = hit.argmax(axis=0)
     order = np.argsort(idx)
     idx = idx[order]
     verts = verts[order]
@@ -346,59 +293,67 @@ def _polygon_sides(contour: np.ndarray, area: float) -> np.ndarray | None:
     return np.stack([starts, ends], axis=1)
 
 
+def _inside_frame(c: np.ndarray, w: int, h: int) -> bool:
+    x, y, bw, bh = cv2.boundingRect(c)
+    m = FRAME_MARGIN_PX
+    return x > m and y > m and x + bw < w - m and y + bh < h - m
+
+
 def find_quads(
     mask: np.ndarray,
     *,
     min_area: float = MIN_AREA_PX,
     max_area: float | None = None,
+    scale: int = 1,
 ) -> list[Quad]:
     """Four-sided outlines of the dark regions of ``mask`` (largest first).
 
     Port of the square search in ``arDetectMarker2`` (``arDetectMarker2.c``): area bounds,
     regions touching the image frame dropped, ``check_square``'s polygon test. Outer outlines
     come first; the inner edge of a region's border is used only when the outer outline failed.
+    Outlines are rejected by their length alone (too short for ``min_area``, too long for
+    their area) before any polygon work.
 
     Parameters
     ----------
     mask : (H, W) uint8
-        255 where dark (:func:`binarize`).
+        255 where dark (:func:`binarize`), of the detection image.
     min_area, max_area : float
-        px² bounds on the outline's area (``max_area`` defaults to 95 % of the image).
+        px² **of the frame**, bounds on the outline's area (``max_area`` defaults to 95 % of
+        the frame).
+    scale : int
+        Frame pixels per mask pixel (:func:`detection_image`).
     """
     h, w = mask.shape[:2]
-    if max_area is None:
-        max_area = MAX_AREA_FRACTION * h * w
+    s2 = float(scale * scale)
+    lo = min_area / s2
+    hi = (MAX_AREA_FRACTION * h * w) if max_area is None else max_area / s2
     contours, hier = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)
     if hier is None or not contours:
         return []
     hier = hier.reshape(-1, 4)
-    lens = np.fromiter((len(c) for c in contours), dtype=np.int64, count=len(contours))
+    lens = np.fromiter(map(len, contours), dtype=np.int64, count=len(contours))
     # A quad of area A has a perimeter of at least 4 sqrt(A); an 8-connected chain needs at
     # least perimeter / sqrt(2) points. Cheap rejection before any per-contour work.
-    min_len = int(2.5 * np.sqrt(min_area))
-    idx = np.flatnonzero(lens >= min_len)
+    idx = np.flatnonzero(lens >= int(2.5 * np.sqrt(lo)))
     outer_ok: set[int] = set()
     quads: list[Quad] = []
     holes: list[int] = []
     for i in map(int, idx):
-        is_hole = hier[i, 3] >= 0
-        if is_hole:
+        if hier[i, 3] >= 0:
             holes.append(i)
             continue
         c = contours[i]
-        x, y, bw, bh = cv2.boundingRect(c)
-        if x <= FRAME_MARGIN_PX or y <= FRAME_MARGIN_PX:
-            continue
-        if x + bw >= w - FRAME_MARGIN_PX or y + bh >= h - FRAME_MARGIN_PX:
-            continue
         area = float(cv2.contourArea(c))
-        if not min_area <= area <= max_area:
+        if not lo <= area <= hi or lens[i] > MAX_OUTLINE_PER_SQRT_AREA * np.sqrt(area):
+            continue
+        if not _inside_frame(c, w, h):
             continue
         sides = _polygon_sides(c, area)
         if sides is None:
             continue
         outer_ok.add(i)
-        quads.append(Quad(c.reshape(-1, 2), sides, area, inner=False))
+        quads.append(Quad(c.reshape(-1, 2), sides, area * s2, inner=False, scale=scale))
     # Inner edges of borders whose outer outline was not usable (touching markers, frame edge).
     inner_scale = 1.0 / (1.0 - 2.0 * BORDER_FRACTION) ** 2
     for i in holes:
@@ -411,227 +366,114 @@ def find_quads(
             ratio = area / max(float(cv2.contourArea(contours[parent])), 1.0)
             if 0.16 <= ratio <= 0.40:
                 continue
-        if not min_area <= area * inner_scale <= max_area:
+        if not lo <= area * inner_scale <= hi or lens[i] > MAX_OUTLINE_PER_SQRT_AREA * np.sqrt(
+            area
+        ):
             continue
-        x, y, bw, bh = cv2.boundingRect(c)
-        if x <= FRAME_MARGIN_PX or y <= FRAME_MARGIN_PX:
-            continue
-        if x + bw >= w - FRAME_MARGIN_PX or y + bh >= h - FRAME_MARGIN_PX:
+        if not _inside_frame(c, w, h):
             continue
         sides = _polygon_sides(c, area)
         if sides is None:
             continue
-        quads.append(Quad(c.reshape(-1, 2), sides, area * inner_scale, inner=True))
+        quads.append(Quad(c.reshape(-1, 2), sides, area * inner_scale * s2, True, scale))
     quads.sort(key=lambda q: -q.area)
     return quads
 
 
-# ---------------------------------------------------------------------- lines
-def _pca_line(pts: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
-    """Line ``(a, b, c)``, ``a² + b² = 1``, ``a x + b y + c = 0``, by principal axis.
+# ---------------------------------------------------------------------- corners
+def coarse_corners(quad: Quad) -> np.ndarray | None:
+    """The quad's unrefined marker corners, (4, 2) float64 observed frame pixels.
 
-    Port of the fit in ``arGetLine`` (``arMatrixPCA``); the 2×2 eigenvector in closed form: the
-    principal axis of ``[[sxx, sxy], [sxy, syy]]`` is at ``atan2(2 sxy, sxx - syy) / 2``.
+    Each side is the chord between its end vertices; neighbouring chords are intersected (for
+    a four-sided outline: its vertices; for a chamfered one, the cut corner restored). An inner
+    edge is extrapolated to the marker's outer corners. Good to a pixel or two of the
+    detection image: enough to screen the quad (:mod:`.screen`), not for a pose.
     """
-    if weights is None:
-        mean = pts.mean(axis=0)
-        d = pts - mean
-        sxx = float(np.dot(d[:, 0], d[:, 0]))
-        syy = float(np.dot(d[:, 1], d[:, 1]))
-        sxy = float(np.dot(d[:, 0], d[:, 1]))
-    else:
-        wsum = weights.sum()
-        mean = (weights[:, None] * pts).sum(axis=0) / wsum
-        d = pts - mean
-        sxx = float(np.dot(weights * d[:, 0], d[:, 0]))
-        syy = float(np.dot(weights * d[:, 1], d[:, 1]))
-        sxy = float(np.dot(weights * d[:, 0], d[:, 1]))
-    theta = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
-    dx, dy = math.cos(theta), math.sin(theta)
-    a, b = dy, -dx
-    return np.array([a, b, -(a * mean[0] + b * mean[1])])
-
-
-def intersect_lines(lines: np.ndarray) -> np.ndarray | None:
-    """Corners ``v[i] = line[i-1] × line[i]`` (``arGetLine``); None if two lines are parallel.
-
-    Parameters
-    ----------
-    lines : (4, 3) float64
-
-    Returns
-    -------
-    (4, 2) float64 or None
-    """
-    prev = np.roll(lines, 1, axis=0)
-    a1, b1, c1 = prev[:, 0], prev[:, 1], prev[:, 2]
-    a2, b2, c2 = lines[:, 0], lines[:, 1], lines[:, 2]
-    wv = a1 * b2 - b1 * a2
-    if np.any(np.abs(wv) < 1e-9) or not np.all(np.isfinite(wv)):
+    pts = quad.points()
+    n = len(pts)
+    a = pts[quad.sides[:, 0] % n]
+    b = pts[quad.sides[:, 1] % n]
+    ones = np.ones((4, 1))
+    lines = np.cross(np.hstack([a, ones]), np.hstack([b, ones]))  # homogeneous chords
+    norm = np.hypot(lines[:, 0], lines[:, 1])
+    if np.any(norm <= 0):
         return None
-    corners = np.stack([b1 * c2 - c1 * b2, c1 * a2 - a1 * c2], axis=1) / wv[:, None]
-    if not np.all(np.isfinite(corners)):
+    corners = intersect_lines(lines / norm[:, None])
+    if corners is None:
         return None
+    if quad.inner:
+        corners = outer_from_inner(corners)
     return corners
 
 
 def fit_side_lines(quad: Quad, camera: CameraParams | Lens | None = None) -> np.ndarray:
-    """Port of ``arGetLine`` (``lib/SRC/AR/arUtil.c``): one ideal-space line per side.
-
-    Each side's chain points, minus ``int((n + 1) · 0.05 + 0.5)`` at both ends, are undistorted
-    and fitted by their principal axis.
+    """Port of ``arGetLine``: one ideal-space line per side (:func:`~.edges.side_lines`).
 
     Returns
     -------
     (4, 3) float64
-        ``(a, b, c)`` with ``a x + b y + c = 0`` in ideal pixels, unit normals.
+        ``(a, b, c)`` with ``a x + b y + c = 0`` in ideal frame pixels, unit normals.
     """
-    pts = quad.contour.astype(np.float64)
-    n = len(pts)
-    chunks = []
-    for s, e in quad.sides:
-        m = int(e - s + 1)
-        drop = int((m + 1) * LINE_END_DROP + 0.5)
-        lo, hi = int(s) + drop, int(e) - drop
-        if hi - lo < 1:
-            lo, hi = int(s), int(e)
-        chunks.append(np.arange(lo, hi + 1) % n)
-    counts = [len(c) for c in chunks]
-    ideal = as_lens(camera).to_ideal(pts[np.concatenate(chunks)])
-    lines = np.empty((4, 3))
-    start = 0
-    for k, cnt in enumerate(counts):
-        lines[k] = _robust_line(ideal[start : start + cnt])
-        start += cnt
-    return lines
+    return side_lines(quad.points(), quad.sides, camera)
 
 
-def _robust_line(pts: np.ndarray) -> np.ndarray:
-    """PCA line refitted without points over ``max(1 px, 3 robust sigmas)`` away, 3 rounds.
-
-    ``arGetLine`` fits every point; a corner eaten by glare bends the chain's end into an arc
-    that would tilt the line, so such points are dropped here.
-    """
-    line = _pca_line(pts)
-    keep = np.ones(len(pts), dtype=bool)
-    for _ in range(3):
-        res = np.abs(pts @ line[:2] + line[2])
-        mad = float(np.median(res[keep]))
-        new_keep = res <= max(1.0, 3.0 * 1.4826 * mad)
-        if new_keep.sum() < max(4, len(pts) // 3) or np.array_equal(new_keep, keep):
-            break
-        keep = new_keep
-        line = _pca_line(pts[keep])
-    return line
-
-
-def refine_edges(
-    gray: np.ndarray,
-    corners: np.ndarray,
-    camera: CameraParams | Lens | None = None,
+def refine_quad(
+    quad: Quad,
+    lens: Lens,
+    gray_f32: np.ndarray | None,
     *,
-    light_outside: bool = True,
-    search_px: float = EDGE_SEARCH_PX,
-) -> np.ndarray | None:
-    """Subpixel side lines from grey profiles across each side.
-
-    For each side, up to ``EDGE_SAMPLES_MAX`` profiles perpendicular to it (away from its ends)
-    are sampled bilinearly at ``EDGE_STEP_PX`` steps over ``±search_px`` in ideal coordinates and
-    mapped to observed pixels through the distortion. The edge on each profile is the centroid
-    of the dark→light derivative within 1.5 px of its peak (exact for a blurred or
-    anti-aliased step); weak profiles (glare, a touching marker) are skipped, the line is
-    fitted by principal axis and refitted without residuals above 3 robust sigmas.
+    min_area: float = MIN_AREA_PX,
+    frame_size: tuple[int, int],
+) -> Candidate | None:
+    """The candidate of one quad: ``arGetLine``'s corners, refined from grey profiles.
 
     Parameters
     ----------
-    gray : (H, W) float32
-        The frame.
-    corners : (4, 2) float64
-        Current corners in ideal pixels, cyclic order.
-    light_outside : bool
-        True for a marker's outer outline (dark inside), False for a border's inner edge.
+    quad : Quad
+    lens : Lens
+        The camera's lens (lines are fitted in its ideal pixels).
+    gray_f32 : (H, W) float32 or None
+        The full frame for subpixel refinement (:func:`~.edges.refine_edges`); None: the
+        contour lines only (``arGetLine``).
+    min_area : float
+        px²; a refined quad under half of it is dropped.
+    frame_size : (width, height)
+        Corners far outside the frame mean a degenerate fit and are dropped.
 
     Returns
     -------
-    (4, 3) float64 or None
-        Refined lines (``a x + b y + c = 0``, ideal pixels); None if a side has too few edges.
+    Candidate or None
+        None when the lines do not make a finite, large enough quad.
     """
-    centre = corners.mean(axis=0)
-    a = corners
-    b = np.roll(corners, -1, axis=0)
-    d = b - a
-    length = np.linalg.norm(d, axis=1)
-    if np.any(length < 4.0):
+    lines = fit_side_lines(quad, lens)
+    corners = intersect_lines(lines)
+    if corners is None:
         return None
-    t_dir = d / length[:, None]
-    normal = np.stack([t_dir[:, 1], -t_dir[:, 0]], axis=1)
-    mid = 0.5 * (a + b)
-    out = np.einsum("ij,ij->i", normal, mid - centre) > 0
-    sign = np.where(out == light_outside, 1.0, -1.0)
-    normal = normal * sign[:, None]
-    r = float(min(search_px, max(1.0, 0.12 * length.min())))
-    offsets = np.arange(-r, r + 1e-9, EDGE_STEP_PX)
-    k = np.clip((length / 2.0).astype(int), 6, EDGE_SAMPLES_MAX)
-    kmax = int(k.max())
-    # (4, kmax) positions along each side, 12 %..88 % of its length, padded with the last one.
-    frac = np.empty((4, kmax))
-    for i in range(4):
-        f = np.linspace(0.12, 0.88, int(k[i]))
-        frac[i, : k[i]] = f
-        frac[i, k[i] :] = f[-1]
-    base = a[:, None, :] + frac[..., None] * d[:, None, :]  # (4, kmax, 2)
-    pts = base[:, :, None, :] + offsets[None, None, :, None] * normal[:, None, None, :]
-    flat = pts.reshape(-1, 2)
-    obs = as_lens(camera).to_observed(flat)
-    mx = obs[:, 0].astype(np.float32).reshape(-1, 1)
-    my = obs[:, 1].astype(np.float32).reshape(-1, 1)
-    vals = cv2.remap(gray, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    prof = vals.reshape(4, kmax, len(offsets)).astype(np.float64)
-    deriv = np.diff(prof, axis=2)
-    peak = deriv.max(axis=2)
-    mids = 0.5 * (offsets[1:] + offsets[:-1])
-    # Centroid of the positive derivative within 1.5 px of its peak: exact for a blurred or
-    # anti-aliased step (a threshold on the derivative would bias it toward the larger half).
-    at = mids[np.argmax(deriv, axis=2)]
-    near = np.abs(mids[None, None, :] - at[..., None]) <= 1.5
-    wgt = np.where(near, np.clip(deriv, 0.0, None), 0.0)
-    wsum = wgt.sum(axis=2)
-    safe = np.where(wsum > 0, wsum, 1.0)
-    shift = (wgt * mids).sum(axis=2) / safe
-    lines = np.empty((4, 3))
-    for i in range(4):
-        ki = int(k[i])
-        pk = peak[i, :ki]
-        good = (pk >= EDGE_MIN_STEP) & (pk >= 0.4 * np.median(pk)) & (wsum[i, :ki] > 0)
-        if good.sum() < 4:
+    if gray_f32 is not None:
+        refined = refine_edges(gray_f32, corners, lens, light_outside=not quad.inner)
+        if refined is not None:
+            better = intersect_lines(refined)
+            # A shrunk detection image puts the contour lines up to ~scale px off.
+            if better is not None and np.max(np.abs(better - corners)) < 3.0 * quad.scale:
+                corners = better
+    if quad.inner:
+        outer = outer_from_inner(corners)
+        if outer is None:
             return None
-        p = base[i, :ki][good] + shift[i, :ki][good, None] * normal[i]
-        line = _pca_line(p)
-        res = p @ line[:2] + line[2]
-        mad = np.median(np.abs(res - np.median(res)))
-        keep = np.abs(res) <= max(3.0 * 1.4826 * mad, 0.25)
-        if keep.sum() >= 4 and not keep.all():
-            line = _pca_line(p[keep])
-        lines[i] = line
-    return lines
-
-
-# ---------------------------------------------------------------------- candidates
-def _quad_area(c: np.ndarray) -> float:
-    x, y = c[:, 0], c[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-
-
-def outer_from_inner(inner: np.ndarray) -> np.ndarray | None:
-    """Marker corners from the border's inner corners, through the square's homography."""
-    b = BORDER_FRACTION
-    src = np.array([[b, b], [1 - b, b], [1 - b, 1 - b], [b, 1 - b]], dtype=np.float64)
-    hmat = cv2.getPerspectiveTransform(src.astype(np.float32), inner.astype(np.float32))
-    unit = np.array([[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], dtype=np.float64)
-    p = unit @ hmat.T
-    if np.any(p[:, 2] <= 1e-9):
+        corners = outer
+    area = quad_area(corners)
+    if area < 0:
+        corners = corners[[0, 3, 2, 1]]
+        area = -area
+    if not np.all(np.isfinite(corners)) or area < MIN_CANDIDATE_AREA_FRACTION * min_area:
         return None
-    return p[:, :2] / p[:, 2:3]
+    span = max(frame_size)
+    if np.any(corners < -span) or np.any(corners > 2 * span):
+        return None
+    observed = lens.to_observed(corners)
+    if not np.all(np.isfinite(observed)):
+        return None
+    return Candidate(observed, corners, area, quad.inner)
 
 
 def find_candidates(
@@ -644,8 +486,9 @@ def find_candidates(
     max_candidates: int = MAX_CANDIDATES,
     subpixel: bool = True,
     gray_f32: np.ndarray | None = None,
+    detect_scale: int = 1,
 ) -> list[Candidate]:
-    """Square-marker candidates in a grey frame, largest first.
+    """Square-marker candidates in a grey frame, largest first (no pattern screening).
 
     Parameters
     ----------
@@ -664,6 +507,8 @@ def find_candidates(
         Refine the sides from grey profiles (:func:`refine_edges`); else ``arGetLine`` only.
     gray_f32 : (H, W) float32, optional
         ``gray`` as float32, if the caller already has it.
+    detect_scale : int
+        Search the squares in the frame shrunk by this factor (:func:`detection_image`).
 
     Returns
     -------
@@ -672,52 +517,27 @@ def find_candidates(
     """
     h, w = gray.shape[:2]
     lens = as_lens(camera)
-    mask = binarize(gray, threshold)
-    quads = find_quads(mask, min_area=min_area, max_area=max_area)
+    scale = parse_detect_scale(detect_scale) or 1
+    mask = binarize(detection_image(gray, scale), threshold)
+    quads = find_quads(mask, min_area=min_area, max_area=max_area, scale=scale)
+    gf = (gray.astype(np.float32) if gray_f32 is None else gray_f32) if subpixel else None
     out: list[Candidate] = []
-    gf = gray_f32
     for quad in quads:
         if len(out) >= max_candidates:
             break
-        lines = fit_side_lines(quad, lens)
-        corners = intersect_lines(lines)
-        if corners is None:
-            continue
-        if subpixel:
-            if gf is None:
-                gf = gray.astype(np.float32)
-            refined = refine_edges(gf, corners, lens, light_outside=not quad.inner)
-            if refined is not None:
-                better = intersect_lines(refined)
-                if better is not None and np.max(np.abs(better - corners)) < 3.0:
-                    corners = better
-        if quad.inner:
-            outer = outer_from_inner(corners)
-            if outer is None:
-                continue
-            corners = outer
-        area = _quad_area(corners)
-        if area < 0:
-            corners = corners[[0, 3, 2, 1]]
-            area = -area
-        if not np.all(np.isfinite(corners)) or area < 0.5 * min_area:
-            continue
-        # Corners far outside the frame mean a degenerate fit.
-        span = max(h, w)
-        if np.any(corners < -span) or np.any(corners > 2 * span):
-            continue
-        if _duplicate(corners, out):
-            continue
-        observed = lens.to_observed(corners)
-        if not np.all(np.isfinite(observed)):
-            continue
-        out.append(Candidate(observed, corners, area, quad.inner))
+        cand = refine_quad(quad, lens, gf, min_area=min_area, frame_size=(w, h))
+        if cand is not None and not duplicate(cand, out):
+            out.append(cand)
     return out
 
 
-def _duplicate(corners: np.ndarray, found: list[Candidate]) -> bool:
+def duplicate(cand: Candidate, found: list[Candidate]) -> bool:
+    """True when every corner of ``cand`` lies within 2 px of a corner of one in ``found``."""
     for c in found:
-        diff = np.linalg.norm(c.ideal[None, :, :] - corners[:, None, :], axis=2)
+        diff = np.linalg.norm(c.ideal[None, :, :] - cand.ideal[:, None, :], axis=2)
         if np.all(diff.min(axis=1) < 2.0):
             return True
     return False
+
+
+_quad_area = quad_area  # the name the tests of the contour stage use

@@ -46,6 +46,16 @@ import numpy as np
 
 from ..camera import CameraParams, _float_array
 from ..errors import AndarError, ConfigError, TrackingError
+from ._pose_artoolkit import _solve_artoolkit
+from ._posemath import (
+    _ideal_error,
+    _orthonormalize,
+    _rms,
+    _rodrigues,
+    _skew,
+    _translation_lsq,
+    rotation_angle_deg,
+)
 
 __all__ = [
     "DEFAULT_ESTIMATOR",
@@ -69,12 +79,6 @@ class PoseMethod(str, enum.Enum):
 ESTIMATORS: tuple[str, ...] = tuple(m.value for m in PoseMethod)
 DEFAULT_ESTIMATOR = PoseMethod.IPPE_LM.value  # meets the accuracy targets in benchmarks/
 
-# ARToolKit constants (config.h / arGetTransMat.c)
-AR_GET_TRANS_MAT_MAX_LOOP_COUNT = 5
-AR_GET_TRANS_MAT_MAX_FIT_ERROR = 1.0  # px², mean squared reprojection error
-AR_GET_TRANS_CONT_MAT_MAX_FIT_ERROR = 1.0  # px²
-MODIFY_MATRIX_STEP_DEG = 10.0  # arModifyMatrix's initial step, degrees
-MODIFY_MATRIX_ITERATIONS = 10
 # Levenberg–Marquardt
 LM_MAX_ITERATIONS = 30
 LM_TOL_PX = 1e-8  # stop when the RMS error improves by less than this (px)
@@ -85,7 +89,6 @@ AMBIGUITY_RATIO = 1.0
 # Degeneracy guards
 MIN_TRIANGLE_AREA_PX2 = 1e-6  # px², each corner's triangle (its two neighbours)
 MIN_TRIANGLE_AREA_RATIO = 1e-7  # × squared perimeter of the quad
-MAX_CONDITION = 1e12  # linear systems worse than this are treated as degenerate
 
 
 def marker_points(size_mm: float) -> np.ndarray:
@@ -132,295 +135,6 @@ class PoseEstimate:
     def matrix(self) -> np.ndarray:
         """(3, 4) float64 ``[R | t]``, ARToolKit's ``conv``."""
         return np.concatenate([self.rotation, self.translation[:, None]], axis=1)
-
-
-# ---------------------------------------------------------------------------------------------
-# small numeric helpers
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def _rodrigues(w: np.ndarray) -> np.ndarray:
-    theta = float(np.linalg.norm(w))
-    if theta < 1e-12:
-        return np.eye(3) + _skew(w)
-    k = w / theta
-    K = _skew(k)
-    return np.eye(3) + math.sin(theta) * K + (1.0 - math.cos(theta)) * (K @ K)
-
-
-def _orthonormalize(R: np.ndarray) -> np.ndarray:
-    U, _, Vt = np.linalg.svd(R)
-    D = np.diag([1.0, 1.0, float(np.sign(np.linalg.det(U @ Vt))) or 1.0])
-    return U @ D @ Vt
-
-
-def rotation_angle_deg(Ra: np.ndarray, Rb: np.ndarray) -> float:
-    """Angle of ``Ra^T Rb`` in degrees (the geodesic distance between two rotations)."""
-    Rr = Ra.T @ Rb
-    # atan2(sin, cos) keeps small angles accurate, where acos of the trace loses half the digits.
-    sin = 0.5 * math.sqrt(
-        (Rr[2, 1] - Rr[1, 2]) ** 2 + (Rr[0, 2] - Rr[2, 0]) ** 2 + (Rr[1, 0] - Rr[0, 1]) ** 2
-    )
-    cos = (float(np.trace(Rr)) - 1.0) / 2.0
-    return math.degrees(math.atan2(sin, cos))
-
-
-def _project_ideal(K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray) -> np.ndarray:
-    P = X @ R.T + t
-    z = P[:, 2]
-    if not np.all(z > 0.0):
-        raise TrackingError("pose puts marker corners behind the camera")
-    x, y = P[:, 0] / z, P[:, 1] / z
-    return np.stack([K[0, 0] * x + K[0, 1] * y + K[0, 2], K[1, 1] * y + K[1, 2]], axis=1)
-
-
-def _rms(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=1))))
-
-
-def _ideal_error(
-    K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
-) -> float:
-    try:
-        return _rms(_project_ideal(K, R, t, X), u)
-    except TrackingError:
-        return math.inf
-
-
-def _translation_lsq(K: np.ndarray, R: np.ndarray, X: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Least-squares translation for a fixed rotation (the linear step of arGetTransMatSub).
-
-    Each point gives two equations linear in t, from ``u·(w_z + t_z) = (K (w + t))_x``.
-    """
-    W = X @ R.T
-    fx, s, cx = K[0]
-    fy, cy = K[1, 1], K[1, 2]
-    n = len(X)
-    A = np.zeros((2 * n, 3))
-    b = np.zeros(2 * n)
-    A[0::2, 0] = fx
-    A[0::2, 1] = s
-    A[0::2, 2] = cx - u[:, 0]
-    b[0::2] = u[:, 0] * W[:, 2] - fx * W[:, 0] - s * W[:, 1] - cx * W[:, 2]
-    A[1::2, 1] = fy
-    A[1::2, 2] = cy - u[:, 1]
-    b[1::2] = u[:, 1] * W[:, 2] - fy * W[:, 1] - cy * W[:, 2]
-    AtA = A.T @ A
-    ev = np.linalg.eigvalsh(AtA)  # ascending; AtA's condition is A's squared
-    if not ev[0] > ev[-1] / MAX_CONDITION**2:
-        raise TrackingError("translation is undetermined (degenerate corner geometry)")
-    return np.linalg.solve(AtA, A.T @ b)
-
-
-# ---------------------------------------------------------------------------------------------
-# ARToolKit
-
-
-def _ar_get_rot(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Port of arGetRot (arGetTransMat2.c), vectorised: angles (N,) → rotations (N, 3, 3)."""
-    sa, ca, sb, cb, sc, cc = np.sin(a), np.cos(a), np.sin(b), np.cos(b), np.sin(c), np.cos(c)
-    A, B, C = sa * ca, sa * sa, ca * ca
-    D, E, F, G = ca * sb, cb * sc, cb * cc, sa * sb
-    R = np.empty((*np.shape(a), 3, 3))
-    R[..., 0, 0] = C * F + B * cc + A * (E - sc)
-    R[..., 0, 1] = -C * E - B * sc + A * (F - cc)
-    R[..., 0, 2] = D
-    R[..., 1, 0] = A * (F - cc) + B * E + C * sc
-    R[..., 1, 1] = A * (-E + sc) + B * F + C * cc
-    R[..., 1, 2] = G
-    R[..., 2, 0] = -D * cc - G * sc
-    R[..., 2, 1] = D * sc - G * cc
-    R[..., 2, 2] = cb
-    return R
-
-
-def _clamp_pair(cosv: float, sinv: float) -> tuple[float, float]:
-    # arGetAngle's clamps: an out-of-range cosine or sine snaps the pair to an axis.
-    if cosv > 1.0:
-        cosv, sinv = 1.0, 0.0
-    if cosv < -1.0:
-        cosv, sinv = -1.0, 0.0
-    if sinv > 1.0:
-        sinv, cosv = 1.0, 0.0
-    if sinv < -1.0:
-        sinv, cosv = -1.0, 0.0
-    return cosv, sinv
-
-
-def _ar_get_angle(R: np.ndarray) -> tuple[float, float, float]:
-    """Port of arGetAngle (arGetTransMat2.c): rotation → the (a, b, c) arGetRot angles.
-
-    ARToolKit only treats ``b ≈ 0`` as degenerate; ``b ≈ π`` (a marker facing the camera
-    squarely, R[2][2] = -1) divides by ~0 there. Both ends use the degenerate branch here.
-    """
-    cosb = min(1.0, max(-1.0, float(R[2, 2])))
-    b = math.acos(cosb)
-    r02, r12 = float(R[0, 2]), float(R[1, 2])
-    n2 = r02 * r02 + r12 * r12
-    sinb = math.sin(b)
-    if abs(sinb) >= 1e-6 and n2 > 1e-12:
-        cosa, sina = _clamp_pair(r02 / sinb, r12 / sinb)
-        a = math.acos(cosa)
-        if sina < 0:
-            a = -a
-        sinc = (float(R[2, 1]) * r02 - float(R[2, 0]) * r12) / n2
-        cosc = -(r02 * float(R[2, 0]) + r12 * float(R[2, 1])) / n2
-        cosc, sinc = _clamp_pair(cosc, sinc)
-        c = math.acos(cosc)
-        if sinc < 0:
-            c = -c
-        return a, b, c
-    a = 0.0
-    if cosb > 0.0:  # b = 0: arGetRot(0, 0, c) = Rz(c)
-        b = 0.0
-        cosc, sinc = float(R[0, 0]), float(R[1, 0])
-    else:  # b = π: arGetRot(0, π, c) has R[1][0] = sin c, R[1][1] = cos c
-        b = math.pi
-        cosc, sinc = float(R[1, 1]), float(R[1, 0])
-    cosc, sinc = _clamp_pair(cosc, sinc)
-    c = math.acos(cosc)
-    if sinc < 0:
-        c = -c
-    return a, b, c
-
-
-_NEIGHBOURS = np.array(
-    [(t1, t2, t3) for t1 in (-1, 0, 1) for t2 in (-1, 0, 1) for t3 in (-1, 0, 1)], dtype=np.float64
-)
-
-
-def _ar_modify_matrix(
-    K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
-) -> tuple[np.ndarray, float]:
-    """Port of arModifyMatrix (arGetTransMat2.c): refine R by coordinate descent on the
-    arGetRot angles with t fixed; returns (R, mean squared reprojection error in px²)."""
-    a, b, c = _ar_get_angle(R)
-    angles = np.array([a, b, c])
-    factor = math.radians(MODIFY_MATRIX_STEP_DEG)
-    best = angles
-    minerr = math.inf
-    for _ in range(MODIFY_MATRIX_ITERATIONS):
-        cand = angles + factor * _NEIGHBOURS  # (27, 3), t3 fastest as in the C loops
-        Rs = _ar_get_rot(cand[:, 0], cand[:, 1], cand[:, 2])
-        P = np.einsum("nij,pj->npi", Rs, X) + t  # (27, 4, 3)
-        z = P[..., 2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x, y = P[..., 0] / z, P[..., 1] / z
-            px = K[0, 0] * x + K[0, 1] * y + K[0, 2]
-            py = K[1, 1] * y + K[1, 2]
-            err = np.sum((u[:, 0] - px) ** 2 + (u[:, 1] - py) ** 2, axis=1)
-        err = np.where(np.all(z > 0.0, axis=1) & np.isfinite(err), err, np.inf)
-        k = int(np.argmin(err))  # first minimum, like the C loop's strict "<"
-        minerr = float(err[k])
-        best = cand[k]
-        if k == 13:  # the centre (0, 0, 0) won: halve the step
-            factor *= 0.5
-        angles = best
-    if not math.isfinite(minerr):
-        raise TrackingError("arModifyMatrix found no pose with the marker in front of the camera")
-    return _ar_get_rot(best[0:1], best[1:2], best[2:3])[0], minerr / len(X)
-
-
-def _ar_get_trans_mat_sub(
-    K: np.ndarray, R: np.ndarray, X: np.ndarray, u: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, float]:
-    """Port of arGetTransMat3 + arGetTransMatSub: (translation, arModifyMatrix) twice.
-
-    arGetTransMat3 first moves the model points to their bounding-box centre; the square's
-    corners are already centred there, so that offset is zero.
-    """
-    t = _translation_lsq(K, R, X, u)
-    R, _ = _ar_modify_matrix(K, R, t, X, u)
-    t = _translation_lsq(K, R, X, u)
-    R, err = _ar_modify_matrix(K, R, t, X, u)
-    return R, t, err
-
-
-def _ar_init_rot(K: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Port of arGetInitRot (arGetTransMat3.c) with its check_dir / check_rotation.
-
-    ARToolKit fits each edge line to the contour pixels (arGetLine); from corners alone each
-    line runs through two neighbouring corners. Opposite edges meet at a vanishing point whose
-    back-projected ray ``K⁻¹ v`` is the direction of the marker axis parallel to them.
-    """
-    ph = np.concatenate([u, np.ones((4, 1))], axis=1)
-    lines = np.cross(ph, np.roll(ph, -1, axis=0))  # line i runs from corner i to corner i+1
-    Kinv = np.linalg.inv(K)
-    axes = []
-    # j = 0: top/bottom edges (marker x, from TL to TR); j = 1: right/left (marker y, BL → TL)
-    for j, (st, ed) in enumerate(((0, 1), (3, 0))):
-        v = np.cross(lines[j], lines[j + 2])
-        d = Kinv @ v
-        n = float(np.linalg.norm(d))
-        if not n > 0.0 or not math.isfinite(n):
-            raise TrackingError("opposite marker edges coincide (degenerate corners)")
-        d = d / n
-        # check_dir: move along d from a point on the ray through `st` and compare the image
-        # direction with st → ed; flip d if they disagree.
-        w0 = Kinv @ np.array([u[st, 0], u[st, 1], 1.0]) * 10.0
-        w1 = w0 + d
-        h0, h1 = (K[2] @ w0), (K[2] @ w1)
-        if h0 == 0.0 or h1 == 0.0:
-            raise TrackingError("check_dir: vanishing direction projects to infinity")
-        c0 = (K @ w0)[:2] / h0
-        c1 = (K @ w1)[:2] / h1
-        if float(np.dot(u[ed] - u[st], c1 - c0)) < 0.0:
-            d = -d
-        axes.append(d)
-    v1, v2 = axes
-    # check_rotation: make the two axes orthogonal by turning each by (90° - angle)/2 within
-    # their plane (ARToolKit solves the same condition as a pair of quadratics).
-    s, dlt = v1 + v2, v1 - v2
-    ns, nd = float(np.linalg.norm(s)), float(np.linalg.norm(dlt))
-    if not (ns > 1e-9 and nd > 1e-9):
-        raise TrackingError("check_rotation: the marker's edge directions are parallel")
-    s, dlt = s / ns, dlt / nd
-    x_axis = (s + dlt) / math.sqrt(2.0)
-    y_axis = (s - dlt) / math.sqrt(2.0)
-    z_axis = np.cross(x_axis, y_axis)
-    return np.stack([x_axis, y_axis, z_axis / np.linalg.norm(z_axis)], axis=1)
-
-
-def _ar_loop(
-    K: np.ndarray, R: np.ndarray, X: np.ndarray, u: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, float]:
-    """arGetTransMat's outer loop: arGetTransMat3 until err < AR_GET_TRANS_MAT_MAX_FIT_ERROR."""
-    t = np.zeros(3)
-    err = math.inf
-    for _ in range(AR_GET_TRANS_MAT_MAX_LOOP_COUNT):
-        R, t, err = _ar_get_trans_mat_sub(K, R, X, u)
-        if err < AR_GET_TRANS_MAT_MAX_FIT_ERROR:
-            break
-    return R, t, err
-
-
-def _solve_artoolkit(
-    K: np.ndarray, X: np.ndarray, u: np.ndarray, previous: tuple[np.ndarray, np.ndarray] | None
-) -> list[tuple[np.ndarray, np.ndarray]]:
-    if previous is None:
-        R, t, _ = _ar_loop(K, _ar_init_rot(K, u), X, u)  # arGetTransMat
-        return [(R, t)]
-    # arGetTransMatCont: start from the previous rotation; if the fit is poor, also solve
-    # from scratch and keep whichever fits better.
-    # A previous pose that cannot be fitted at all (e.g. it shows the marker's back) counts as
-    # an infinitely bad continuous fit.
-    try:
-        R, t, err = _ar_loop(K, previous[0], X, u)
-    except TrackingError:
-        R, t, err = previous[0], previous[1], math.inf
-    if err > AR_GET_TRANS_CONT_MAT_MAX_FIT_ERROR:
-        try:
-            R2, t2, err2 = _ar_loop(K, _ar_init_rot(K, u), X, u)
-        except TrackingError:
-            if not math.isfinite(err):
-                raise
-            err2 = math.inf
-        if err2 < err:
-            R, t = R2, t2
-    return [(R, t)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -742,29 +456,75 @@ def estimate_pose(
         ) from None
 
 
-def _estimate(
-    corners: np.ndarray,
-    camera: CameraParams,
+def _ippe_cv(K: np.ndarray, X: np.ndarray, u: np.ndarray, size: float) -> list:
+    """Both IPPE-square poses from OpenCV's ``solvePnPGeneric(SOLVEPNP_IPPE_SQUARE)`` (the same
+    Collins & Bartoli solution as :func:`_solve_ippe`, which the tests check it against, at a
+    tenth of the cost); :func:`_solve_ippe` when OpenCV declines."""
+    import cv2
+
+    try:
+        n, rvecs, tvecs, _ = cv2.solvePnPGeneric(X, u, K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE)
+    except cv2.error:
+        n = 0
+    out = []
+    for k in range(int(n)):
+        R = cv2.Rodrigues(rvecs[k])[0]
+        t = np.asarray(tvecs[k], dtype=np.float64).reshape(3)
+        if np.all(np.isfinite(R)) and np.all(np.isfinite(t)):
+            out.append((R, t))
+    return out if out else _solve_ippe(K, X, u, size)
+
+
+def solve_ideal(
+    u: np.ndarray,
+    K: np.ndarray,
     size: float,
     method: PoseMethod,
-    prev: tuple[np.ndarray, np.ndarray] | None,
-) -> PoseEstimate:
-    u = camera.observed_to_ideal(corners)
+    prev: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[list[tuple[np.ndarray, np.ndarray, float]], int]:
+    """The pose candidates of four **ideal** (undistorted) corners, and the chosen one.
+
+    The core of :func:`estimate_pose` without the undistortion (the tracker already has its
+    corners in ideal pixels) and without the observed-pixel error.
+
+    Parameters
+    ----------
+    u : (4, 2) float64
+        Ideal pixels of the corners TL, TR, BR, BL as printed.
+    K : (3, 3) float64
+        Camera matrix.
+    size : float
+        Marker side, mm.
+    method : PoseMethod
+    prev : (rotation (3, 3), translation (3,)), optional
+        Continuous mode's previous pose (validated).
+
+    Returns
+    -------
+    candidates : list of (rotation (3, 3), translation (3,), ideal RMS error px)
+        Every finite solution (both IPPE branches; the previous pose's refinement too).
+    chosen : int
+        Index of the selected candidate (:func:`_select`).
+
+    Raises
+    ------
+    TrackingError
+        No finite pose (degenerate or mirrored corners, marker behind the camera).
+    """
     _check_corners(u)
-    K = camera.K
     X = marker_points(size)
     if method is PoseMethod.ARTOOLKIT:
         raw = _solve_artoolkit(K, X, u, prev)
-    else:
+    elif method is PoseMethod.IPPE:
         raw = _solve_ippe(K, X, u, size)
-        if method is PoseMethod.IPPE_LM:
-            raw = [_refine(K, R, t, X, u) for R, t in raw]
-            if prev is not None:
-                try:
-                    t0 = _translation_lsq(K, prev[0], X, u)
-                    raw.append(_refine(K, prev[0], t0, X, u))
-                except TrackingError:
-                    pass  # the previous rotation cannot explain these corners at all
+    else:
+        raw = [_refine(K, R, t, X, u) for R, t in _ippe_cv(K, X, u, size)]
+        if prev is not None:
+            try:
+                t0 = _translation_lsq(K, prev[0], X, u)
+                raw.append(_refine(K, prev[0], t0, X, u))
+            except TrackingError:
+                pass  # the previous rotation cannot explain these corners at all
     cands = []
     for R, t in raw:
         e = _ideal_error(K, R, t, X, u)
@@ -773,9 +533,21 @@ def _estimate(
     if not cands:
         raise TrackingError(
             f"no finite pose with the marker in front of the camera for corners "
-            f"{corners.round(3).tolist()!r}"
+            f"{u.round(3).tolist()!r} (ideal px)"
         )
-    k = _select(cands, prev)
+    return cands, _select(cands, prev)
+
+
+def _estimate(
+    corners: np.ndarray,
+    camera: CameraParams,
+    size: float,
+    method: PoseMethod,
+    prev: tuple[np.ndarray, np.ndarray] | None,
+) -> PoseEstimate:
+    u = camera.observed_to_ideal(corners)
+    cands, k = solve_ideal(u, camera.K, size, method, prev)
+    X = marker_points(size)
 
     def finish(i: int, alt: PoseEstimate | None) -> PoseEstimate:
         R, t, ideal_err = cands[i]
