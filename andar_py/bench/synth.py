@@ -19,6 +19,7 @@ image spans the square exactly: its pixel ``(x, y)`` covers ``[x - 0.5, x + 0.5]
 from __future__ import annotations
 
 import functools
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -26,6 +27,7 @@ import cv2
 import numpy as np
 
 from ..errors import ConfigError
+from ..limits import DEFAULT_MARKER_SIZE_MM
 from ..tracking.lens import as_lens
 from ..tracking.pose import marker_points
 
@@ -34,16 +36,19 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_SIZE_MM",
+    "Exposure",
     "SynthFrame",
     "default_camera",
     "default_frame",
     "look_at",
     "marker_corners_3d",
+    "photo_background",
     "render_marker_frame",
+    "render_marker_frames",
     "table_texture",
 ]
 
-DEFAULT_SIZE_MM = 80.0  # mm, AndAR's sample marker width
+DEFAULT_SIZE_MM = DEFAULT_MARKER_SIZE_MM  # mm (andar_py.limits), AndAR's sample marker width
 PAPER_MARGIN = 0.25  # white paper around the marker, × marker side, per side
 PAPER_GREY = 236  # grey level of the paper
 SUPERSAMPLE = 2  # samples per output pixel per axis
@@ -186,6 +191,173 @@ def _as_bgr(image: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     return np.ascontiguousarray(img), alpha
 
 
+def _pose_arrays(rotation: Any, translation: Any) -> tuple[np.ndarray, np.ndarray]:
+    rot = np.asarray(rotation, dtype=np.float64)
+    tr = np.asarray(translation, dtype=np.float64).reshape(-1)
+    if (
+        rot.shape != (3, 3)
+        or tr.shape != (3,)
+        or not (np.all(np.isfinite(rot)) and np.all(np.isfinite(tr)))
+    ):
+        raise ConfigError(
+            f"rotation must be finite (3, 3) and translation finite (3,), got {rot.shape!r} "
+            f"and {tr.shape!r}"
+        )
+    return rot, tr
+
+
+def _shrunk_texture(
+    marker_bgr: np.ndarray, alpha: np.ndarray | None, side_px: float
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """Pre-shrink the marker texture to about twice its on-screen size (a bilinear remap
+    cannot minify well)."""
+    mh, mw = marker_bgr.shape[:2]
+    target = max(32, int(2 * side_px))
+    if max(mh, mw) <= target:
+        return marker_bgr, alpha
+    k = target / max(mh, mw)
+    size = (max(8, round(mw * k)), max(8, round(mh * k)))
+    marker_bgr = cv2.resize(marker_bgr, size, interpolation=cv2.INTER_AREA)
+    if alpha is not None:
+        alpha = cv2.resize(alpha, size, interpolation=cv2.INTER_AREA)
+    return marker_bgr, alpha
+
+
+def _plane_points(
+    camera: CameraParams, rot: np.ndarray, tr: np.ndarray, w: int, h: int, ss: int, seed: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Marker-plane points (mm) seen by each supersample: ``(px, py, front)``, (h·ss, w·ss)."""
+    ix, iy = _observed_grid(camera, w, h, ss, np.random.default_rng([int(seed), 1]))
+    hom = camera.K @ np.column_stack([rot[:, 0], rot[:, 1], tr])
+    try:
+        inv = np.linalg.inv(hom)
+    except np.linalg.LinAlgError:
+        raise ConfigError("the marker plane passes through the camera centre") from None
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        pw = inv[2, 0] * ix + inv[2, 1] * iy + inv[2, 2]
+        front = pw > 1e-12
+        safe = np.where(front, pw, 1.0)
+        px = (inv[0, 0] * ix + inv[0, 1] * iy + inv[0, 2]) / safe
+        py = (inv[1, 0] * ix + inv[1, 1] * iy + inv[1, 2]) / safe
+    return np.where(front, px, 1e9), np.where(front, py, 1e9), front
+
+
+def _background_layer(
+    background: np.ndarray | str | None,
+    planes: tuple[np.ndarray, np.ndarray, np.ndarray],
+    shape: tuple[int, int],
+    seed: int,
+) -> np.ndarray:
+    """The layer behind the paper, (H, W, 3) float32 at the supersampled size ``shape``."""
+    hs, ws = shape
+    px, py, front = planes
+    if isinstance(background, str):
+        if background != "table":
+            raise ConfigError(f"background must be an image, 'table' or None, got {background!r}")
+        wall_top = np.array([92.0, 84.0, 78.0], dtype=np.float32)
+        wall_low = np.array([150.0, 146.0, 140.0], dtype=np.float32)
+        t = np.linspace(0.0, 1.0, hs, dtype=np.float32)[:, None, None]
+        wall = np.broadcast_to(wall_top + (wall_low - wall_top) * t, (hs, ws, 3))
+        far = np.hypot(px, py) > 3000.0  # mm: the table ends; the wall behind it shows
+        wood = table_texture(np.where(far, 0.0, px), np.where(far, 0.0, py), seed)
+        # Fade the wood into the wall with distance, like fog on a long table.
+        dist = np.clip((np.hypot(px, py) - 1500.0) / 1500.0, 0.0, 1.0).astype(np.float32)
+        dist[~front] = 1.0
+        return wood * (1.0 - dist[..., None]) + wall * dist[..., None]
+    if background is None:
+        return np.full((hs, ws, 3), float(BACKGROUND_GREY), dtype=np.float32)
+    bg = np.asarray(background)
+    if bg.dtype != np.uint8 or bg.ndim != 3 or bg.shape[2] != 3:
+        raise ConfigError(
+            f"background image must be (H, W, 3) uint8 BGR, got shape {bg.shape!r} "
+            f"dtype {bg.dtype!s}"
+        )
+    return cv2.resize(bg, (ws, hs), interpolation=cv2.INTER_LINEAR).astype(np.float32)
+
+
+def _draw_marker(
+    frame: np.ndarray,
+    planes: tuple[np.ndarray, np.ndarray, np.ndarray],
+    marker: tuple[np.ndarray, np.ndarray | None],
+    s: float,
+    paper_margin: float,
+) -> None:
+    """Paint the paper and the marker (alpha-blended over the paper) into ``frame``."""
+    px, py, front = planes
+    marker_bgr, alpha = marker
+    mh, mw = marker_bgr.shape[:2]
+    half = 0.5 * s
+    paper = half * (1.0 + 2.0 * float(paper_margin))
+    on_paper = front & (np.abs(px) <= paper) & (np.abs(py) <= paper)
+    frame[on_paper] = float(PAPER_GREY)
+    # Marker image coordinates: u right (x), v down (-y), spanning the image exactly.
+    mx = ((px + half) / s * mw - 0.5).astype(np.float32)
+    my = ((half - py) / s * mh - 0.5).astype(np.float32)
+    on_marker = front & (np.abs(px) <= half) & (np.abs(py) <= half)
+    tex = cv2.remap(marker_bgr, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    if alpha is None:
+        frame[on_marker] = tex[on_marker]
+        return
+    a = cv2.remap(alpha, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    a = a.astype(np.float32)[..., None] / 255.0
+    blended = tex.astype(np.float32) * a + frame * (1.0 - a)
+    frame[on_marker] = blended[on_marker]
+
+
+@dataclass(frozen=True)
+class Exposure:
+    """The light and the sensor of a synthetic frame (applied after the scene is rendered).
+
+    Attributes
+    ----------
+    gradient : float
+        Lighting fall-off 0..1 along a seeded direction: the darkest end gets ``1 - gradient``
+        of the light (0.4: 60 %).
+    gradient_span_px : float or None
+        Pixels over which the fall-off happens, centred on ``gradient_centre``; beyond, the
+        light stays at its end values. None: across the whole frame, centred on it.
+    gradient_centre : (x, y) or None
+        Pixel the fall-off is centred on (None: the frame's centre).
+    gain : float
+        Exposure, × the light (0.35: a dim room; 1.6: over-exposed); the sensor clips at 255
+        before its noise is added.
+    """
+
+    gradient: float = 0.0
+    gradient_span_px: float | None = None
+    gradient_centre: tuple[float, float] | None = None
+    gain: float = 1.0
+
+
+def _camera_effects(
+    frame: np.ndarray,
+    exposure: Exposure,
+    blur_sigma: float,
+    noise_sigma: float,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """Light, lens blur, sensor saturation and noise: (H, W, 3) float32 → uint8."""
+    h, w = frame.shape[:2]
+    if exposure.gradient:
+        ang = rng.uniform(0.0, 2.0 * np.pi)
+        cx, cy = exposure.gradient_centre or (w / 2, h / 2)
+        yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+        ramp = (xx - cx) * np.cos(ang) + (yy - cy) * np.sin(ang)
+        if exposure.gradient_span_px is None:
+            span = 2.0 * (float(np.abs(ramp).max()) or 1.0)
+        else:
+            span = float(exposure.gradient_span_px)
+        light = 1.0 - float(exposure.gradient) * np.clip(ramp / span + 0.5, 0.0, 1.0)
+        frame = frame * light[..., None]
+    if blur_sigma and blur_sigma > 0:
+        frame = cv2.GaussianBlur(frame, (0, 0), float(blur_sigma))
+    if exposure.gain != 1.0:
+        frame = np.minimum(frame * float(exposure.gain), 255.0)
+    if noise_sigma and noise_sigma > 0:
+        frame = frame + rng.normal(0.0, float(noise_sigma), frame.shape).astype(np.float32)
+    return np.clip(np.rint(frame), 0, 255).astype(np.uint8)
+
+
 def render_marker_frame(
     camera: CameraParams,
     marker_image: np.ndarray,
@@ -201,6 +373,7 @@ def render_marker_frame(
     gradient: float = 0.0,
     seed: int = 0,
     supersample: int = SUPERSAMPLE,
+    exposure: Exposure | None = None,
 ) -> SynthFrame:
     """Render ``marker_image`` at a pose into a camera frame.
 
@@ -230,27 +403,62 @@ def render_marker_frame(
         Gaussian blur, px.
     gradient : float
         Lighting fall-off across the frame in a seeded direction, 0..1 (0.4: the darkest
-        corner gets 60 % of the light).
+        corner gets 60 % of the light); ``exposure.gradient`` instead when ``exposure`` is
+        given.
     seed : int
         Seeds the noise, the gradient's direction and the table's grain.
     supersample : int
         Samples per pixel per axis, 1..4.
+    exposure : Exposure, optional
+        Light and sensor (gradient over a chosen span, gain with saturation); default: only
+        ``gradient``.
 
     Returns
     -------
     SynthFrame
     """
-    rot = np.asarray(rotation, dtype=np.float64)
-    tr = np.asarray(translation, dtype=np.float64).reshape(-1)
-    if (
-        rot.shape != (3, 3)
-        or tr.shape != (3,)
-        or not (np.all(np.isfinite(rot)) and np.all(np.isfinite(tr)))
-    ):
-        raise ConfigError(
-            f"rotation must be finite (3, 3) and translation finite (3,), got {rot.shape!r} "
-            f"and {tr.shape!r}"
-        )
+    light = exposure if exposure is not None else Exposure(gradient=float(gradient))
+    (frame_f,) = render_marker_frames(
+        camera,
+        marker_image,
+        rotation,
+        translation,
+        size_mm,
+        [light],
+        size=size,
+        background=background,
+        paper_margin=paper_margin,
+        noise_sigma=noise_sigma,
+        blur_sigma=blur_sigma,
+        seed=seed,
+        supersample=supersample,
+    )
+    return frame_f
+
+
+def render_marker_frames(
+    camera: CameraParams,
+    marker_image: np.ndarray,
+    rotation: Any,
+    translation: Any,
+    size_mm: float,
+    exposures: Sequence[Exposure],
+    *,
+    size: tuple[int, int] | None = None,
+    background: np.ndarray | str | None = None,
+    paper_margin: float = PAPER_MARGIN,
+    noise_sigma: float = 0.0,
+    blur_sigma: float = 0.0,
+    seed: int = 0,
+    supersample: int = SUPERSAMPLE,
+) -> list[SynthFrame]:
+    """The same scene as :func:`render_marker_frame` under several exposures (rendered once).
+
+    ``exposures[k]`` gives frame ``k``; each frame's noise and gradient direction are drawn
+    from ``seed`` afresh, so the frames differ only by their light. Other parameters as in
+    :func:`render_marker_frame`.
+    """
+    rot, tr = _pose_arrays(rotation, translation)
     if not float(size_mm) > 0:
         raise ConfigError(f"size_mm must be > 0, got {size_mm!r}")
     if not 1 <= int(supersample) <= 4:
@@ -258,96 +466,72 @@ def render_marker_frame(
     w, h = (int(camera.width), int(camera.height)) if size is None else map(int, size)
     if w <= 0 or h <= 0:
         raise ConfigError(f"size must be positive, got {size!r}")
+    for light in exposures:
+        if not (0.0 <= light.gradient <= 1.0 and light.gain > 0.0):
+            raise ConfigError(f"exposure must have gradient 0..1 and gain > 0, got {light!r}")
     ss = int(supersample)
     s = float(size_mm)
     marker_bgr, alpha = _as_bgr(marker_image)
     corners = camera.project((marker_corners_3d(s) @ rot.T) + tr)
-
-    # Pre-shrink the texture to about the on-screen size (bilinear remap cannot minify well).
     side_px = float(np.max(np.linalg.norm(np.roll(corners, -1, 0) - corners, axis=1))) * ss
-    mh, mw = marker_bgr.shape[:2]
-    target = max(32, int(2 * side_px))
-    if max(mh, mw) > target:
-        k = target / max(mh, mw)
-        nw, nh = max(8, round(mw * k)), max(8, round(mh * k))
-        marker_bgr = cv2.resize(marker_bgr, (nw, nh), interpolation=cv2.INTER_AREA)
-        if alpha is not None:
-            alpha = cv2.resize(alpha, (nw, nh), interpolation=cv2.INTER_AREA)
-        mh, mw = nh, nw
-
-    rng = np.random.default_rng(int(seed))
-    ix, iy = _observed_grid(camera, w, h, ss, np.random.default_rng([int(seed), 1]))
-    hom = camera.K @ np.column_stack([rot[:, 0], rot[:, 1], tr])
-    try:
-        inv = np.linalg.inv(hom)
-    except np.linalg.LinAlgError:
-        raise ConfigError("the marker plane passes through the camera centre") from None
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        pw = inv[2, 0] * ix + inv[2, 1] * iy + inv[2, 2]
-        front = pw > 1e-12
-        safe = np.where(front, pw, 1.0)
-        px = (inv[0, 0] * ix + inv[0, 1] * iy + inv[0, 2]) / safe
-        py = (inv[1, 0] * ix + inv[1, 1] * iy + inv[1, 2]) / safe
-    px = np.where(front, px, 1e9)
-    py = np.where(front, py, 1e9)
-
-    # Background layer.
-    if isinstance(background, str):
-        if background != "table":
-            raise ConfigError(f"background must be an image, 'table' or None, got {background!r}")
-        wall_top = np.array([92.0, 84.0, 78.0], dtype=np.float32)
-        wall_low = np.array([150.0, 146.0, 140.0], dtype=np.float32)
-        t = np.linspace(0.0, 1.0, h * ss, dtype=np.float32)[:, None, None]
-        wall = np.broadcast_to(wall_top + (wall_low - wall_top) * t, (h * ss, w * ss, 3))
-        far = np.hypot(px, py) > 3000.0  # mm: the table ends; the wall behind it shows
-        wood = table_texture(np.where(far, 0.0, px), np.where(far, 0.0, py), seed)
-        # Fade the wood into the wall with distance, like fog on a long table.
-        dist = np.clip((np.hypot(px, py) - 1500.0) / 1500.0, 0.0, 1.0).astype(np.float32)
-        dist[~front] = 1.0
-        frame = wood * (1.0 - dist[..., None]) + wall * dist[..., None]
-    elif background is None:
-        frame = np.full((h * ss, w * ss, 3), float(BACKGROUND_GREY), dtype=np.float32)
-    else:
-        bg = np.asarray(background)
-        if bg.dtype != np.uint8 or bg.ndim != 3 or bg.shape[2] != 3:
-            raise ConfigError(
-                f"background image must be (H, W, 3) uint8 BGR, got shape {bg.shape!r} "
-                f"dtype {bg.dtype!s}"
-            )
-        frame = cv2.resize(bg, (w * ss, h * ss), interpolation=cv2.INTER_LINEAR).astype(np.float32)
-
-    half = 0.5 * s
-    paper = half * (1.0 + 2.0 * float(paper_margin))
-    on_paper = front & (np.abs(px) <= paper) & (np.abs(py) <= paper)
-    frame[on_paper] = float(PAPER_GREY)
-    # Marker image coordinates: u right (x), v down (-y), spanning the image exactly.
-    mx = ((px + half) / s * mw - 0.5).astype(np.float32)
-    my = ((half - py) / s * mh - 0.5).astype(np.float32)
-    on_marker = front & (np.abs(px) <= half) & (np.abs(py) <= half)
-    tex = cv2.remap(marker_bgr, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    if alpha is None:
-        frame[on_marker] = tex[on_marker]
-    else:
-        a = cv2.remap(alpha, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-        a = a.astype(np.float32)[..., None] / 255.0
-        blended = tex.astype(np.float32) * a + frame * (1.0 - a)
-        frame[on_marker] = blended[on_marker]
-
+    marker = _shrunk_texture(marker_bgr, alpha, side_px)
+    planes = _plane_points(camera, rot, tr, w, h, ss, seed)
+    frame = _background_layer(background, planes, (h * ss, w * ss), seed)
+    _draw_marker(frame, planes, marker, s, paper_margin)
     if ss > 1:
         frame = cv2.resize(frame, (w, h), interpolation=cv2.INTER_AREA)
-    if gradient:
-        ang = rng.uniform(0.0, 2.0 * np.pi)
-        yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
-        ramp = (xx - w / 2) * np.cos(ang) + (yy - h / 2) * np.sin(ang)
-        span = float(np.abs(ramp).max()) or 1.0
-        light = 1.0 - float(gradient) * (ramp / span * 0.5 + 0.5)
-        frame = frame * light[..., None]
-    if blur_sigma and blur_sigma > 0:
-        frame = cv2.GaussianBlur(frame, (0, 0), float(blur_sigma))
-    if noise_sigma and noise_sigma > 0:
-        frame = frame + rng.normal(0.0, float(noise_sigma), frame.shape).astype(np.float32)
-    image = np.clip(np.rint(frame), 0, 255).astype(np.uint8)
-    return SynthFrame(image, corners, rot.copy(), tr.copy(), s)
+    out = []
+    for light in exposures:
+        rng = np.random.default_rng(int(seed))
+        image = _camera_effects(frame, light, blur_sigma, noise_sigma, rng)
+        out.append(SynthFrame(image, corners, rot.copy(), tr.copy(), s))
+    return out
+
+
+def photo_background(
+    photo: np.ndarray,
+    size: tuple[int, int],
+    rng: np.random.Generator,
+    *,
+    zoom: tuple[float, float] = (0.6, 1.4),
+) -> np.ndarray:
+    """A crop of a photograph, scaled and rotated, as a frame's background.
+
+    The frame looks at a random point of the photo's central half, turned by a random angle,
+    at a random scale (photo pixels per frame pixel, × the scale at which the photo's shorter
+    side just fits the frame's, drawn from ``zoom``); what falls outside the photo is its
+    mirror image.
+
+    Parameters
+    ----------
+    photo : (h, w) or (h, w, 3) uint8
+        The photograph (grey or BGR).
+    size : (width, height)
+        Frame size, px.
+    rng : numpy.random.Generator
+        Draws the centre, angle and scale.
+    zoom : (low, high)
+        Range of the scale factor (> 1 shows more of the photo, smaller).
+
+    Returns
+    -------
+    (height, width, 3) uint8
+        BGR background.
+    """
+    img, _ = _as_bgr(np.asarray(photo))
+    w, h = int(size[0]), int(size[1])
+    ph, pw = img.shape[:2]
+    scale = rng.uniform(*zoom) * min(pw / w, ph / h)
+    ang = rng.uniform(-np.pi, np.pi)
+    cx, cy = rng.uniform(0.25, 0.75) * pw, rng.uniform(0.25, 0.75) * ph
+    c, s = np.cos(ang) * scale, np.sin(ang) * scale
+    # frame (x, y) → photo: the frame's centre lands on (cx, cy), turned and scaled.
+    m = np.array(
+        [[c, -s, cx - c * w / 2 + s * h / 2], [s, c, cy - s * w / 2 - c * h / 2]], dtype=np.float64
+    )
+    return cv2.warpAffine(
+        img, m, (w, h), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REFLECT
+    )
 
 
 def default_camera() -> CameraParams:

@@ -28,9 +28,12 @@ from __future__ import annotations
 
 from .patterns import MatchMode, Pattern
 from .smoothing import OneEuroPoseFilter
-from .tracker import MarkerPose, MarkerSpec, Tracker, TrackingResult
+from .specs import DEFAULT_MARKER_SIZE_MM, MarkerArg, MarkerSpec, marker_size_mm, parse_marker
+from .tracker import MarkerPose, Tracker, TrackingResult
 
 __all__ = [
+    "DEFAULT_MARKER_SIZE_MM",
+    "MarkerArg",
     "MarkerPose",
     "MarkerSpec",
     "MatchMode",
@@ -38,4 +41,6 @@ __all__ = [
     "Pattern",
     "Tracker",
     "TrackingResult",
+    "marker_size_mm",
+    "parse_marker",
 ]

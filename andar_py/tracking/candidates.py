@@ -35,6 +35,7 @@ screen-clockwise order (y down); which corner comes first is decided by pattern 
 from __future__ import annotations
 
 import enum
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -56,6 +57,7 @@ if TYPE_CHECKING:
     from ..camera import CameraParams
 
 __all__ = [
+    "ANDAR_THRESHOLD",
     "DEFAULT_THRESHOLD",
     "MAX_CANDIDATES",
     "MIN_AREA_PX",
@@ -78,7 +80,10 @@ __all__ = [
     "refine_quad",
 ]
 
-DEFAULT_THRESHOLD = 100  # grey level; AndAR's fixed `thresh` (AR_DEFAULT_LABELING_THRESH)
+ANDAR_THRESHOLD = 100  # grey level; AndAR's fixed `thresh` (AR_DEFAULT_LABELING_THRESH)
+# The default binarisation: the local mean follows dim rooms, over-exposure and lighting
+# gradients, where AndAR's fixed 100 goes blind (benchmarks/test_tracking.py measures both).
+DEFAULT_THRESHOLD = "adaptive"
 MIN_AREA_PX = 100.0  # px², smallest quad kept (a 10×10 px marker)
 MAX_AREA_FRACTION = 0.95  # of the image area, largest quad kept
 MAX_CANDIDATES = 30  # quads refined per frame (AR_SQUARE_MAX)
@@ -165,9 +170,9 @@ def binarize(
     ----------
     gray : (H, W) uint8
     threshold : int, "otsu" or "adaptive"
-        Fixed grey level (AndAR: 100), Otsu's level for the frame, or a local-mean threshold
-        (pixels ``ADAPTIVE_BIAS`` below the mean of a window ``ADAPTIVE_WINDOW_FRACTION`` of the
-        shorter side).
+        Fixed grey level (AndAR: ``ANDAR_THRESHOLD`` = 100), Otsu's level for the frame, or a
+        local-mean threshold (the default: pixels ``ADAPTIVE_BIAS`` below the mean of a window
+        ``ADAPTIVE_WINDOW_FRACTION`` of the shorter side).
 
     Returns
     -------
@@ -299,6 +304,15 @@ def _inside_frame(c: np.ndarray, w: int, h: int) -> bool:
     return x > m and y > m and x + bw < w - m and y + bh < h - m
 
 
+def _concentric(hole: np.ndarray, parent: np.ndarray, parent_area: float) -> bool:
+    """The bounding boxes of ``hole`` and ``parent`` share their centre (to 10 % of the side)."""
+    x, y, bw, bh = cv2.boundingRect(hole)
+    px, py, pw, ph = cv2.boundingRect(parent)
+    dx = (x + 0.5 * bw) - (px + 0.5 * pw)
+    dy = (y + 0.5 * bh) - (py + 0.5 * ph)
+    return bool(math.hypot(dx, dy) < 0.1 * math.sqrt(parent_area))
+
+
 def find_quads(
     mask: np.ndarray,
     *,
@@ -361,10 +375,13 @@ def find_quads(
         area = float(cv2.contourArea(c))
         parent = int(hier[i, 3])
         if parent in outer_ok:
-            # A marker's own interior (a quarter of its area) adds nothing; a parent holding a
-            # differently sized quad hole is several touching markers merged into one outline.
-            ratio = area / max(float(cv2.contourArea(contours[parent])), 1.0)
-            if 0.16 <= ratio <= 0.40:
+            # A marker's own interior (a quarter of its area) adds nothing, nor does the hole
+            # of a local-mean threshold's ring (a thick border is dark only near its edges: a
+            # concentric hole of any size). A parent holding an off-centre quad hole is
+            # several touching markers merged into one outline.
+            parent_area = max(float(cv2.contourArea(contours[parent])), 1.0)
+            ratio = area / parent_area
+            if 0.16 <= ratio <= 0.40 or _concentric(c, contours[parent], parent_area):
                 continue
         if not lo <= area * inner_scale <= hi or lens[i] > MAX_OUTLINE_PER_SQRT_AREA * np.sqrt(
             area

@@ -33,9 +33,12 @@ from typing import TYPE_CHECKING, Any
 import cv2
 import numpy as np
 
+from .. import limits
 from ..errors import ConfigError, TrackingError
 from ..geometry import gl_column_major, modelview_from_pose
 from . import candidates as _cand
+from ._posemath import _project_ideal, _rms
+from .lens import as_lens
 from .patterns import (
     BORDER_FRACTION,
     DEFAULT_MATCH_MODE,
@@ -46,8 +49,17 @@ from .patterns import (
     interior_grid,
     normalize_samples,
 )
-from .pose import DEFAULT_ESTIMATOR, ESTIMATORS, estimate_pose
+from .pose import (
+    DEFAULT_ESTIMATOR,
+    ESTIMATORS,
+    PoseMethod,
+    _as_previous,
+    solve_ideal,
+)
+from .pose import marker_points as _cand_marker_points
+from .screen import screen_quads
 from .smoothing import OneEuroPoseFilter
+from .specs import MarkerSpec
 
 if TYPE_CHECKING:
     from ..camera import CameraParams
@@ -72,41 +84,6 @@ _ALIGN_UP = 4  # template upsampling for the alignment
 
 
 # ---------------------------------------------------------------------- value objects
-@dataclass(frozen=True)
-class MarkerSpec:
-    """A marker to track.
-
-    Parameters
-    ----------
-    name : str
-        Its name in results and JSON.
-    pattern : Pattern
-        The template of its interior.
-    size_mm : float
-        Side of the whole square (black border included), mm; AndAR's samples use 80.
-    """
-
-    name: str
-    pattern: Pattern
-    size_mm: float = 80.0
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or not self.name:
-            raise ConfigError(f"marker name must be a non-empty string, got {self.name!r}")
-        if not isinstance(self.pattern, Pattern):
-            raise ConfigError(
-                f"marker {self.name!r}: pattern must be a Pattern, "
-                f"got {type(self.pattern).__name__}"
-            )
-        try:
-            size = float(self.size_mm)
-        except (TypeError, ValueError):
-            size = math.nan
-        if not (math.isfinite(size) and size > 0):
-            raise ConfigError(f"marker {self.name!r}: size_mm must be > 0, got {self.size_mm!r}")
-        object.__setattr__(self, "size_mm", size)
-
-
 @dataclass(frozen=True)
 class MarkerPose:
     """One tracked marker.
@@ -254,7 +231,14 @@ class Tracker:
         Seed each marker's pose with its previous frame's (``arGetTransMatCont``); resolves the
         planar ambiguity by agreement with the previous pose. Reset with :meth:`reset`.
     threshold : int, "otsu" or "adaptive"
-        Binarisation (AndAR: fixed 100).
+        Binarisation. The default, ``"adaptive"`` (a local mean, ARToolKit5's
+        ``AR_LABELING_THRESH_MODE_AUTO_ADAPTIVE``), finds markers in dim rooms, over-exposed
+        frames and under strong lighting gradients; ``100`` is AndAR's fixed threshold.
+    detect_scale : int, optional
+        Search the squares in the frame shrunk by this factor (1: full size; 2: half, as
+        ARToolKit's ``AR_IMAGE_PROC_IN_HALF``); corners are always refined in the full frame.
+        Default: 2 for frames at least 480 px high and wide, else 1
+        (:func:`~.candidates.auto_detect_scale`).
     subpixel : bool
         Refine the sides from grey profiles (else ``arGetLine``'s contour-pixel lines).
     match_mode : MatchMode or {"gray", "color"}
@@ -262,7 +246,8 @@ class Tracker:
     min_confidence : float
         Matches below this are dropped (ARToolKit: 0.5).
     max_candidates : int
-        Squares examined per frame, largest first (ARToolKit: 30).
+        Squares refined per frame (ARToolKit: 30), those whose coarse pattern score is best
+        first; every square is screened before (:mod:`~andar_py.tracking.screen`).
     min_area : float
         px², smallest square examined.
     smoothing : OneEuroPoseFilter, optional
@@ -278,6 +263,7 @@ class Tracker:
         estimator: str = DEFAULT_ESTIMATOR,
         continuous: bool = False,
         threshold: int | str | _cand.ThresholdMode = _cand.DEFAULT_THRESHOLD,
+        detect_scale: int | None = None,
         subpixel: bool = True,
         match_mode: MatchMode | str = DEFAULT_MATCH_MODE,
         min_confidence: float = MIN_CONFIDENCE,
@@ -290,6 +276,7 @@ class Tracker:
                 raise ConfigError(
                     f"camera must be a CameraParams, got {type(camera).__name__} (no {attr!r})"
                 )
+        _check_camera_size(camera)
         self.camera = camera
         if isinstance(specs, MarkerSpec):
             raise ConfigError(
@@ -316,6 +303,7 @@ class Tracker:
         self.estimator = estimator
         self.continuous = bool(continuous)
         self.threshold = _cand.parse_threshold(threshold)
+        self.detect_scale = _cand.parse_detect_scale(detect_scale)
         self.subpixel = bool(subpixel)
         self.match_mode = _mode(match_mode)
         try:
@@ -337,7 +325,7 @@ class Tracker:
         if not (math.isfinite(ma) and ma >= 16.0):
             raise ConfigError(f"min_area must be >= 16 px², got {min_area!r}")
         self.min_area = ma
-        self._lens = _cand.as_lens(camera)
+        self._lens = as_lens(camera)
         if self._lens.distorted:
             self._lens.table()  # built here, once per camera, not inside the first frame's time
         # Templates grouped by resolution: (rows = spec × orientation) matrices.
@@ -349,6 +337,11 @@ class Tracker:
         self._grids = {
             res: interior_grid(res, BORDER_FRACTION, SAMPLE_SUPERSAMPLE).reshape(-1, 2)
             for res in self._groups
+        }
+        # Grey templates per resolution for the coarse screen (whatever the match mode).
+        self._screen_templates = {
+            res: np.concatenate([self.specs[i].pattern.templates(MatchMode.GRAY) for i in idx])
+            for res, (_, idx) in self._groups.items()
         }
         if smoothing is not None and not isinstance(smoothing, OneEuroPoseFilter):
             raise ConfigError(
@@ -500,14 +493,7 @@ class Tracker:
         markers: list[MarkerPose] = []
         found: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         if self.specs:
-            cands = _cand.find_candidates(
-                gray,
-                self._lens,
-                threshold=self.threshold,
-                min_area=self.min_area,
-                max_candidates=self.max_candidates,
-                subpixel=self.subpixel,
-            )
+            cands = self._candidates(gray)
             if cands:
                 markers = self._identify_and_pose(gray, bgr, cands, found)
         if self.continuous:
@@ -521,6 +507,32 @@ class Tracker:
         self._frames += 1
         ms = (time.perf_counter() - t0) * 1e3
         return TrackingResult(tuple(markers), w, h, ms, self.camera)
+
+    def _candidates(self, gray: np.ndarray) -> list[_cand.Candidate]:
+        """Squares of the frame that pass the screen, refined, best coarse score first."""
+        h, w = gray.shape
+        scale = self.detect_scale or _cand.auto_detect_scale(w, h)
+        mask = _cand.binarize(_cand.detection_image(gray, scale), self.threshold)
+        quads = _cand.find_quads(mask, min_area=self.min_area, scale=scale)
+        if not quads:
+            return []
+        verdict = screen_quads(
+            gray,
+            [_cand.coarse_corners(q) for q in quads],
+            self._screen_templates,
+            grey_interior=self.match_mode is not MatchMode.COLOR,
+        )
+        gf = gray.astype(np.float32) if self.subpixel else None
+        out: list[_cand.Candidate] = []
+        for i in verdict.order():
+            if len(out) >= self.max_candidates:
+                break
+            cand = _cand.refine_quad(
+                quads[i], self._lens, gf, min_area=self.min_area, frame_size=(w, h)
+            )
+            if cand is not None and not _cand.duplicate(cand, out):
+                out.append(cand)
+        return out
 
     def _smooth(self, mk: MarkerPose, t_s: float) -> MarkerPose:
         assert self.smoothing is not None
@@ -595,7 +607,7 @@ class Tracker:
             # Block j matched: the printed top-left is candidate corner (4 - j) % 4.
             order4 = [(4 - j) % 4, (5 - j) % 4, (6 - j) % 4, (7 - j) % 4]
             corners = cand.corners[order4]
-            pose = self._pose(corners, spec, self._previous.get(spec.name))
+            pose = self._pose(corners, cand.ideal[order4], spec, self._previous.get(spec.name))
             if pose is None:
                 continue
             rot, tr, err = pose
@@ -614,20 +626,42 @@ class Tracker:
     def _pose(
         self,
         corners: np.ndarray,
+        ideal: np.ndarray,
         spec: MarkerSpec,
         previous: tuple[np.ndarray, np.ndarray] | None,
     ) -> tuple[np.ndarray, np.ndarray, float] | None:
-        prev = previous if self.continuous else None
+        """Pose of one identified candidate: ``(rotation, translation, RMS error px)``.
+
+        The same solution as :func:`~.pose.estimate_pose` (``solve_ideal``), from the ideal
+        corners the candidate already has (no second undistortion); the error is measured in
+        observed pixels through the lens.
+        """
+        prev = _as_previous(previous) if self.continuous and previous is not None else None
+        method = PoseMethod(self.estimator)
         try:
-            est = estimate_pose(
-                corners, self.camera, spec.size_mm, method=self.estimator, previous=prev
-            )
+            with np.errstate(all="ignore"):
+                cands, k = solve_ideal(ideal, self.camera.K, spec.size_mm, method, prev)
+                rot, tr, ideal_err = cands[k]
+                X = _cand_marker_points(spec.size_mm)
+                err = _rms(
+                    self._lens.to_observed(_project_ideal(self.camera.K, rot, tr, X)), corners
+                )
         except (TrackingError, np.linalg.LinAlgError, FloatingPointError, ArithmeticError):
             # Degenerate corners (edge-on, mirrored): no pose, not a crash.
             return None
-        rot = np.asarray(est.rotation, dtype=np.float64)
-        tr = np.asarray(est.translation, dtype=np.float64).reshape(3)
-        return rot, tr, float(est.error_px)
+        return rot, tr, float(err if math.isfinite(err) else ideal_err)
+
+
+def _check_camera_size(camera: CameraParams) -> None:
+    """Refuse camera models past the frame limits before any table is built for them."""
+    w, h = int(camera.width), int(camera.height)
+    if max(w, h) > limits.MAX_FRAME_SIDE_PX or w * h > limits.MAX_FRAME_PIXELS:
+        raise ConfigError(
+            f"camera is {w}x{h}, larger than any frame andar_py reads "
+            f"(andar_py.limits.MAX_FRAME_SIDE_PX = {limits.MAX_FRAME_SIDE_PX}, MAX_FRAME_PIXELS "
+            f"= {limits.MAX_FRAME_PIXELS}); use camera.resized(width, height) for your frames",
+            value=f"{w}x{h}",
+        )
 
 
 def _modelview(rot: np.ndarray, tr: np.ndarray) -> np.ndarray:
