@@ -90,12 +90,17 @@ MAX_CANDIDATES = 30  # quads refined per frame (AR_SQUARE_MAX)
 FRAME_MARGIN_PX = 1  # a region reaching this close to the image edge is cut off (arDetectMarker2)
 VERTEX_TOLERANCE = 1.0 / 75.0  # check_square: squared chord distance <= area · this
 CHAMFER_MAX = 0.35  # a 5th side shorter than this × mean side is a cut-off corner
-ADAPTIVE_BIAS = 7  # grey levels below the local mean that count as dark (AR5 bias -7)
+# Grey levels below the local mean that count as dark. ARToolKit5's adaptive mode uses 7; 12
+# leaves a wood grain's or a noisy sensor's texture (a few levels) out of the mask, which
+# halves the outlines of a cluttered frame, while a marker's border stays 60+ levels darker
+# than its paper even at 30 % of the light (benchmarks/test_tracking.py).
+ADAPTIVE_BIAS = 12
 ADAPTIVE_WINDOW_FRACTION = 1.0 / 8.0  # local-mean window, × the shorter image side
 # A quad of area A has a perimeter of at least 4 sqrt(A); an outline much longer than that
-# (a torn, textured blob) cannot be a marker's square: 8-connected chains of a square seen at
-# up to ~80° of tilt stay under 9 sqrt(A) points.
-MAX_OUTLINE_PER_SQRT_AREA = 9.0
+# (a torn, textured blob) cannot be a marker's square. A square seen at 80° of tilt is a
+# 1:5.8 quad, perimeter 5.6 sqrt(A), and an 8-connected chain has at most one point per pixel
+# of perimeter (the benchmark's markers, 0-70°, stay under 4.3).
+MAX_OUTLINE_PER_SQRT_AREA = 6.0
 MAX_DETECT_SCALE = 4  # largest shrink factor of the detection image
 HALF_SCALE_MIN_SIDE_PX = 480  # frames at least this tall (and wide) are labelled at half size
 MIN_CANDIDATE_AREA_FRACTION = 0.5  # of min_area: a refined quad smaller than this is dropped
@@ -278,20 +283,20 @@ def _polygon_sides(contour: np.ndarray, area: float) -> np.ndarray | None:
     idx = hit.argmax(axis=0)
     order = np.argsort(idx)
     idx = idx[order]
-    verts = verts[order]
     n = len(pts)
     if k == 5:
-        seg = np.linalg.norm(np.roll(verts, -1, axis=0) - verts, axis=1)
+        verts = verts[order]
+        seg = np.hypot(*(verts[[1, 2, 3, 4, 0]] - verts).T)
         s = int(np.argmin(seg))
         if seg[s] > CHAMFER_MAX * seg.mean():
             return None
         # Drop side s (vertex s → s+1): the four remaining sides are the long ones.
         keep = [(i % 5) for i in range(s + 1, s + 5)]
         starts = idx[keep]
-        ends = np.array([idx[(i + 1) % 5] for i in keep])
+        ends = idx[[(i + 1) % 5 for i in keep]]
     else:
         starts = idx
-        ends = np.roll(idx, -1)
+        ends = idx[[1, 2, 3, 0]]
     ends = np.where(ends <= starts, ends + n, ends)
     if np.any(ends - starts < 3):
         return None
@@ -408,8 +413,12 @@ def coarse_corners(quad: Quad) -> np.ndarray | None:
     """
     pts = quad.points()
     n = len(pts)
-    a = pts[quad.sides[:, 0] % n]
-    b = pts[quad.sides[:, 1] % n]
+    start = quad.sides[:, 0] % n
+    end = quad.sides[:, 1] % n
+    if np.array_equal(end, np.roll(start, -1)):  # four sides meeting at their vertices
+        corners = pts[start]
+        return outer_from_inner(corners) if quad.inner else corners
+    a, b = pts[start], pts[end]
     ones = np.ones((4, 1))
     lines = np.cross(np.hstack([a, ones]), np.hstack([b, ones]))  # homogeneous chords
     norm = np.hypot(lines[:, 0], lines[:, 1])

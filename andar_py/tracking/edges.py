@@ -15,7 +15,6 @@ Conventions: image origin top-left, x right, y down, pixel centres at integers; 
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import cv2
@@ -43,41 +42,34 @@ EDGE_MIN_STEP = 4.0  # grey levels per EDGE_STEP_PX: weaker profiles carry no ed
 EDGE_SAMPLES_MAX = 48  # profiles per side
 
 
-def _median(x: np.ndarray) -> float:
-    """Median of a 1-D array (``np.partition``: a tenth of ``np.median``'s overhead)."""
-    n = len(x)
-    if n == 0:
-        return math.nan
-    h = n // 2
-    if n % 2:
-        return float(np.partition(x, h)[h])
-    p = np.partition(x, [h - 1, h])
-    return 0.5 * float(p[h - 1] + p[h])
+def _masked_median(v: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Row medians of ``v`` (S, K) over the ``valid`` entries, (S,) float64 (NaN if none)."""
+    n = valid.sum(axis=1)
+    srt = np.sort(np.where(valid, v, np.inf), axis=1)
+    lo = np.maximum((n - 1) // 2, 0)[:, None]
+    hi = np.maximum(n // 2, 0)[:, None]
+    m = 0.5 * (np.take_along_axis(srt, lo, 1) + np.take_along_axis(srt, hi, 1))[:, 0]
+    return np.where(n > 0, m, np.nan)
 
 
-def _pca_line(pts: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
-    """Line ``(a, b, c)``, ``a² + b² = 1``, ``a x + b y + c = 0``, by principal axis.
+def _pca_lines(pts: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Principal-axis lines of S point sets at once: pts (S, K, 2), weights (S, K) → (S, 3).
 
-    Port of the fit in ``arGetLine`` (``arMatrixPCA``); the 2×2 eigenvector in closed form: the
-    principal axis of ``[[sxx, sxy], [sxy, syy]]`` is at ``atan2(2 sxy, sxx - syy) / 2``.
+    ``arMatrixPCA``'s fit in closed form: the principal axis of ``[[sxx, sxy], [sxy, syy]]``
+    is at ``atan2(2 sxy, sxx - syy) / 2``. Rows without weight give NaN.
     """
-    if weights is None:
-        mean = pts.mean(axis=0)
-        d = pts - mean
-        sxx = float(np.dot(d[:, 0], d[:, 0]))
-        syy = float(np.dot(d[:, 1], d[:, 1]))
-        sxy = float(np.dot(d[:, 0], d[:, 1]))
-    else:
-        wsum = weights.sum()
-        mean = (weights[:, None] * pts).sum(axis=0) / wsum
-        d = pts - mean
-        sxx = float(np.dot(weights * d[:, 0], d[:, 0]))
-        syy = float(np.dot(weights * d[:, 1], d[:, 1]))
-        sxy = float(np.dot(weights * d[:, 0], d[:, 1]))
-    theta = 0.5 * math.atan2(2.0 * sxy, sxx - syy)
-    dx, dy = math.cos(theta), math.sin(theta)
-    a, b = dy, -dx
-    return np.array([a, b, -(a * mean[0] + b * mean[1])])
+    w = weights.astype(np.float64)
+    wsum = w.sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.einsum("sk,skd->sd", w, pts) / wsum[:, None]
+    d = pts - mean[:, None, :]
+    wx, wy = w * d[..., 0], w * d[..., 1]
+    sxx = np.einsum("sk,sk->s", wx, d[..., 0])
+    syy = np.einsum("sk,sk->s", wy, d[..., 1])
+    sxy = np.einsum("sk,sk->s", wx, d[..., 1])
+    theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
+    a, b = np.sin(theta), -np.cos(theta)
+    return np.stack([a, b, -(a * mean[:, 0] + b * mean[:, 1])], axis=1)
 
 
 def intersect_lines(lines: np.ndarray) -> np.ndarray | None:
@@ -126,40 +118,44 @@ def side_lines(
         ``(a, b, c)`` with ``a x + b y + c = 0`` in ideal pixels, unit normals.
     """
     n = len(points)
-    chunks = []
-    for s, e in sides:
-        m = int(e - s + 1)
+    idx = []
+    for st, en in sides:
+        m = int(en - st + 1)
         drop = int((m + 1) * LINE_END_DROP + 0.5)
-        lo, hi = int(s) + drop, int(e) - drop
+        lo, hi = int(st) + drop, int(en) - drop
         if hi - lo < 1:
-            lo, hi = int(s), int(e)
-        chunks.append(np.arange(lo, hi + 1) % n)
-    counts = [len(c) for c in chunks]
-    ideal = as_lens(camera).to_ideal(points[np.concatenate(chunks)])
-    lines = np.empty((4, 3))
-    start = 0
-    for k, cnt in enumerate(counts):
-        lines[k] = _robust_line(ideal[start : start + cnt])
-        start += cnt
-    return lines
+            lo, hi = int(st), int(en)
+        idx.append((lo, hi - lo + 1))
+    counts = np.array([c for _, c in idx])
+    kmax = int(counts.max())
+    steps = np.arange(kmax)
+    valid = steps[None, :] < counts[:, None]
+    chain = (np.array([lo for lo, _ in idx])[:, None] + np.minimum(steps, counts[:, None] - 1)) % n
+    ideal = as_lens(camera).to_ideal(points[chain.ravel()]).reshape(4, kmax, 2)
+    return _robust_lines(ideal, valid)
 
 
-def _robust_line(pts: np.ndarray) -> np.ndarray:
-    """PCA line refitted without points over ``max(1 px, 3 robust sigmas)`` away, 3 rounds.
+def _robust_lines(pts: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Principal-axis lines refitted without points over ``max(1 px, 3 robust sigmas)`` away,
+    up to 3 rounds per side: pts (4, K, 2), valid (4, K) → (4, 3).
 
     ``arGetLine`` fits every point; a corner eaten by glare bends the chain's end into an arc
-    that would tilt the line, so such points are dropped here.
+    that would tilt the line, so such points are dropped here. A side stops when a round
+    changes nothing or would keep fewer than ``max(4, n // 3)`` points.
     """
-    line = _pca_line(pts)
-    keep = np.ones(len(pts), dtype=bool)
+    line = _pca_lines(pts, valid)
+    keep = valid.copy()
+    active = np.ones(len(pts), dtype=bool)
+    need = np.maximum(4, valid.sum(axis=1) // 3)
     for _ in range(3):
-        res = np.abs(pts @ line[:2] + line[2])
-        mad = _median(res[keep])
-        new_keep = res <= max(1.0, 3.0 * 1.4826 * mad)
-        if new_keep.sum() < max(4, len(pts) // 3) or np.array_equal(new_keep, keep):
+        res = np.abs(np.einsum("skd,sd->sk", pts, line[:, :2]) + line[:, 2:3])
+        mad = _masked_median(res, keep)
+        new_keep = valid & (res <= np.maximum(1.0, 3.0 * 1.4826 * mad)[:, None])
+        active &= (new_keep.sum(axis=1) >= need) & np.any(new_keep != keep, axis=1)
+        if not active.any():
             break
-        keep = new_keep
-        line = _pca_line(pts[keep])
+        keep = np.where(active[:, None], new_keep, keep)
+        line = np.where(active[:, None], _pca_lines(pts, keep), line)
     return line
 
 
@@ -212,11 +208,8 @@ def refine_edges(
     k = np.clip((length / 2.0).astype(int), 6, EDGE_SAMPLES_MAX)
     kmax = int(k.max())
     # (4, kmax) positions along each side, 12 %..88 % of its length, padded with the last one.
-    frac = np.empty((4, kmax))
-    for i in range(4):
-        f = np.linspace(0.12, 0.88, int(k[i]))
-        frac[i, : k[i]] = f
-        frac[i, k[i] :] = f[-1]
+    steps = np.arange(kmax)
+    frac = 0.12 + 0.76 * np.minimum(steps[None, :], k[:, None] - 1) / (k[:, None] - 1)
     base = a[:, None, :] + frac[..., None] * d[:, None, :]  # (4, kmax, 2)
     pts = base[:, :, None, :] + offsets[None, None, :, None] * normal[:, None, None, :]
     flat = pts.reshape(-1, 2)
@@ -236,21 +229,19 @@ def refine_edges(
     wsum = wgt.sum(axis=2)
     safe = np.where(wsum > 0, wsum, 1.0)
     shift = (wgt * mids).sum(axis=2) / safe
-    lines = np.empty((4, 3))
-    for i in range(4):
-        ki = int(k[i])
-        pk = peak[i, :ki]
-        good = (pk >= EDGE_MIN_STEP) & (pk >= 0.4 * _median(pk)) & (wsum[i, :ki] > 0)
-        if good.sum() < 4:
-            return None
-        p = base[i, :ki][good] + shift[i, :ki][good, None] * normal[i]
-        line = _pca_line(p)
-        res = p @ line[:2] + line[2]
-        mad = _median(np.abs(res - _median(res)))
-        keep = np.abs(res) <= max(3.0 * 1.4826 * mad, 0.25)
-        if keep.sum() >= 4 and not keep.all():
-            line = _pca_line(p[keep])
-        lines[i] = line
+    valid = steps[None, :] < k[:, None]
+    med = _masked_median(peak, valid)
+    good = valid & (peak >= EDGE_MIN_STEP) & (peak >= 0.4 * med[:, None]) & (wsum > 0)
+    if np.any(good.sum(axis=1) < 4):
+        return None
+    p = base + shift[..., None] * normal[:, None, :]  # (4, kmax, 2) edge points
+    lines = _pca_lines(p, good)
+    res = np.einsum("skd,sd->sk", p, lines[:, :2]) + lines[:, 2:3]
+    mad = _masked_median(np.abs(res - _masked_median(res, good)[:, None]), good)
+    keep = good & (np.abs(res) <= np.maximum(3.0 * 1.4826 * mad, 0.25)[:, None])
+    refit = (keep.sum(axis=1) >= 4) & (keep.sum(axis=1) < good.sum(axis=1))
+    if refit.any():
+        lines = np.where(refit[:, None], _pca_lines(p, keep), lines)
     return lines
 
 

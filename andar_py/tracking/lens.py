@@ -82,27 +82,14 @@ class Lens:
             return p
         assert self.camera is not None
         lut = self.table()
-        s = self.step
-        h, w = lut.shape[:2]
-        q = p / s
-        inside = (q[:, 0] >= 0) & (q[:, 1] >= 0) & (q[:, 0] <= w - 1) & (q[:, 1] <= h - 1)
-        out = np.empty_like(p)
-        if inside.any():
-            qi = q[inside]
-            if s == 1 and np.all(qi == np.round(qi)):
-                ii = qi.astype(np.int64)
-                out[inside] = lut[ii[:, 1], ii[:, 0]]
-            else:  # bilinear in float64 (cv2.remap would round positions to 1/32 px)
-                x0 = np.minimum(np.floor(qi[:, 0]).astype(np.int64), w - 2)
-                y0 = np.minimum(np.floor(qi[:, 1]).astype(np.int64), h - 2)
-                fx = (qi[:, 0] - x0)[:, None]
-                fy = (qi[:, 1] - y0)[:, None]
-                top = lut[y0, x0] * (1 - fx) + lut[y0, x0 + 1] * fx
-                bot = lut[y0 + 1, x0] * (1 - fx) + lut[y0 + 1, x0 + 1] * fx
-                out[inside] = top * (1 - fy) + bot * fy
-        if not inside.all():
-            out[~inside] = self.camera.observed_to_ideal(p[~inside])
-        return out
+        q = p / self.step
+        if self.step == 1 and np.all(q == np.round(q)):
+            h, w = lut.shape[:2]
+            inside = (q[:, 0] >= 0) & (q[:, 1] >= 0) & (q[:, 0] <= w - 1) & (q[:, 1] <= h - 1)
+            if inside.all():
+                ii = q.astype(np.int64)
+                return lut[ii[:, 1], ii[:, 0]]
+        return _lookup(lut, q, p, self.camera.observed_to_ideal)
 
     def to_observed(self, pts: np.ndarray) -> np.ndarray:
         """(N, 2) ideal px → (N, 2) float64 observed px (closed form)."""
@@ -111,6 +98,26 @@ class Lens:
             return p
         assert self.camera is not None
         return np.asarray(self.camera.ideal_to_observed(p), dtype=np.float64)
+
+
+def _lookup(table: np.ndarray, q: np.ndarray, p: np.ndarray, exact) -> np.ndarray:
+    """Bilinear interpolation of ``table`` (h, w, 2) at grid positions ``q`` (N, 2), in
+    float64 (``cv2.remap`` would round positions to 1/32 px); ``exact(p)`` off the table."""
+    h, w = table.shape[:2]
+    inside = (q[:, 0] >= 0) & (q[:, 1] >= 0) & (q[:, 0] <= w - 1) & (q[:, 1] <= h - 1)
+    out = np.empty_like(p)
+    if inside.any():
+        qi = q[inside]
+        x0 = np.minimum(qi[:, 0].astype(np.int64), w - 2)
+        y0 = np.minimum(qi[:, 1].astype(np.int64), h - 2)
+        fx = (qi[:, 0] - x0)[:, None]
+        fy = (qi[:, 1] - y0)[:, None]
+        top = table[y0, x0] * (1 - fx) + table[y0, x0 + 1] * fx
+        bot = table[y0 + 1, x0] * (1 - fx) + table[y0 + 1, x0 + 1] * fx
+        out[inside] = top * (1 - fy) + bot * fy
+    if not inside.all():
+        out[~inside] = exact(p[~inside])
+    return out
 
 
 def _has_distortion(camera: CameraParams | None) -> bool:

@@ -86,6 +86,10 @@ LM_TOL_PX = 1e-8  # stop when the RMS error improves by less than this (px)
 # reprojection error than the best one, max(AMBIGUITY_SLACK_PX, AMBIGUITY_RATIO × best).
 AMBIGUITY_SLACK_PX = 1.0  # px RMS
 AMBIGUITY_RATIO = 1.0
+# A branch whose IPPE error exceeds SKIP_REFINE_RATIO × the best + SKIP_REFINE_SLACK_PX cannot
+# win after refinement (solve_ideal's refine_all=False skips refining it).
+SKIP_REFINE_RATIO = 1.5
+SKIP_REFINE_SLACK_PX = 0.25  # px RMS
 # Degeneracy guards
 MIN_TRIANGLE_AREA_PX2 = 1e-6  # px², each corner's triangle (its two neighbours)
 MIN_TRIANGLE_AREA_RATIO = 1e-7  # × squared perimeter of the quad
@@ -311,24 +315,29 @@ def _lm_refine(
 
 def _refine(
     K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, float]:
     """Levenberg–Marquardt refinement: OpenCV's ``solvePnPRefineLM`` (the same minimisation as
     :func:`_lm_refine`, checked against it in the tests, at a third of the cost), kept only
-    if it is finite and does not raise the error; otherwise :func:`_lm_refine`."""
+    if it is finite and does not raise the error; otherwise :func:`_lm_refine`.
+
+    Returns ``(rotation, translation, ideal RMS error px)``.
+    """
     import cv2
 
     start = _ideal_error(K, R, t, X, u)
     try:
         rvec, _ = cv2.Rodrigues(R)
         rv, tv = cv2.solvePnPRefineLM(X, u, K, None, rvec, t.reshape(3, 1).copy())
-        Rc, _ = cv2.Rodrigues(rv)
+        Rc, _ = cv2.Rodrigues(rv)  # orthonormal by construction (Rodrigues' formula)
         tc = tv.reshape(3)
     except cv2.error:
-        return _lm_refine(K, R, t, X, u)
-    if np.all(np.isfinite(Rc)) and np.all(np.isfinite(tc)):
-        if _ideal_error(K, Rc, tc, X, u) <= start:
-            return _orthonormalize(Rc), tc
-    return _lm_refine(K, R, t, X, u)
+        Rc = tc = None
+    if Rc is not None and np.all(np.isfinite(Rc)) and np.all(np.isfinite(tc)):
+        err = _ideal_error(K, Rc, tc, X, u)
+        if err <= start:
+            return Rc, tc, err
+    R2, t2 = _lm_refine(K, R, t, X, u)
+    return R2, t2, _ideal_error(K, R2, t2, X, u)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -481,6 +490,8 @@ def solve_ideal(
     size: float,
     method: PoseMethod,
     prev: tuple[np.ndarray, np.ndarray] | None = None,
+    *,
+    refine_all: bool = True,
 ) -> tuple[list[tuple[np.ndarray, np.ndarray, float]], int]:
     """The pose candidates of four **ideal** (undistorted) corners, and the chosen one.
 
@@ -498,6 +509,11 @@ def solve_ideal(
     method : PoseMethod
     prev : (rotation (3, 3), translation (3,)), optional
         Continuous mode's previous pose (validated).
+    refine_all : bool
+        ``ippe+lm``: refine both IPPE branches (True), or only those whose IPPE error is within
+        ``SKIP_REFINE_RATIO`` × the best + ``SKIP_REFINE_SLACK_PX`` (False: the tracker
+        without a previous pose; refinement lowers a branch's error by a few percent, so a
+        branch that far behind cannot win and stays unrefined in the list).
 
     Returns
     -------
@@ -513,23 +529,33 @@ def solve_ideal(
     """
     _check_corners(u)
     X = marker_points(size)
-    if method is PoseMethod.ARTOOLKIT:
-        raw = _solve_artoolkit(K, X, u, prev)
-    elif method is PoseMethod.IPPE:
-        raw = _solve_ippe(K, X, u, size)
-    else:
-        raw = [_refine(K, R, t, X, u) for R, t in _ippe_cv(K, X, u, size)]
+    if method is PoseMethod.IPPE_LM:
+        raw = [(R, t, _ideal_error(K, R, t, X, u)) for R, t in _ippe_cv(K, X, u, size)]
+        best = min(e for _, _, e in raw)
+        raw = [
+            _refine(K, R, t, X, u)
+            if refine_all or e <= SKIP_REFINE_RATIO * best + SKIP_REFINE_SLACK_PX
+            else (R, t, e)
+            for R, t, e in raw
+        ]
         if prev is not None:
             try:
                 t0 = _translation_lsq(K, prev[0], X, u)
                 raw.append(_refine(K, prev[0], t0, X, u))
             except TrackingError:
                 pass  # the previous rotation cannot explain these corners at all
-    cands = []
-    for R, t in raw:
-        e = _ideal_error(K, R, t, X, u)
-        if math.isfinite(e) and np.all(np.isfinite(R)) and np.all(np.isfinite(t)):
-            cands.append((R, t, e))
+    else:
+        solved = (
+            _solve_artoolkit(K, X, u, prev)
+            if method is PoseMethod.ARTOOLKIT
+            else _solve_ippe(K, X, u, size)
+        )
+        raw = [(R, t, _ideal_error(K, R, t, X, u)) for R, t in solved]
+    cands = [
+        (R, t, e)
+        for R, t, e in raw
+        if math.isfinite(e) and np.all(np.isfinite(R)) and np.all(np.isfinite(t))
+    ]
     if not cands:
         raise TrackingError(
             f"no finite pose with the marker in front of the camera for corners "

@@ -59,6 +59,7 @@ def _ring(offset: float) -> np.ndarray:
 
 
 _BAND = _ring(0.5 * BORDER_FRACTION)
+_DARK_INDEX = int(BORDER_DARK_QUANTILE / 100.0 * (len(_BAND) - 1))  # that quantile, sorted
 _SURROUND = _ring(-OUTSIDE_OFFSET)
 _UNIT = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
 
@@ -138,11 +139,12 @@ def screen_quads(
         borderMode=cv2.BORDER_REPLICATE,
     ).astype(np.float64)
     nb = len(_BAND)
-    band, surround = vals[:, :nb], vals[:, nb : 2 * nb]
-    b_med = np.median(band, axis=1)
-    s_med = np.median(surround, axis=1)
+    band = np.sort(vals[:, :nb], axis=1)
+    surround = np.sort(vals[:, nb : 2 * nb], axis=1)
+    b_med = 0.5 * (band[:, nb // 2 - 1] + band[:, nb // 2])
+    s_med = 0.5 * (surround[:, nb // 2 - 1] + surround[:, nb // 2])
     step = s_med - b_med
-    dark = np.percentile(band, BORDER_DARK_QUANTILE, axis=1) < 0.5 * (b_med + s_med)
+    dark = band[:, _DARK_INDEX] < 0.5 * (b_med + s_med)
     passed = front & (step >= MIN_BORDER_STEP) & dark
     best = np.full(len(live), -np.inf)
     start = 2 * nb

@@ -640,7 +640,9 @@ class Tracker:
         method = PoseMethod(self.estimator)
         try:
             with np.errstate(all="ignore"):
-                cands, k = solve_ideal(ideal, self.camera.K, spec.size_mm, method, prev)
+                cands, k = solve_ideal(
+                    ideal, self.camera.K, spec.size_mm, method, prev, refine_all=prev is not None
+                )
                 rot, tr, ideal_err = cands[k]
                 X = _cand_marker_points(spec.size_mm)
                 err = _rms(
