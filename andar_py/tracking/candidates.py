@@ -44,6 +44,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from .edges import (
+    EDGE_SEARCH_PX,
     intersect_lines,
     outer_from_inner,
     quad_area,
@@ -272,20 +273,19 @@ def _polygon_sides(contour: np.ndarray, area: float) -> np.ndarray | None:
     if not cv2.isContourConvex(approx):
         return None
     # Map polygon vertices back to contour indices (approxPolyDP keeps original points): one
-    # integer key per point, compared with all vertices at once.
-    pts = contour.reshape(-1, 2).astype(np.int64)
-    verts = approx.reshape(-1, 2).astype(np.int64)
-    keys = (pts[:, 0] << 32) | pts[:, 1]
-    vkeys = (verts[:, 0] << 32) | verts[:, 1]
+    # integer key per point, each (x, y) int32 pair viewed as one int64, compared with all
+    # vertices at once.
+    keys = np.ascontiguousarray(contour, dtype=np.int32).reshape(-1, 2).view(np.int64)[:, 0]
+    vkeys = np.ascontiguousarray(approx, dtype=np.int32).reshape(-1, 2).view(np.int64)[:, 0]
     hit = keys[:, None] == vkeys[None, :]
     if not hit.any(axis=0).all():  # pragma: no cover - approxPolyDP returns contour points
         return None
     idx = hit.argmax(axis=0)
     order = np.argsort(idx)
     idx = idx[order]
-    n = len(pts)
+    n = len(keys)
     if k == 5:
-        verts = verts[order]
+        verts = approx.reshape(-1, 2)[order].astype(np.float64)
         seg = np.hypot(*(verts[[1, 2, 3, 4, 0]] - verts).T)
         s = int(np.argmin(seg))
         if seg[s] > CHAMFER_MAX * seg.mean():
@@ -443,6 +443,22 @@ def fit_side_lines(quad: Quad, camera: CameraParams | Lens | None = None) -> np.
     return side_lines(quad.points(), quad.sides, camera)
 
 
+def _refine_crop(gray: np.ndarray, quad: Quad) -> tuple[np.ndarray, tuple[int, int]]:
+    """The frame as float32 for :func:`refine_edges`: as is when it already is float32, else
+    the crop around the quad's outline that its profiles can reach (converting the whole
+    frame would cost more than the refinement)."""
+    if gray.dtype == np.float32:
+        return gray, (0, 0)
+    s = quad.scale
+    lo = quad.contour.min(axis=0) * s
+    hi = quad.contour.max(axis=0) * s + s
+    pad = int(np.ceil(EDGE_SEARCH_PX * 2 + 2 * s + 2))
+    x0, y0 = (max(0, int(v) - pad) for v in lo)
+    x1 = min(gray.shape[1], int(hi[0]) + pad)
+    y1 = min(gray.shape[0], int(hi[1]) + pad)
+    return gray[y0:y1, x0:x1].astype(np.float32), (x0, y0)
+
+
 def refine_quad(
     quad: Quad,
     lens: Lens,
@@ -458,9 +474,9 @@ def refine_quad(
     quad : Quad
     lens : Lens
         The camera's lens (lines are fitted in its ideal pixels).
-    gray_f32 : (H, W) float32 or None
-        The full frame for subpixel refinement (:func:`~.edges.refine_edges`); None: the
-        contour lines only (``arGetLine``).
+    gray_f32 : (H, W) float32 or uint8, or None
+        The full frame for subpixel refinement (:func:`~.edges.refine_edges`; uint8 is
+        converted around the quad only); None: the contour lines only (``arGetLine``).
     min_area : float
         px²; a refined quad under half of it is dropped.
     frame_size : (width, height)
@@ -476,7 +492,8 @@ def refine_quad(
     if corners is None:
         return None
     if gray_f32 is not None:
-        refined = refine_edges(gray_f32, corners, lens, light_outside=not quad.inner)
+        image, origin = _refine_crop(gray_f32, quad)
+        refined = refine_edges(image, corners, lens, light_outside=not quad.inner, origin=origin)
         if refined is not None:
             better = intersect_lines(refined)
             # A shrunk detection image puts the contour lines up to ~scale px off.

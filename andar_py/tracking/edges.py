@@ -166,6 +166,7 @@ def refine_edges(
     *,
     light_outside: bool = True,
     search_px: float = EDGE_SEARCH_PX,
+    origin: tuple[float, float] = (0.0, 0.0),
 ) -> np.ndarray | None:
     """Subpixel side lines from grey profiles across each side.
 
@@ -179,11 +180,15 @@ def refine_edges(
     Parameters
     ----------
     gray : (H, W) float32
-        The frame.
+        The frame, or a crop of it (``origin``).
     corners : (4, 2) float64
         Current corners in ideal pixels, cyclic order.
     light_outside : bool
         True for a marker's outer outline (dark inside), False for a border's inner edge.
+    search_px : float
+        Half-length of the profiles, px (shortened on small quads).
+    origin : (x, y)
+        Frame pixel of ``gray[0, 0]`` when ``gray`` is a crop of the frame.
 
     Returns
     -------
@@ -211,11 +216,17 @@ def refine_edges(
     steps = np.arange(kmax)
     frac = 0.12 + 0.76 * np.minimum(steps[None, :], k[:, None] - 1) / (k[:, None] - 1)
     base = a[:, None, :] + frac[..., None] * d[:, None, :]  # (4, kmax, 2)
-    pts = base[:, :, None, :] + offsets[None, None, :, None] * normal[:, None, None, :]
-    flat = pts.reshape(-1, 2)
-    obs = as_lens(camera).to_observed(flat)
-    mx = obs[:, 0].astype(np.float32).reshape(-1, 1)
-    my = obs[:, 1].astype(np.float32).reshape(-1, 1)
+    # Each profile's samples, mapped through the lens: the distortion is smooth over a few
+    # pixels, so each profile is distorted at its ends and middle only and the samples between
+    # are placed by quadratic (Lagrange) interpolation (exact to the distortion's third
+    # derivative over ±r, below 1e-5 px for real lenses).
+    ends = np.stack([base - r * normal[:, None, :], base, base + r * normal[:, None, :]])
+    mapped = as_lens(camera).to_observed(ends.reshape(-1, 2)).reshape(3, 4, kmax, 2)
+    u = offsets / r
+    weights = np.stack([0.5 * u * (u - 1.0), 1.0 - u * u, 0.5 * u * (u + 1.0)])  # (3, n)
+    obs = np.einsum("qn,qskd->sknd", weights, mapped) - np.asarray(origin, dtype=np.float64)
+    mx = obs[..., 0].astype(np.float32).reshape(-1, 1)
+    my = obs[..., 1].astype(np.float32).reshape(-1, 1)
     vals = cv2.remap(gray, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
     prof = vals.reshape(4, kmax, len(offsets)).astype(np.float64)
     deriv = np.diff(prof, axis=2)

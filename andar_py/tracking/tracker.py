@@ -522,7 +522,7 @@ class Tracker:
             self._screen_templates,
             grey_interior=self.match_mode is not MatchMode.COLOR,
         )
-        gf = gray.astype(np.float32) if self.subpixel else None
+        gf = gray if self.subpixel else None  # refine_quad converts around each quad
         out: list[_cand.Candidate] = []
         for i in verdict.order():
             if len(out) >= self.max_candidates:
