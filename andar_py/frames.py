@@ -315,7 +315,9 @@ def read_image(path: str | os.PathLike[str]) -> np.ndarray:
     )
     declared = declared_image_size(data)
     if declared is None:
-        raise FormatError(f"{name}: not an image andar_py reads ({ACCEPTED_IMAGES})", path=name)
+        raise FormatError(
+            f"cannot read {name!r}: not an image andar_py reads ({ACCEPTED_IMAGES})", path=name
+        )
     fmt, width, height = declared
     if width is None or height is None:
         raise FormatError(f"{name}: a {fmt} file without a readable image size", path=name)

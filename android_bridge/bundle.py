@@ -49,7 +49,7 @@ from andar_py.camera import CameraParams
 from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
 from andar_py.glsl.source import MANIFEST_PATH, ShaderSource, load_manifest, load_source
 from andar_py.glsl.validate import ProgramReport, analyze_program
-from andar_py.tracking import Pattern
+from andar_py.tracking import Pattern, parse_marker
 
 from .live import DEFAULT_MARKER_SIZE_MM, marker_value
 
@@ -116,24 +116,10 @@ class BundleReport:
 
 
 def parse_marker_arg(text: str) -> MarkerEntry:
-    """``NAME=PATT[:SIZE_MM]`` (the ``--marker`` syntax of ``andar track``) → MarkerEntry."""
-    name, sep, rest = str(text).partition("=")
-    if not sep or not name or not rest:
-        raise ConfigError(f"--marker must be NAME=PATT[:SIZE_MM], got {text!r}")
-    size = DEFAULT_MARKER_SIZE_MM
-    path, colon, tail = rest.rpartition(":")
-    if colon:
-        try:
-            size = float(tail)
-        except ValueError:
-            path = rest  # a ':' that belongs to the path
-        else:
-            if not (size > 0.0 and size < float("inf")):
-                raise ConfigError(f"--marker {text!r}: size must be > 0 mm, got {tail!r}")
-    else:
-        path = rest
-    _check_name(name, f"--marker {text!r}")
-    return MarkerEntry(name, Path(path), size)
+    """``NAME=PATT[:SIZE_MM]`` → MarkerEntry, by :func:`andar_py.tracking.parse_marker` (the
+    one syntax of every ``--marker``; the size within the documented range)."""
+    m = parse_marker(str(text))
+    return MarkerEntry(m.name, m.pattern, m.size_mm)
 
 
 def _check_name(name: str, where: str) -> None:

@@ -35,7 +35,8 @@ from andar_py._io import is_file
 from andar_py.camera import FAR_MM, NEAR_MM, CameraParams
 from andar_py.errors import ConfigError
 from andar_py.geometry import gl_column_major
-from andar_py.tracking import MarkerSpec, Pattern, Tracker, TrackingResult
+from andar_py.limits import DEFAULT_MARKER_SIZE_MM
+from andar_py.tracking import MarkerSpec, Pattern, Tracker, TrackingResult, marker_size_mm
 
 from .frames import Buffer, Plane, YuvFormat, from_planes, parse
 from .intrinsics import DisplayTransform
@@ -52,7 +53,6 @@ __all__ = [
     "projection",
 ]
 
-DEFAULT_MARKER_SIZE_MM = 80.0  # mm, AndAR's samples (ARObject markerWidth)
 STOP_TIMEOUT_S = 5.0  # s, how long stop() waits for the frame in progress by default
 
 F = TypeVar("F")
@@ -303,9 +303,10 @@ def marker_value(name: Any, value: Any) -> tuple[Any, float]:
         raise ConfigError(f"marker {name!r}: expected pattern or (pattern, size_mm), got {value!r}")
     pattern, size = value
     try:
-        return pattern, float(size)
+        size_mm = float(size)
     except (TypeError, ValueError):
         raise ConfigError(f"marker {name!r}: size_mm must be a number, got {size!r}") from None
+    return pattern, marker_size_mm(size_mm, f"marker {name!r}", "size_mm")
 
 
 def _pattern_path(value: str | os.PathLike[str]) -> Path:

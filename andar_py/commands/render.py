@@ -46,31 +46,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def load_frame(path: str | Path) -> np.ndarray:
-    """Read an image file as (H, W, 3) uint8 BGR."""
+    """Read an image file as (H, W, 3) uint8 BGR: what ``andar track`` accepts
+    (:mod:`andar_py.frames`: its declared size checked before decoding), grey made BGR."""
     import cv2
+
+    from ..frames import display_name, read_image
 
     p = Path(path)
     if not is_file(p):
-        raise FormatError(f"frame {str(p)!r}: no such file")
-    img = cv2.imread(str(p), cv2.IMREAD_COLOR)
-    if img is None:
-        raise FormatError(f"frame {str(p)!r}: not an image OpenCV can read")
-    return img
+        raise FormatError(f"frame {display_name(p)!r}: no such file", path=display_name(p))
+    img = read_image(p)
+    return cv2.cvtColor(img, cv2.COLOR_GRAY2BGR) if img.ndim == 2 else img
 
 
 def marker_specs(scene: Any, extra: list[str]) -> list[Any]:
     """MarkerSpecs for the markers the scene's objects use, overridden / extended by
     NAME=PATT[:SIZE] strings (markers declared but unused are not tracked)."""
-    from ..tracking import MarkerSpec, Pattern
-    from .track import parse_marker
+    from ..tracking import MarkerSpec, Pattern, parse_marker
 
     table: dict[str, tuple[Path, float]] = {
         name: (scene.markers[name].pattern, scene.markers[name].size_mm)
         for name in scene.marker_names
     }
     for text in extra:
-        name, path, size = parse_marker(text)
-        table[name] = (Path(path), size)
+        m = parse_marker(text)
+        table[m.name] = (m.pattern, m.size_mm)
     return [MarkerSpec(name, Pattern.load(path), size) for name, (path, size) in table.items()]
 
 

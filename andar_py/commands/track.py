@@ -7,38 +7,58 @@
                   "modelview" (16 floats, column-major), "error_px"}]}
 
 FRAMES are image files, folders (their images, sorted by name) or videos (any container OpenCV
-reads; frame ``k`` of ``clip.mp4`` is named ``clip.mp4#k``). Frames of another size than the
-camera file are tracked with ``camera.resized(w, h)`` (correct for any aspect change, unlike
-ARToolKit's ``arParamChangeSize``). Raw buffers (``--nv21 WxH``) are decoded by the ``yuv``
-entry point of the ``andar.raw_frame_decoders`` group, which ``android_bridge`` provides.
+reads; frame ``k`` of ``clip.mp4`` is named ``clip.mp4#k``). Images and videos are read by
+:mod:`andar_py.frames` (what is accepted, and the size limits, are listed there). Frames of
+another size than the camera file are tracked with ``camera.resized(w, h)`` (correct for any
+aspect change, unlike ARToolKit's ``arParamChangeSize``); a tracker is built per frame size
+actually read, never for the camera file's own size. Raw buffers (``--nv21 WxH``; a folder
+then holds ``.nv21``, ``.yuv``, ``.raw``, ... files) are decoded by the ``yuv`` entry point of
+the ``andar.raw_frame_decoders`` group, which ``android_bridge`` provides.
+
+Without ``--json``, a run of more than one frame ends with a line giving the frames per second
+(wall time, reading included) and the median tracking time; a video longer than
+``PROGRESS_MIN_S`` seconds (or more than ``PROGRESS_MIN_FRAMES`` files) shows a progress bar
+on standard error when that is a terminal.
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import os
+import sys
+import time
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._io import is_dir, is_file
+from .. import limits
+from .._io import is_dir, is_file, read_limited
 from ..errors import AndarError, ConfigError, FormatError
+from ..frames import (
+    IMAGE_SUFFIXES,
+    RAW_SUFFIXES,
+    VIDEO_SUFFIXES,
+    Video,
+    check_frame_size,
+    display_name,
+    is_image_file,
+    read_image,
+)
 
 HELP = "find markers in images, folders, videos or raw NV21/YV12 buffers; print their poses"
 
-IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".pgm", ".ppm")
-VIDEO_SUFFIXES = (".mp4", ".avi", ".mov", ".mkv", ".webm", ".m4v", ".mpg", ".mpeg")
 YUV_FORMATS = ("nv21", "nv12", "yv12", "i420")
-DEFAULT_SIZE_MM = 80.0  # mm, AndAR's sample marker width
+PROGRESS_MIN_S = 5.0  # s of video from which a progress bar is shown
+PROGRESS_MIN_FRAMES = 150  # image files from which a progress bar is shown
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from ..tracking.pose import ESTIMATORS
-    from ..tracking.tracker import DEFAULT_ESTIMATOR
+    from ..tracking.candidates import DEFAULT_THRESHOLD
+    from ..tracking.pose import DEFAULT_ESTIMATOR, ESTIMATORS
 
     parser.add_argument("frames", nargs="+", metavar="FRAMES", help="images, folders or videos")
     parser.add_argument(
@@ -49,13 +69,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="append",
         required=True,
         metavar="NAME=PATT[:SIZE_MM]",
-        help="a marker to track (repeatable); size defaults to 80 mm",
+        help=f"a marker to track (repeatable); size defaults to {limits.DEFAULT_MARKER_SIZE_MM:g} "
+        f"mm, {limits.MIN_MARKER_SIZE_MM:g}..{limits.MAX_MARKER_SIZE_MM:g}",
     )
     parser.add_argument(
         "--estimator", default=DEFAULT_ESTIMATOR, choices=list(ESTIMATORS), help="pose estimator"
     )
     parser.add_argument(
-        "--threshold", default="100", metavar="T", help="0..255, 'otsu' or 'adaptive' (100)"
+        "--threshold",
+        default=DEFAULT_THRESHOLD,
+        metavar="T",
+        help=f"0..255 (100: AndAR's fixed threshold), 'otsu' or 'adaptive' ({DEFAULT_THRESHOLD})",
     )
     parser.add_argument(
         "--continuous", action="store_true", help="seed each pose with the previous frame's"
@@ -68,29 +92,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def parse_marker(text: str) -> tuple[str, Path, float]:
-    """``NAME=PATT[:SIZE_MM]`` → (name, pattern path, size in mm)."""
-    name, sep, rest = text.partition("=")
-    if not sep or not name or not rest:
-        raise ConfigError(f"--marker must be NAME=PATT[:SIZE_MM], got {text!r}")
-    size = DEFAULT_SIZE_MM
-    path_s, colon, size_s = rest.rpartition(":")
-    if colon and path_s and not size_s.startswith(("\\", "/")):
-        try:
-            size = float(size_s)
-        except ValueError:
-            raise ConfigError(
-                f"--marker {text!r}: size {size_s!r} is not a number of millimetres"
-            ) from None
-        if not (np.isfinite(size) and size > 0):
-            raise ConfigError(f"--marker {text!r}: size must be > 0 mm, got {size_s!r}")
-    else:
-        path_s = rest
-    return name, Path(path_s), size
-
-
 def parse_size(text: str) -> tuple[int, int]:
-    """``WxH`` → (width, height), both even and positive."""
+    """``WxH`` → (width, height), both even, positive and within the frame limits."""
     w_s, sep, h_s = text.lower().partition("x")
     try:
         w, h = int(w_s), int(h_s)
@@ -98,22 +101,11 @@ def parse_size(text: str) -> tuple[int, int]:
         w = h = 0
     if not sep or w <= 0 or h <= 0 or w % 2 or h % 2:
         raise ConfigError(f"--nv21 must be WxH with even positive sizes, got {text!r}")
-    return w, h
-
-
-@contextlib.contextmanager
-def _opencv_log_level(cv2: Any, level: str) -> Iterator[None]:
-    """Set OpenCV's own log level (e.g. ``"LOG_LEVEL_ERROR"``) for the block, then restore it."""
-    logging = getattr(getattr(cv2, "utils", None), "logging", None)
-    if logging is None:  # an OpenCV build without the logging module
-        yield
-        return
-    old = logging.getLogLevel()
-    logging.setLogLevel(getattr(logging, level))
     try:
-        yield
-    finally:
-        logging.setLogLevel(old)
+        check_frame_size(w, h, f"--nv21 {text}")
+    except FormatError as exc:
+        raise ConfigError(str(exc)) from None
+    return w, h
 
 
 def _yuv_decoder() -> Callable[[bytes, int, int, str], Any]:
@@ -133,85 +125,118 @@ def _yuv_decoder() -> Callable[[bytes, int, int, str], Any]:
     return fn
 
 
-def _expand(frames: list[str]) -> Iterator[Path]:
+def _expand(frames: list[str], raw: bool) -> list[Path]:
+    """The files named by FRAMES: files as given, folders' accepted files sorted by name."""
+    suffixes = RAW_SUFFIXES if raw else IMAGE_SUFFIXES
+    kind = "raw buffers" if raw else "images"
+    out: list[Path] = []
     for f in frames:
         p = Path(f)
         if is_dir(p):
             files = sorted(
-                q for q in p.iterdir() if q.is_file() and q.suffix.lower() in IMAGE_SUFFIXES
+                q
+                for q in p.iterdir()
+                if not q.name.startswith(".") and q.is_file() and q.suffix.lower() in suffixes
             )
             if not files:
                 raise ConfigError(
-                    f"folder {str(p)!r} holds no images ({', '.join(IMAGE_SUFFIXES)})"
+                    f"folder {display_name(p)!r} holds no {kind} ({', '.join(suffixes)})",
+                    path=display_name(p),
                 )
-            yield from files
+            out += files
         elif is_file(p):
-            yield p
+            out.append(p)
         else:
-            raise ConfigError(f"frame {str(p)!r} does not exist")
+            raise ConfigError(f"frame {display_name(p)!r} does not exist", path=display_name(p))
+    return out
 
 
-def _video_frames(cv2: Any, p: Path, *, named_video: bool) -> Iterator[tuple[str, Any]]:
-    """Frames ``p#0``, ``p#1``, ... of a video; FormatError when it yields none.
+@dataclass
+class _Progress:
+    """A tqdm bar on stderr, shown only for long inputs and only on a terminal."""
 
-    ``named_video``: ``p`` has a video suffix (else it is a file OpenCV could not read as an
-    image, probed as a video).
-    """
-    # Probing a file that is no video makes OpenCV's FFmpeg backend log a warning on stderr;
-    # the error below says it better, in one line.
-    with _opencv_log_level(cv2, "LOG_LEVEL_ERROR"):
-        cap = cv2.VideoCapture(str(p))
-    try:
-        if not cap.isOpened() and named_video:
-            raise FormatError(f"cannot open video {str(p)!r}")
-        i = 0
-        while True:
-            ok, frame = cap.read()
-            if not ok:
-                break
-            yield f"{p}#{i}", frame
-            i += 1
-    finally:
-        cap.release()
-    if i == 0:
-        if named_video:
-            raise FormatError(f"video {str(p)!r} has no readable frames")
-        raise FormatError(f"cannot read {str(p)!r} as an image or a video")
+    bar: Any = None
+
+    def start(self, total: int, unit: str) -> None:
+        if self.bar is None and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total or None, unit=unit, file=sys.stderr, leave=False)
+
+    def step(self) -> None:
+        if self.bar is not None:
+            self.bar.update(1)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
+
+
+def _video_frames(p: Path, progress: _Progress) -> Iterator[tuple[str, np.ndarray]]:
+    with Video(p) as video:
+        video.open()
+        if video.fps and video.frame_count / video.fps >= PROGRESS_MIN_S:
+            progress.start(video.frame_count, "frame")
+        for i, frame in enumerate(video.frames()):
+            yield f"{video.name}#{i}", frame
+            progress.step()
 
 
 def _read_frames(
-    paths: list[str], raw: tuple[int, int] | None, fmt: str
-) -> Iterator[tuple[str, Any]]:
-    import cv2
-
+    paths: list[str], raw: tuple[int, int] | None, fmt: str, progress: _Progress
+) -> Iterator[tuple[str, np.ndarray]]:
     decode = _yuv_decoder() if raw is not None else None
-    for p in _expand(paths):
+    files = _expand(paths, raw is not None)
+    if len(files) >= PROGRESS_MIN_FRAMES:
+        progress.start(len(files), "file")
+    for p in files:
+        name = display_name(p)
+        suffix = p.suffix.lower()
         if decode is not None and raw is not None:
-            gray = decode(p.read_bytes(), raw[0], raw[1], fmt)
-            yield str(p), np.asarray(gray)
+            data = read_limited(
+                p,
+                what="raw buffer",
+                limit=limits.MAX_IMAGE_FILE_BYTES,
+                limit_name="MAX_IMAGE_FILE_BYTES",
+            )
+            yield name, np.asarray(decode(data, raw[0], raw[1], fmt))
+        elif suffix in IMAGE_SUFFIXES or is_image_file(p):
+            yield name, read_image(p)
+        elif suffix in VIDEO_SUFFIXES:
+            yield from _video_frames(p, progress)
             continue
-        if p.suffix.lower() in VIDEO_SUFFIXES:
-            yield from _video_frames(cv2, p, named_video=True)
+        else:  # neither named nor shaped like an image: a video, or an error saying neither
+            try:
+                yield from _video_frames(p, progress)
+            except FormatError:
+                raise FormatError(
+                    f"cannot read {name!r} as an image or a video", path=name
+                ) from None
             continue
-        img = cv2.imread(str(p), cv2.IMREAD_UNCHANGED)
-        if img is None:
-            yield from _video_frames(cv2, p, named_video=False)
-            continue
-        if img.dtype != np.uint8:
-            img = cv2.convertScaleAbs(img, alpha=255.0 / max(1.0, float(img.max())))
-        yield str(p), img
+        progress.step()
+
+
+def _specs(texts: list[str]) -> list[Any]:
+    from ..tracking import MarkerSpec, Pattern, parse_marker
+
+    specs = []
+    for text in texts:
+        m = parse_marker(text)
+        specs.append(MarkerSpec(m.name, Pattern.load(m.pattern), m.size_mm))
+    return specs
 
 
 def run(args: argparse.Namespace) -> int:
     from .._output import emit_json
     from ..camera import CameraParams
-    from ..tracking import MarkerSpec, Pattern, Tracker
+    from ..tracking import Tracker
+    from ..tracking.candidates import parse_threshold
 
     camera = CameraParams.load(args.camera)
-    specs = []
-    for text in args.marker:
-        name, path, size = parse_marker(text)
-        specs.append(MarkerSpec(name, Pattern.load(path), size))
+    check_frame_size(int(camera.width), int(camera.height), f"camera {display_name(args.camera)}")
+    specs = _specs(args.marker)
+    threshold = parse_threshold(args.threshold)  # refused here, before any frame is read
     raw = parse_size(args.nv21) if args.nv21 else None
     trackers: dict[tuple[int, int], Tracker] = {}
 
@@ -224,29 +249,39 @@ def run(args: argparse.Namespace) -> int:
                 specs,
                 estimator=args.estimator,
                 continuous=args.continuous,
-                threshold=args.threshold,
+                threshold=threshold,
             )
             trackers[(w, h)] = t
         return t
 
-    # Validate the options once before reading any frame.
-    tracker_for(camera.width, camera.height)
-    n = 0
-    for name, frame in _read_frames(args.frames, raw, args.yuv_format):
-        if not isinstance(frame, np.ndarray) or frame.ndim < 2 or frame.size == 0:
-            raise FormatError(f"frame {name!r} is empty")
-        h, w = frame.shape[:2]
-        result = tracker_for(w, h).process(frame)
-        n += 1
-        if args.json:
-            emit_json(result.to_json(os.fspath(name)))
-        else:
-            found = ", ".join(
-                f"{m.name} (confidence {m.confidence:.2f}, "
-                f"t = [{m.translation[0]:.1f}, {m.translation[1]:.1f}, {m.translation[2]:.1f}] mm)"
-                for m in result.markers
-            )
-            print(f"{name}: {w}x{h}, {result.ms:.1f} ms: {found or 'no markers'}", flush=True)
-    if n == 0:
+    progress = _Progress()
+    track_ms: list[float] = []
+    t0 = time.perf_counter()
+    try:
+        for name, frame in _read_frames(args.frames, raw, args.yuv_format, progress):
+            if not isinstance(frame, np.ndarray) or frame.ndim < 2 or frame.size == 0:
+                raise FormatError(f"frame {name!r} is empty", path=name)
+            h, w = frame.shape[:2]
+            result = tracker_for(w, h).process(frame)
+            track_ms.append(result.ms)
+            if args.json:
+                emit_json(result.to_json(os.fspath(name)))
+            else:
+                found = ", ".join(
+                    f"{m.name} (confidence {m.confidence:.2f}, t = [{m.translation[0]:.1f}, "
+                    f"{m.translation[1]:.1f}, {m.translation[2]:.1f}] mm)"
+                    for m in result.markers
+                )
+                print(f"{name}: {w}x{h}, {result.ms:.1f} ms: {found or 'no markers'}", flush=True)
+    finally:
+        progress.close()
+    if not track_ms:
         raise AndarError("no frames were read")
+    wall = time.perf_counter() - t0
+    if len(track_ms) > 1 and not args.json:
+        print(
+            f"{len(track_ms)} frames in {wall:.2f} s: {len(track_ms) / wall:.1f} frames per "
+            f"second (tracking alone: median {float(np.median(track_ms)):.1f} ms per frame)",
+            flush=True,
+        )
     return 0

@@ -328,11 +328,12 @@ def _refine(
     try:
         rvec, _ = cv2.Rodrigues(R)
         rv, tv = cv2.solvePnPRefineLM(X, u, K, None, rvec, t.reshape(3, 1).copy())
-        Rc, _ = cv2.Rodrigues(rv)  # orthonormal by construction (Rodrigues' formula)
-        tc = tv.reshape(3)
+        Rc = np.asarray(cv2.Rodrigues(rv)[0], dtype=np.float64)  # orthonormal (Rodrigues)
+        tc = np.asarray(tv, dtype=np.float64).reshape(3)
+        ok = bool(np.all(np.isfinite(Rc)) and np.all(np.isfinite(tc)))
     except cv2.error:
-        Rc = tc = None
-    if Rc is not None and np.all(np.isfinite(Rc)) and np.all(np.isfinite(tc)):
+        ok = False
+    if ok:
         err = _ideal_error(K, Rc, tc, X, u)
         if err <= start:
             return Rc, tc, err
