@@ -91,11 +91,12 @@ MAX_CANDIDATES = 30  # quads refined per frame (AR_SQUARE_MAX)
 FRAME_MARGIN_PX = 1  # a region reaching this close to the image edge is cut off (arDetectMarker2)
 VERTEX_TOLERANCE = 1.0 / 75.0  # check_square: squared chord distance <= area · this
 CHAMFER_MAX = 0.35  # a 5th side shorter than this × mean side is a cut-off corner
-# Grey levels below the local mean that count as dark. ARToolKit5's adaptive mode uses 7; 12
+# Grey levels below the local mean that count as dark. ARToolKit5's adaptive mode uses 7; 16
 # leaves a wood grain's or a noisy sensor's texture (a few levels) out of the mask, which
-# halves the outlines of a cluttered frame, while a marker's border stays 60+ levels darker
-# than its paper even at 30 % of the light (benchmarks/test_tracking.py).
-ADAPTIVE_BIAS = 12
+# divides the outlines of a cluttered frame by four, while a marker's border stays 60+ levels
+# darker than its paper even at 30 % of the light (benchmarks/test_tracking.py: the same
+# markers are found with 7, 12 or 16, dim frames included).
+ADAPTIVE_BIAS = 16
 ADAPTIVE_WINDOW_FRACTION = 1.0 / 8.0  # local-mean window, × the shorter image side
 # A quad of area A has a perimeter of at least 4 sqrt(A); an outline much longer than that
 # (a torn, textured blob) cannot be a marker's square. A square seen at 80° of tilt is a
@@ -432,7 +433,9 @@ def coarse_corners(quad: Quad) -> np.ndarray | None:
     return corners
 
 
-def fit_side_lines(quad: Quad, camera: CameraParams | Lens | None = None) -> np.ndarray:
+def fit_side_lines(
+    quad: Quad, camera: CameraParams | Lens | None = None, *, robust: bool = True
+) -> np.ndarray:
     """Port of ``arGetLine``: one ideal-space line per side (:func:`~.edges.side_lines`).
 
     Returns
@@ -440,7 +443,7 @@ def fit_side_lines(quad: Quad, camera: CameraParams | Lens | None = None) -> np.
     (4, 3) float64
         ``(a, b, c)`` with ``a x + b y + c = 0`` in ideal frame pixels, unit normals.
     """
-    return side_lines(quad.points(), quad.sides, camera)
+    return side_lines(quad.points(), quad.sides, camera, robust=robust)
 
 
 def _refine_crop(gray: np.ndarray, quad: Quad) -> tuple[np.ndarray, tuple[int, int]]:
@@ -487,7 +490,8 @@ def refine_quad(
     Candidate or None
         None when the lines do not make a finite, large enough quad.
     """
-    lines = fit_side_lines(quad, lens)
+    # Subpixel refinement refits robustly from grey profiles: its start needs no robust fit.
+    lines = fit_side_lines(quad, lens, robust=gray_f32 is None)
     corners = intersect_lines(lines)
     if corners is None:
         return None

@@ -15,6 +15,7 @@ Conventions: image origin top-left, x right, y down, pixel centres at integers; 
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import cv2
@@ -83,25 +84,34 @@ def intersect_lines(lines: np.ndarray) -> np.ndarray | None:
     -------
     (4, 2) float64 or None
     """
-    prev = np.roll(lines, 1, axis=0)
-    a1, b1, c1 = prev[:, 0], prev[:, 1], prev[:, 2]
-    a2, b2, c2 = lines[:, 0], lines[:, 1], lines[:, 2]
-    wv = a1 * b2 - b1 * a2
-    if np.any(np.abs(wv) < 1e-9) or not np.all(np.isfinite(wv)):
-        return None
-    corners = np.stack([b1 * c2 - c1 * b2, c1 * a2 - a1 * c2], axis=1) / wv[:, None]
-    if not np.all(np.isfinite(corners)):
-        return None
-    return corners
+    # Plain floats: four 2x2 solves cost less than the numpy calls that would vectorise them.
+    ls = lines.tolist()
+    out = []
+    for i in range(4):
+        a1, b1, c1 = ls[i - 1]
+        a2, b2, c2 = ls[i]
+        wv = a1 * b2 - b1 * a2
+        if not (abs(wv) >= 1e-9 and math.isfinite(wv)):
+            return None
+        x, y = (b1 * c2 - c1 * b2) / wv, (c1 * a2 - a1 * c2) / wv
+        if not (math.isfinite(x) and math.isfinite(y)):
+            return None
+        out.append((x, y))
+    return np.array(out)
 
 
 def side_lines(
-    points: np.ndarray, sides: np.ndarray, camera: CameraParams | Lens | None
+    points: np.ndarray,
+    sides: np.ndarray,
+    camera: CameraParams | Lens | None,
+    *,
+    robust: bool = True,
 ) -> np.ndarray:
     """Port of ``arGetLine`` (``lib/SRC/AR/arUtil.c``): one ideal-space line per side.
 
     Each side's chain points, minus ``int((n + 1) · 0.05 + 0.5)`` at both ends, are undistorted
-    and fitted by their principal axis (:func:`_robust_line`).
+    and fitted by their principal axis (:func:`_robust_lines`; ``robust=False``: one fit, as
+    ``arGetLine`` does, enough as the start of :func:`refine_edges`, which refits robustly).
 
     Parameters
     ----------
@@ -132,7 +142,7 @@ def side_lines(
     valid = steps[None, :] < counts[:, None]
     chain = (np.array([lo for lo, _ in idx])[:, None] + np.minimum(steps, counts[:, None] - 1)) % n
     ideal = as_lens(camera).to_ideal(points[chain.ravel()]).reshape(4, kmax, 2)
-    return _robust_lines(ideal, valid)
+    return _robust_lines(ideal, valid) if robust else _pca_lines(ideal, valid)
 
 
 def _robust_lines(pts: np.ndarray, valid: np.ndarray) -> np.ndarray:
@@ -258,8 +268,10 @@ def refine_edges(
 
 def quad_area(c: np.ndarray) -> float:
     """Signed area of a (4, 2) quad, px² (positive when screen-clockwise, y down)."""
-    x, y = c[:, 0], c[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = c.tolist()
+    return 0.5 * (
+        (x0 * y1 - x1 * y0) + (x1 * y2 - x2 * y1) + (x2 * y3 - x3 * y2) + (x3 * y0 - x0 * y3)
+    )
 
 
 def outer_from_inner(inner: np.ndarray) -> np.ndarray | None:

@@ -371,8 +371,8 @@ def _as_previous(previous: Any) -> tuple[np.ndarray, np.ndarray] | None:
 
 def _check_corners(corners: np.ndarray) -> None:
     """Reject quads no pose can explain: collinear triples, non-convex or mirrored order."""
-    c = corners
-    per = float(np.sum(np.linalg.norm(c - np.roll(c, -1, axis=0), axis=1)))
+    c = corners.tolist()
+    per = sum(math.hypot(c[i][0] - c[i - 1][0], c[i][1] - c[i - 1][1]) for i in range(4))
     tol = max(MIN_TRIANGLE_AREA_PX2, MIN_TRIANGLE_AREA_RATIO * per * per)
     for i in range(4):
         a, b, d = c[i - 1], c[i], c[(i + 1) % 4]
@@ -381,8 +381,8 @@ def _check_corners(corners: np.ndarray) -> None:
         area = 0.5 * ((b[0] - a[0]) * (d[1] - b[1]) - (b[1] - a[1]) * (d[0] - b[0]))
         if not area > tol:
             raise TrackingError(
-                f"corners {c.round(3).tolist()!r} are not a convex quad in TL, TR, BR, BL "
-                f"order (corner {i} turns by area {area:.3g} px², need > {tol:.3g})"
+                f"corners {np.round(corners, 3).tolist()!r} are not a convex quad in TL, TR, "
+                f"BR, BL order (corner {i} turns by area {area:.3g} px², need > {tol:.3g})"
             )
 
 

@@ -81,6 +81,7 @@ ALIGN_MAX_SHIFT = 0.25  # aligned interior corners may move at most this × the 
 _ALIGN_MARGIN = 0.1  # unit-square margin around the interior in the alignment image
 _ALIGN_PX = 80  # px, side of the alignment image
 _ALIGN_UP = 4  # template upsampling for the alignment
+_UNIT = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)  # the marker square
 
 
 # ---------------------------------------------------------------------- value objects
@@ -238,7 +239,8 @@ class Tracker:
         Search the squares in the frame shrunk by this factor (1: full size; 2: half, as
         ARToolKit's ``AR_IMAGE_PROC_IN_HALF``); corners are always refined in the full frame.
         Default: 2 for frames at least 480 px high and wide, else 1
-        (:func:`~.candidates.auto_detect_scale`).
+        (:func:`~.candidates.auto_detect_scale`); always 1 without ``subpixel`` (corners from
+        the contour alone are only as precise as the image it was traced in).
     subpixel : bool
         Refine the sides from grey profiles (else ``arGetLine``'s contour-pixel lines).
     match_mode : MatchMode or {"gray", "color"}
@@ -334,10 +336,10 @@ class Tracker:
             idx = [i for i, s in enumerate(self.specs) if s.pattern.resolution == res]
             mats = np.concatenate([self.specs[i].pattern.templates(self.match_mode) for i in idx])
             self._groups[res] = (mats, idx)
-        self._grids = {
-            res: interior_grid(res, BORDER_FRACTION, SAMPLE_SUPERSAMPLE).reshape(-1, 2)
-            for res in self._groups
-        }
+        self._grids = {}
+        for res in self._groups:
+            grid = interior_grid(res, BORDER_FRACTION, SAMPLE_SUPERSAMPLE).reshape(-1, 2)
+            self._grids[res] = np.column_stack([grid, np.ones(len(grid))])
         # Grey templates per resolution for the coarse screen (whatever the match mode).
         self._screen_templates = {
             res: np.concatenate([self.specs[i].pattern.templates(MatchMode.GRAY) for i in idx])
@@ -361,15 +363,13 @@ class Tracker:
     # ------------------------------------------------------------------ sampling
     def _sample(self, image: np.ndarray, cands: Sequence[_cand.Candidate], res: int) -> np.ndarray:
         """Interiors of the candidates, (M, D) float64 in the template layout of ``res``."""
-        grid = self._grids[res]
+        g1 = self._grids[res]  # (D·s², 3) homogeneous unit-square points
         n = res * SAMPLE_SUPERSAMPLE
-        unit = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
-        pts = np.empty((len(cands), grid.shape[0], 2))
-        g1 = np.column_stack([grid, np.ones(len(grid))])
-        for k, c in enumerate(cands):
-            hmat = cv2.getPerspectiveTransform(unit, c.ideal.astype(np.float32))
-            p = g1 @ hmat.T
-            pts[k] = p[:, :2] / p[:, 2:3]
+        hs = np.stack(
+            [cv2.getPerspectiveTransform(_UNIT, c.ideal.astype(np.float32)) for c in cands]
+        )
+        p = np.einsum("pk,mjk->mpj", g1, hs)
+        pts = p[..., :2] / p[..., 2:3]
         obs = self._lens.to_observed(pts.reshape(-1, 2))
         mx = obs[:, 0].astype(np.float32).reshape(len(cands) * n, n)
         my = obs[:, 1].astype(np.float32).reshape(len(cands) * n, n)
@@ -511,7 +511,9 @@ class Tracker:
     def _candidates(self, gray: np.ndarray) -> list[_cand.Candidate]:
         """Squares of the frame that pass the screen, refined, best coarse score first."""
         h, w = gray.shape
-        scale = self.detect_scale or _cand.auto_detect_scale(w, h)
+        # Contour-only corners (subpixel off) are as precise as the image they are traced in.
+        auto = _cand.auto_detect_scale(w, h) if self.subpixel else 1
+        scale = self.detect_scale or auto
         mask = _cand.binarize(_cand.detection_image(gray, scale), self.threshold)
         quads = _cand.find_quads(mask, min_area=self.min_area, scale=scale)
         if not quads:
