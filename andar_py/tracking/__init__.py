@@ -1,8 +1,10 @@
 """Square-marker tracking: AndAR's camera-frame → marker → pose → OpenGL-matrix pipeline.
 
 Modules: :mod:`.patterns` (``.patt`` files, training, matching), :mod:`.candidates` (threshold,
-contours, quads, subpixel corners), :mod:`.pose` (estimators), :mod:`.tracker` (the
-:class:`Tracker`), :mod:`.smoothing` (pose filters).
+contours, quads), :mod:`.screen` (cheap tests of unrefined quads), :mod:`.edges` (``arGetLine``
+and subpixel side lines), :mod:`.lens` (the undistortion table), :mod:`.pose` (estimators),
+:mod:`.specs` (:class:`MarkerSpec`, the one ``NAME=PATT[:SIZE_MM]`` parser, the size range),
+:mod:`.tracker` (the :class:`Tracker`), :mod:`.smoothing` (pose filters).
 Synthetic frames with ground truth live in :mod:`andar_py.bench.synth`.
 
 Conventions

@@ -27,9 +27,10 @@ Methods (:data:`ESTIMATORS`)
     ``previous`` the one that agrees with the previous rotation (the frontal "pose flip").
 ``ippe+lm``
     IPPE, then Levenberg–Marquardt on the ideal-pixel reprojection error (both branches,
-    and from ``previous`` as well in continuous mode). The default. The refinement runs in
-    OpenCV's ``solvePnPRefineLM`` for speed, with this module's numpy LM as the fallback and
-    the tested reference.
+    and from ``previous`` as well in continuous mode). The default. For speed both steps run
+    in OpenCV (``solvePnPGeneric(SOLVEPNP_IPPE_SQUARE)``, ``solvePnPRefineLM``); this module's
+    numpy IPPE and LM are the tested references they are checked against, and take over where
+    OpenCV declines or returns a worse fit.
 
 No result is ever NaN or infinite: degenerate input (collinear or mirrored corners, a marker
 seen exactly edge-on, points behind the camera) raises :class:`~andar_py.errors.TrackingError`.
