@@ -412,14 +412,15 @@ def coarse_corners(quad: Quad) -> np.ndarray | None:
     edge is extrapolated to the marker's outer corners. Good to a pixel or two of the
     detection image: enough to screen the quad (:mod:`.screen`), not for a pose.
     """
-    pts = quad.points()
-    n = len(pts)
+    n = len(quad.contour)
     start = quad.sides[:, 0] % n
     end = quad.sides[:, 1] % n
-    if np.array_equal(end, np.roll(start, -1)):  # four sides meeting at their vertices
-        corners = pts[start]
+    s = quad.scale
+    if np.array_equal(end, start[[1, 2, 3, 0]]):  # four sides meeting at their vertices
+        corners = quad.contour[start] * float(s) + 0.5 * (s - 1)
         return outer_from_inner(corners) if quad.inner else corners
-    a, b = pts[start], pts[end]
+    a = quad.contour[start] * float(s) + 0.5 * (s - 1)
+    b = quad.contour[end] * float(s) + 0.5 * (s - 1)
     ones = np.ones((4, 1))
     lines = np.cross(np.hstack([a, ones]), np.hstack([b, ones]))  # homogeneous chords
     norm = np.hypot(lines[:, 0], lines[:, 1])

@@ -47,9 +47,8 @@ def _masked_median(v: np.ndarray, valid: np.ndarray) -> np.ndarray:
     """Row medians of ``v`` (S, K) over the ``valid`` entries, (S,) float64 (NaN if none)."""
     n = valid.sum(axis=1)
     srt = np.sort(np.where(valid, v, np.inf), axis=1)
-    lo = np.maximum((n - 1) // 2, 0)[:, None]
-    hi = np.maximum(n // 2, 0)[:, None]
-    m = 0.5 * (np.take_along_axis(srt, lo, 1) + np.take_along_axis(srt, hi, 1))[:, 0]
+    rows = np.arange(len(v))
+    m = 0.5 * (srt[rows, np.maximum((n - 1) // 2, 0)] + srt[rows, np.maximum(n // 2, 0)])
     return np.where(n > 0, m, np.nan)
 
 
@@ -57,20 +56,25 @@ def _pca_lines(pts: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Principal-axis lines of S point sets at once: pts (S, K, 2), weights (S, K) → (S, 3).
 
     ``arMatrixPCA``'s fit in closed form: the principal axis of ``[[sxx, sxy], [sxy, syy]]``
-    is at ``atan2(2 sxy, sxx - syy) / 2``. Rows without weight give NaN.
+    is at ``atan2(2 sxy, sxx - syy) / 2``. The weighted moments come from one product, taken
+    about each set's first point (so no precision is lost to large pixel coordinates). Rows
+    without weight give NaN.
     """
     w = weights.astype(np.float64)
-    wsum = w.sum(axis=1)
+    q = pts - pts[:, :1, :]
+    x, y = q[..., 0], q[..., 1]
+    feats = np.stack([np.ones_like(x), x, y, x * x, y * y, x * y], axis=2)
+    m0, mx, my, mxx, myy, mxy = np.einsum("sk,skf->fs", w, feats)
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.einsum("sk,skd->sd", w, pts) / wsum[:, None]
-    d = pts - mean[:, None, :]
-    wx, wy = w * d[..., 0], w * d[..., 1]
-    sxx = np.einsum("sk,sk->s", wx, d[..., 0])
-    syy = np.einsum("sk,sk->s", wy, d[..., 1])
-    sxy = np.einsum("sk,sk->s", wx, d[..., 1])
+        cx, cy = mx / m0, my / m0
+    sxx = mxx - mx * cx
+    syy = myy - my * cy
+    sxy = mxy - mx * cy
     theta = 0.5 * np.arctan2(2.0 * sxy, sxx - syy)
     a, b = np.sin(theta), -np.cos(theta)
-    return np.stack([a, b, -(a * mean[:, 0] + b * mean[:, 1])], axis=1)
+    ox = cx + pts[:, 0, 0]
+    oy = cy + pts[:, 0, 1]
+    return np.stack([a, b, -(a * ox + b * oy)], axis=1)
 
 
 def intersect_lines(lines: np.ndarray) -> np.ndarray | None:
@@ -207,7 +211,7 @@ def refine_edges(
     """
     centre = corners.mean(axis=0)
     a = corners
-    b = np.roll(corners, -1, axis=0)
+    b = corners[[1, 2, 3, 0]]
     d = b - a
     length = np.linalg.norm(d, axis=1)
     if np.any(length < 4.0):
@@ -234,10 +238,11 @@ def refine_edges(
     mapped = as_lens(camera).to_observed(ends.reshape(-1, 2)).reshape(3, 4, kmax, 2)
     u = offsets / r
     weights = np.stack([0.5 * u * (u - 1.0), 1.0 - u * u, 0.5 * u * (u + 1.0)])  # (3, n)
-    obs = np.einsum("qn,qskd->sknd", weights, mapped) - np.asarray(origin, dtype=np.float64)
-    mx = obs[..., 0].astype(np.float32).reshape(-1, 1)
-    my = obs[..., 1].astype(np.float32).reshape(-1, 1)
-    vals = cv2.remap(gray, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    # (n, 4·kmax·2) by one matrix product, then (4, kmax, n, 2) for the two-channel map.
+    obs = (weights.T @ mapped.reshape(3, -1)).reshape(len(offsets), 4, kmax, 2)
+    obs -= np.asarray(origin, dtype=np.float64)
+    maps = np.ascontiguousarray(obs.transpose(1, 2, 0, 3), dtype=np.float32).reshape(-1, 1, 2)
+    vals = cv2.remap(gray, maps, None, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
     prof = vals.reshape(4, kmax, len(offsets)).astype(np.float64)
     deriv = np.diff(prof, axis=2)
     peak = deriv.max(axis=2)
@@ -246,10 +251,9 @@ def refine_edges(
     # anti-aliased step (a threshold on the derivative would bias it toward the larger half).
     at = mids[np.argmax(deriv, axis=2)]
     near = np.abs(mids[None, None, :] - at[..., None]) <= 1.5
-    wgt = np.where(near, np.clip(deriv, 0.0, None), 0.0)
+    wgt = np.maximum(deriv, 0.0) * near
     wsum = wgt.sum(axis=2)
-    safe = np.where(wsum > 0, wsum, 1.0)
-    shift = (wgt * mids).sum(axis=2) / safe
+    shift = (wgt @ mids) / np.where(wsum > 0, wsum, 1.0)
     valid = steps[None, :] < k[:, None]
     med = _masked_median(peak, valid)
     good = valid & (peak >= EDGE_MIN_STEP) & (peak >= 0.4 * med[:, None]) & (wsum > 0)

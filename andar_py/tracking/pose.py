@@ -315,17 +315,24 @@ def _lm_refine(
 
 
 def _refine(
-    K: np.ndarray, R: np.ndarray, t: np.ndarray, X: np.ndarray, u: np.ndarray
+    K: np.ndarray,
+    R: np.ndarray,
+    t: np.ndarray,
+    X: np.ndarray,
+    u: np.ndarray,
+    start: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """Levenberg–Marquardt refinement: OpenCV's ``solvePnPRefineLM`` (the same minimisation as
     :func:`_lm_refine`, checked against it in the tests, at a third of the cost), kept only
     if it is finite and does not raise the error; otherwise :func:`_lm_refine`.
 
-    Returns ``(rotation, translation, ideal RMS error px)``.
+    ``start`` is the ideal RMS error of ``(R, t)`` when the caller has it. Returns
+    ``(rotation, translation, ideal RMS error px)``.
     """
     import cv2
 
-    start = _ideal_error(K, R, t, X, u)
+    if start is None:
+        start = _ideal_error(K, R, t, X, u)
     try:
         rvec, _ = cv2.Rodrigues(R)
         rv, tv = cv2.solvePnPRefineLM(X, u, K, None, rvec, t.reshape(3, 1).copy())
@@ -535,7 +542,7 @@ def solve_ideal(
         raw = [(R, t, _ideal_error(K, R, t, X, u)) for R, t in _ippe_cv(K, X, u, size)]
         best = min(e for _, _, e in raw)
         raw = [
-            _refine(K, R, t, X, u)
+            _refine(K, R, t, X, u, e)
             if refine_all or e <= SKIP_REFINE_RATIO * best + SKIP_REFINE_SLACK_PX
             else (R, t, e)
             for R, t, e in raw
