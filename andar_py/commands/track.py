@@ -174,13 +174,21 @@ class _Progress:
 
 
 def _video_frames(p: Path, progress: _Progress) -> Iterator[tuple[str, np.ndarray]]:
+    """Frames ``name#0``, ``name#1``, ... of a video; a bar of its own when it is long and no
+    bar over the files is running."""
+    own = progress.bar is None
     with Video(p) as video:
         video.open()
-        if video.fps and video.frame_count / video.fps >= PROGRESS_MIN_S:
+        if own and video.fps and video.frame_count / video.fps >= PROGRESS_MIN_S:
             progress.start(video.frame_count, "frame")
-        for i, frame in enumerate(video.frames()):
-            yield f"{video.name}#{i}", frame
-            progress.step()
+        try:
+            for i, frame in enumerate(video.frames()):
+                yield f"{video.name}#{i}", frame
+                if own:
+                    progress.step()
+        finally:
+            if own:
+                progress.close()
 
 
 def _read_frames(
@@ -205,16 +213,19 @@ def _read_frames(
             yield name, read_image(p)
         elif suffix in VIDEO_SUFFIXES:
             yield from _video_frames(p, progress)
-            continue
         else:  # neither named nor shaped like an image: a video, or an error saying neither
+            count = 0
             try:
-                yield from _video_frames(p, progress)
+                for item in _video_frames(p, progress):
+                    count += 1
+                    yield item
             except FormatError:
+                if count:
+                    raise
                 raise FormatError(
                     f"cannot read {name!r} as an image or a video", path=name
                 ) from None
-            continue
-        progress.step()
+        progress.step()  # one step per file of a bar over the files (no-op without one)
 
 
 def _specs(texts: list[str]) -> list[Any]:
