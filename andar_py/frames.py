@@ -220,11 +220,13 @@ def check_frame_size(width: int, height: int, name: str) -> None:
 
 # ---------------------------------------------------------------------- native output
 class _NativeLog:
-    """Captures what native code writes to file descriptor 2 while active (see the module
-    docstring); :attr:`text` holds it afterwards."""
+    """Captures what native code writes to file descriptor 2 while :meth:`capture` is active
+    (see the module docstring); :attr:`text` holds it afterwards. One temporary file serves
+    every capture of the log (a video's frames); :meth:`close` removes it."""
 
     def __init__(self) -> None:
         self.text = ""
+        self._sink: Any = None
 
     @contextlib.contextmanager
     def capture(self) -> Iterator[None]:
@@ -237,15 +239,25 @@ class _NativeLog:
         except OSError:  # no fd 2 at all: nothing to capture
             yield
             return
-        with tempfile.TemporaryFile() as sink:
-            os.dup2(sink.fileno(), 2)
-            try:
-                yield
-            finally:
-                os.dup2(saved, 2)
-                os.close(saved)
-                sink.seek(0)
+        if self._sink is None:
+            self._sink = tempfile.TemporaryFile()
+        sink = self._sink
+        sink.seek(0)
+        sink.truncate()
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            if len(self.text) < _NATIVE_LOG_BYTES:
                 self.text += sink.read(_NATIVE_LOG_BYTES).decode("utf-8", "replace")
+
+    def close(self) -> None:
+        if self._sink is not None:
+            self._sink.close()
+            self._sink = None
 
     def first_line(self) -> str:
         """The first non-empty captured line, bounded, or ``""``."""
@@ -323,11 +335,14 @@ def read_image(path: str | os.PathLike[str]) -> np.ndarray:
         raise FormatError(f"{name}: a {fmt} file without a readable image size", path=name)
     check_frame_size(width, height, name)
     log = _NativeLog()
-    with log.capture():
-        try:
-            img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
-        except cv2.error:
-            img = None
+    try:
+        with log.capture():
+            try:
+                img = cv2.imdecode(np.frombuffer(data, np.uint8), cv2.IMREAD_UNCHANGED)
+            except cv2.error:
+                img = None
+    finally:
+        log.close()
     if img is None or img.size == 0:
         raise FormatError(_with_native(f"{name}: a corrupt {fmt} file", log), path=name)
     check_frame_size(int(img.shape[1]), int(img.shape[0]), name)
@@ -444,6 +459,7 @@ class Video:
         if self._link_dir is not None:
             self._link_dir.cleanup()
             self._link_dir = None
+        self._log.close()
 
     def __enter__(self) -> Video:
         return self

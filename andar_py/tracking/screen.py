@@ -28,6 +28,7 @@ marker model.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -64,6 +65,7 @@ _SURROUND = _ring(-OUTSIDE_OFFSET)
 _UNIT = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
 
 
+@dataclass(frozen=True, eq=False)
 class ScreenResult:
     """Per-quad verdicts of :func:`screen_quads`.
 
@@ -75,11 +77,8 @@ class ScreenResult:
         Best coarse correlation with any registered template (-inf where not ``ok``).
     """
 
-    __slots__ = ("ok", "score")
-
-    def __init__(self, ok: np.ndarray, score: np.ndarray) -> None:
-        self.ok = ok
-        self.score = score
+    ok: np.ndarray
+    score: np.ndarray
 
     def order(self) -> list[int]:
         """Indices of the quads that passed, best coarse score first."""
