@@ -244,15 +244,17 @@ def test_light_variants_default_against_andar_threshold(benchmark, clutter) -> N
             andar.process(p.ours[light].image).get("hiro") is not None for p in pairs
         ) / len(pairs)
         info[light] = {**acc, "found_threshold_100": round(found_100, 4)}
-    ours_imgs = [p.ours["dim"].image for p in pairs]
-    theirs_imgs = [p.theirs["dim"].image for p in pairs]
-    ms_o, ms_t = _single_thread(
-        lambda: _paired_times(
-            default.process, lambda i: _aruco_poses(detector, cam, i), ours_imgs, theirs_imgs
+    for light in CL.LIGHTS[1:]:
+        ours_imgs = [p.ours[light].image for p in pairs]
+        theirs_imgs = [p.theirs[light].image for p in pairs]
+        ms_o, ms_t = _single_thread(
+            lambda o=ours_imgs, t=theirs_imgs: _paired_times(
+                default.process, lambda i: _aruco_poses(detector, cam, i), o, t
+            )
         )
-    )
-    info.update(_timing_info("dim_", ms_o, ms_t))
-    benchmark.pedantic(lambda: [default.process(i) for i in ours_imgs], rounds=1, iterations=1)
+        info.update(_timing_info(f"{light}_", ms_o, ms_t))
+    dim_imgs = [p.ours["dim"].image for p in pairs]
+    benchmark.pedantic(lambda: [default.process(i) for i in dim_imgs], rounds=1, iterations=1)
     benchmark.extra_info.update(info)
     print(info)
     for light in CL.LIGHTS:
