@@ -9,6 +9,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from andar_py import frames, limits
 from andar_py.errors import FormatError
@@ -129,3 +131,10 @@ def test_a_broken_video_is_one_format_error_and_nothing_on_stderr(tmp_path, capf
     with pytest.raises(FormatError, match=r"cannot open video .*broken\.mp4"), frames.Video(p) as v:
         v.open()
     assert capfd.readouterr().err == ""
+
+
+@given(data=st.binary(max_size=64))
+def test_declared_sizes_of_arbitrary_bytes_never_raise(data) -> None:
+    for prefix in (b"", b"\x89PNG\r\n\x1a\n", b"\xff\xd8\xff", b"BM", b"II*\x00", b"P6 "):
+        got = frames.declared_image_size(prefix + data)
+        assert got is None or (isinstance(got[0], str) and len(got) == 3)
