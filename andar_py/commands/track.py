@@ -158,7 +158,8 @@ class _Progress:
     bar: Any = None
 
     def start(self, total: int, unit: str) -> None:
-        if self.bar is None and sys.stderr.isatty():
+        isatty = getattr(sys.stderr, "isatty", None)
+        if self.bar is None and isatty is not None and isatty():
             from tqdm import tqdm
 
             self.bar = tqdm(total=total or None, unit=unit, file=sys.stderr, leave=False)

@@ -54,9 +54,9 @@ from .pose import (
     ESTIMATORS,
     PoseMethod,
     _as_previous,
+    marker_points,
     solve_ideal,
 )
-from .pose import marker_points as _cand_marker_points
 from .screen import screen_quads
 from .smoothing import OneEuroPoseFilter
 from .specs import MarkerSpec
@@ -646,7 +646,7 @@ class Tracker:
                     ideal, self.camera.K, spec.size_mm, method, prev, refine_all=prev is not None
                 )
                 rot, tr, ideal_err = cands[k]
-                X = _cand_marker_points(spec.size_mm)
+                X = marker_points(spec.size_mm)
                 err = _rms(
                     self._lens.to_observed(_project_ideal(self.camera.K, rot, tr, X)), corners
                 )
