@@ -37,7 +37,7 @@ from pathlib import Path
 from typing import Any, BinaryIO
 
 from . import limits
-from .errors import AndarError, FileAccessError
+from .errors import AndarError, FileAccessError, printable_path
 
 __all__ = [
     "OUTPUT_MARKER",
@@ -103,10 +103,7 @@ def raise_after_commit(exc: BaseException) -> None:
 # --------------------------------------------------------------------------- shared helpers
 
 
-def _text(path: Any) -> str:
-    if isinstance(path, (str, bytes, os.PathLike)):
-        return os.fsencode(path).decode("utf-8", "backslashreplace")
-    return str(path)
+_text = printable_path
 
 
 def _reason(exc: BaseException) -> str:

@@ -39,7 +39,7 @@ from ._atomic import (
     raise_after_commit,
     write_folder,
 )
-from .errors import AndarError, ConfigError, FormatError
+from .errors import AndarError, ConfigError, FormatError, printable_path
 
 __all__ = [
     "OUTPUT_MARKER",
@@ -127,11 +127,7 @@ def brief(value: Any) -> str:
     return text if len(text) <= 160 else text[:157] + "..."
 
 
-def _path_text(path: str | os.PathLike[str]) -> str:
-    """A printable name for ``path``, whatever bytes it holds (non-UTF-8 names included)."""
-    if not isinstance(path, (str, bytes, os.PathLike)):
-        return str(path)
-    return os.fsencode(path).decode("utf-8", "backslashreplace")
+_path_text = printable_path  # a printable name for a path, whatever bytes it holds
 
 
 def as_path(value: Any, *, what: str = "path", key: str | None = None) -> Path:

@@ -60,7 +60,7 @@ class AndarError(Exception):
         self, message: str = "", *, path: Any = None, key: str | None = None, value: Any = None
     ) -> None:
         super().__init__(message)
-        self.path = None if path is None else _path_str(path)
+        self.path = None if path is None else printable_path(path)
         self.key = key
         self.value = value
 
@@ -81,9 +81,19 @@ class AndarError(Exception):
         return (_rebuild, (type(self), str(self), self.path, self.key, self.value))
 
 
-def _path_str(path: Any) -> str:
-    if isinstance(path, (str, bytes, os.PathLike)):
-        return os.fsencode(path).decode("utf-8", "backslashreplace")
+def printable_path(path: Any) -> str:
+    r"""A printable, valid-UTF-8 name for ``path``, under any locale.
+
+    Bytes that are not UTF-8 (a Latin-1 ``caf\xe9.png``, or the surrogate escapes Python
+    decodes them to) show as ``\xNN``; names never fail to print, even where the file-system
+    encoding is ASCII (``LC_ALL=C``).
+    """
+    if isinstance(path, os.PathLike):
+        path = os.fspath(path)
+    if isinstance(path, str):
+        path = path.encode("utf-8", "surrogateescape")
+    if isinstance(path, bytes):
+        return path.decode("utf-8", "backslashreplace")
     return str(path)
 
 

@@ -10,13 +10,18 @@ instead of running the machine out of memory.
 from __future__ import annotations
 
 __all__ = [
+    "DEFAULT_MARKER_SIZE_MM",
     "MAX_CLIP_MM",
     "MAX_CONFIG_FILE_BYTES",
     "MAX_COORDINATE",
     "MAX_DEQP_FILE_BYTES",
     "MAX_DIFFUSE_TRIANGLES",
     "MAX_EXPRESSION_DEPTH",
+    "MAX_FRAME_PIXELS",
+    "MAX_FRAME_SIDE_PX",
+    "MAX_IMAGE_FILE_BYTES",
     "MAX_MACRO_NESTING",
+    "MAX_MARKER_SIZE_MM",
     "MAX_NESTING_DEPTH",
     "MAX_OBJ_BYTES",
     "MAX_OBJ_FACES",
@@ -33,6 +38,7 @@ __all__ = [
     "MAX_STRUCTURE_VALUES",
     "MAX_TRACE_FILE_BYTES",
     "MAX_TRANSLATION_MM",
+    "MIN_MARKER_SIZE_MM",
     "MIN_SCALE",
 ]
 
@@ -112,3 +118,16 @@ MAX_DIFFUSE_TRIANGLES = 4_000_000  # triangles
 MAX_REFLECTION_TRIANGLES = 4_000_000  # triangles
 #: Triangles of a mesh with a ``refraction`` material (8x the Stanford bunny).
 MAX_REFRACTION_TRIANGLES = 500_000  # triangles
+#: Image files read as camera frames (``andar track``, ``andar render --frame``).
+MAX_IMAGE_FILE_BYTES = 512 * 2**20  # bytes (a 64-megapixel PNG is under 200 MB)
+#: Width or height of a camera frame (image, video frame, raw buffer) and of a camera model.
+MAX_FRAME_SIDE_PX = 16384  # px (an 8K video frame is 7680 wide)
+#: Pixels of a camera frame, checked against the size a file *declares* before decoding it.
+MAX_FRAME_PIXELS = 64 * 2**20  # px (about 8K x 8K; a 200-megapixel photo needs 0.6 GB as BGR)
+#: Printed side of a square marker, black border included (``MarkerSpec``, ``--marker``, scene
+#: and bundle markers): from a fingernail to a building's wall.
+MIN_MARKER_SIZE_MM = 1.0  # mm
+MAX_MARKER_SIZE_MM = 100_000.0  # mm (100 m)
+#: The side assumed when none is given: AndAR's sample markers (``ARObject``'s markerWidth),
+#: the bundled Hiro print.
+DEFAULT_MARKER_SIZE_MM = 80.0  # mm

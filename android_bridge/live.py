@@ -28,7 +28,8 @@ from andar_py._io import brief, is_file
 from andar_py.camera import FAR_MM, NEAR_MM, CameraParams
 from andar_py.errors import AndarError, ConfigError, FormatError
 from andar_py.geometry import gl_column_major
-from andar_py.tracking import MarkerSpec, Pattern, Tracker, TrackingResult
+from andar_py.limits import DEFAULT_MARKER_SIZE_MM
+from andar_py.tracking import MarkerSpec, Pattern, Tracker, TrackingResult, marker_size_mm
 
 from .frames import Buffer, Plane, YuvFormat, from_planes, parse
 from .intrinsics import DisplayTransform
@@ -46,7 +47,6 @@ __all__ = [
     "projection",
 ]
 
-DEFAULT_MARKER_SIZE_MM = 80.0  # mm, AndAR's samples (ARObject markerWidth)
 
 # ------------------------------------------------------------------------------- the bridge
 
@@ -108,13 +108,14 @@ def marker_value(name: Any, value: Any) -> tuple[Any, float]:
     if isinstance(size, bool | str | bytes):
         size = None  # float() would take "80" or True
     try:
-        return pattern, float(size)
+        size_mm = float(size)
     except (TypeError, ValueError, OverflowError):
         raise ConfigError(
             f"marker {brief(name)}: size_mm must be a number, got {brief(value[1])}",
             key=f"markers.{name}",
             value=value[1],
         ) from None
+    return pattern, marker_size_mm(size_mm, f"marker {brief(name)}", "size_mm")
 
 
 def _pattern_path(value: str | os.PathLike[str]) -> Path:

@@ -9,7 +9,6 @@ __all__ = [
     "CUBE_FACE_PX",
     "DEFAULT_ETA",
     "DEFAULT_MARKER",
-    "DEFAULT_MARKER_SIZE_MM",
     "FRONT_TRIANGLES",
     "MAX_COORDINATE",
     "MAX_OBJ_BYTES",
@@ -26,4 +25,3 @@ SSBB_SCALE = 1.15  # SSBB growth about its centre before the cube fold (unitless
 FRONT_TRIANGLES = 32
 DEFAULT_ETA = 1.2  # index of refraction of refractive materials (the paper's value)
 DEFAULT_MARKER = "hiro"  # marker known to every scene: bundled patt.hiro
-DEFAULT_MARKER_SIZE_MM = 80.0  # mm, edge of the bundled Hiro marker's black square

@@ -57,7 +57,6 @@ from .constants import (
     CUBE_FACE_PX,
     DEFAULT_ETA,
     DEFAULT_MARKER,
-    DEFAULT_MARKER_SIZE_MM,
     FRONT_TRIANGLES,
     SSBB_SCALE,
 )
@@ -127,7 +126,7 @@ class MarkerRef:
 
     name: str
     pattern: Path
-    size_mm: float = DEFAULT_MARKER_SIZE_MM
+    size_mm: float = limits.DEFAULT_MARKER_SIZE_MM
 
 
 @dataclass(frozen=True, eq=False)
@@ -368,7 +367,9 @@ def _default_markers() -> dict[str, MarkerRef]:
     from ..data import data_path
 
     return {
-        DEFAULT_MARKER: MarkerRef(DEFAULT_MARKER, data_path("patt.hiro"), DEFAULT_MARKER_SIZE_MM)
+        DEFAULT_MARKER: MarkerRef(
+            DEFAULT_MARKER, data_path("patt.hiro"), limits.DEFAULT_MARKER_SIZE_MM
+        )
     }
 
 
@@ -387,7 +388,13 @@ def _read_markers(mr: Reader, base: Path) -> dict[str, MarkerRef]:
             if not is_file(bundled):
                 r.fail(f"pattern file {str(ppath)!r} not found", "pattern", pat)
             ppath = bundled
-        size = r.number("size_mm", DEFAULT_MARKER_SIZE_MM, lo=0.0, lo_open=True)
+        size = r.number(
+            "size_mm",
+            limits.DEFAULT_MARKER_SIZE_MM,
+            lo=limits.MIN_MARKER_SIZE_MM,
+            hi=limits.MAX_MARKER_SIZE_MM,
+            limit="MAX_MARKER_SIZE_MM",
+        )
         r.done()
         markers[str(name)] = MarkerRef(str(name), ppath, size)
     return markers

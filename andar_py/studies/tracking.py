@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from ..limits import DEFAULT_MARKER_SIZE_MM
 from ._core import Setting, StudyConfig, StudyResult
 
 __all__ = ["NAME", "run"]
@@ -33,7 +34,7 @@ RESOLUTIONS = (16, 32, 64)  # pattern cells per side
 ID_TOLERANCE_PX = 5.0  # px, largest corner distance that still counts as identified
 FRAMES = 32  # synthetic frames in the full run
 QUICK_FRAMES = 6  # under --quick
-SIZE_MM = 80.0  # marker side, mm
+SIZE_MM = DEFAULT_MARKER_SIZE_MM  # marker side, mm
 MIN_SIDE_PX = 30.0  # px, shortest projected marker side kept
 
 

@@ -1,8 +1,10 @@
 """Square-marker tracking: AndAR's camera-frame → marker → pose → OpenGL-matrix pipeline.
 
 Modules: :mod:`.patterns` (``.patt`` files, training, matching), :mod:`.candidates` (threshold,
-contours, quads, subpixel corners), :mod:`.pose` (estimators), :mod:`.tracker` (the
-:class:`Tracker`), :mod:`.smoothing` (pose filters).
+contours, quads), :mod:`.screen` (cheap tests of unrefined quads), :mod:`.edges` (``arGetLine``
+and subpixel side lines), :mod:`.lens` (the undistortion table), :mod:`.pose` (estimators),
+:mod:`.specs` (:class:`MarkerSpec`, the one ``NAME=PATT[:SIZE_MM]`` parser, the size range),
+:mod:`.tracker` (the :class:`Tracker`), :mod:`.smoothing` (pose filters).
 Synthetic frames with ground truth live in :mod:`andar_py.bench.synth`.
 
 Conventions
@@ -28,9 +30,12 @@ from __future__ import annotations
 
 from .patterns import MatchMode, Pattern
 from .smoothing import OneEuroPoseFilter
-from .tracker import MarkerPose, MarkerSpec, Tracker, TrackingResult
+from .specs import DEFAULT_MARKER_SIZE_MM, MarkerArg, MarkerSpec, marker_size_mm, parse_marker
+from .tracker import MarkerPose, Tracker, TrackingResult
 
 __all__ = [
+    "DEFAULT_MARKER_SIZE_MM",
+    "MarkerArg",
     "MarkerPose",
     "MarkerSpec",
     "MatchMode",
@@ -38,4 +43,6 @@ __all__ = [
     "Pattern",
     "Tracker",
     "TrackingResult",
+    "marker_size_mm",
+    "parse_marker",
 ]
