@@ -47,7 +47,7 @@ import cv2
 import numpy as np
 
 from .. import limits
-from .._io import read_limited, write_bytes_atomic
+from .._io import as_path, brief, read_limited, write_bytes_atomic
 from ..errors import ConfigError, FormatError
 
 __all__ = [
@@ -185,8 +185,16 @@ class Pattern:
         return int(self.data.shape[2])
 
     def image(self, orientation: int = 0) -> np.ndarray:
-        """The template of one orientation as an image, (N, N, 3) uint8 BGR."""
-        return np.ascontiguousarray(self.data[orientation % 4].transpose(1, 2, 0))
+        """The template of one orientation (an int, taken modulo 4: 0..3 are the ARToolKit
+        orientations) as an image, (N, N, 3) uint8 BGR."""
+        if isinstance(orientation, bool) or not isinstance(orientation, (int, np.integer)):
+            raise ConfigError(
+                f"Pattern.image: orientation must be an int 0..3, got "
+                f"{type(orientation).__name__} {brief(orientation)}",
+                key="orientation",
+                value=orientation,
+            )
+        return np.ascontiguousarray(self.data[int(orientation) % 4].transpose(1, 2, 0))
 
     @functools.cached_property
     def _templates(self) -> dict[MatchMode, np.ndarray]:
@@ -332,7 +340,7 @@ class Pattern:
             Unreadable file, a non-integer or out-of-range value (names the line), or a value
             count that is not ``12 N²`` for N in 16..64.
         """
-        p = Path(path)
+        p = as_path(path, what="pattern file", key="path")
         raw = read_limited(
             p,
             what="pattern file",
@@ -344,6 +352,13 @@ class Pattern:
     @classmethod
     def parse(cls, text: bytes | str, *, source: str = "<text>") -> Pattern:
         """Parse the text of a ``.patt`` file (see :meth:`load`)."""
+        if not isinstance(text, (str, bytes, bytearray, memoryview)):
+            raise ConfigError(
+                f"Pattern.parse: text must be the str or bytes of a .patt file, got "
+                f"{type(text).__name__} {brief(text)}",
+                key="text",
+                value=text,
+            )
         raw = text.encode("utf-8") if isinstance(text, str) else bytes(text)
         tokens = _WS.findall(raw)
         try:

@@ -47,7 +47,6 @@ from andar_py.data import data_path
 
 MEMORY_CAP = 2 * 2**30  # bytes of address space per process (llvmpipe needs ~1.2 GiB)
 SIGNAL_TIMEOUT_S = 120.0  # per process of the stop-signal tests
-KNOWN_SLOW_S = 15.0  # the limit for cases known to run away (fails them fast)
 THOROUGH = os.environ.get("HYPOTHESIS_PROFILE", "ci") == "thorough"
 SIGNAL_DRAWS = 12 if THOROUGH else 2
 
@@ -241,10 +240,6 @@ def check(outcome: Outcome, statuses: Sequence[int] = (0, 1, 2)) -> None:
 # --------------------------------------------------------------------------- the cases
 
 TRACK = ("track", "--camera", CAMERA, "--marker", f"hiro={HIRO}")
-_SEGFAULT = "tracking: non-UTF-8 frame names reach OpenCV as surrogate escapes (segfault)"
-_FRAME_SIZE = "tracking: the declared image size is not checked before decoding"
-_CAMERA_SIZE = "track: a tracker is built for the camera file's own (65536x65536) size"
-_LIBPNG = "tracking: libpng prints its own 'libpng error' line for a corrupt PNG"
 
 
 def _track(
@@ -294,21 +289,15 @@ CASES = [
     Case("validate-dev-zero", ("validate", "/dev/zero")),
     Case("bundle-camera-dev-zero", _bundle("--camera", "/dev/zero")),
     # headers declaring absurd sizes
-    Case("track-png-20000x20000", _track("{in}/huge.png"), fault=_LIBPNG),
-    Case(
-        "track-jpeg-20000x20000", _track("{in}/huge.jpg"), fault=_FRAME_SIZE, timeout_s=KNOWN_SLOW_S
-    ),
+    Case("track-png-20000x20000", _track("{in}/huge.png")),
+    Case("track-jpeg-20000x20000", _track("{in}/huge.jpg")),
     Case(
         "render-jpeg-20000x20000",
         _render(frame="{in}/huge.jpg"),
-        fault=_FRAME_SIZE,
-        timeout_s=KNOWN_SLOW_S,
     ),
     Case(
         "track-camera-65536x65536",
         _track(camera="{in}/huge_camera.dat"),
-        fault=_CAMERA_SIZE,
-        timeout_s=KNOWN_SLOW_S,
     ),
     Case(
         "validate-2mb-shader",
@@ -316,8 +305,8 @@ CASES = [
         expect=b"MAX_SHADER_FILE_BYTES",
     ),
     # names that are not UTF-8
-    Case("track-latin1-frame", _track(LATIN1_FRAME), fault=_SEGFAULT),
-    Case("render-latin1-frame", _render(frame=LATIN1_FRAME), fault=_SEGFAULT),
+    Case("track-latin1-frame", _track(LATIN1_FRAME)),
+    Case("render-latin1-frame", _render(frame=LATIN1_FRAME)),
     Case("track-latin1-camera", _track(camera=b"{in}/" + LATIN1 + b".dat")),
     Case("devices-latin1-profile", ("devices", b"{in}/" + LATIN1 + b".yaml")),
     Case("bundle-latin1-out", _bundle(out=b"{out}-" + LATIN1)),
@@ -327,7 +316,6 @@ CASES = [
         "track-non-ascii-c-locale",
         _track("{in}/caf\u00e9.png"),
         ASCII_LOCALES["C"],
-        fault=_SEGFAULT,
     ),
     Case("devices-non-ascii-c-locale", ("devices", "--json", "\u00e9cran"), ASCII_LOCALES["C"]),
     Case("bundle-non-ascii-out-c-locale", _bundle(out="{out}-b\u00fcndel"), ASCII_LOCALES["C"]),

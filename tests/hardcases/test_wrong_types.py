@@ -61,9 +61,6 @@ def _fault(where: str, *types: type[BaseException]) -> pytest.MarkDecorator:
     )
 
 
-_PATTERN = "tracking/patterns.py: Pattern.load calls Path(path) before _io.as_path"
-
-
 def _camera():
     return ar.CameraParams.load(data_path("camera_para.dat")).resized(64, 48)
 
@@ -117,7 +114,7 @@ PATH_TAKERS: list[tuple[str, Callable[[Any], Any], dict[str, str]]] = [
     (
         "Pattern.load",
         ar.Pattern.load,
-        dict.fromkeys(("None", "int", "float", "bytes", "list"), _PATTERN),
+        {},
     ),
     ("Pattern.save", lambda v: _pattern().save(v), {}),
     ("Scene.load", ar.Scene.load, {}),
@@ -224,17 +221,17 @@ OTHER_CASES: list[tuple[str, Callable[[], Any], str | None]] = [
     (
         "Pattern.parse(None)",
         lambda: ar.Pattern.parse(None),
-        "tracking/patterns.py: Pattern.parse converts text unchecked",
+        None,
     ),
     (
         "Pattern.image(str)",
         lambda: _pattern().image("x"),
-        "tracking/patterns.py: Pattern.image uses the index unchecked",
+        None,
     ),
     (
         "Pattern.image(None)",
         lambda: _pattern().image(None),
-        "tracking/patterns.py: Pattern.image uses the index unchecked",
+        None,
     ),
     ("Scene.from_dict(None)", lambda: ar.Scene.from_dict(None), None),
     ("Scene.from_dict(int)", lambda: ar.Scene.from_dict(5), None),
