@@ -37,8 +37,8 @@ from typing import Any
 import numpy as np
 
 from . import limits
-from ._io import _path_text, brief, read_limited
-from .errors import FormatError
+from ._io import brief, read_limited
+from .errors import FormatError, printable_path
 
 __all__ = [
     "ACCEPTED_IMAGES",
@@ -65,7 +65,7 @@ _NATIVE_LOG_BYTES = 4096  # of a codec's captured output, kept for the error mes
 
 def display_name(path: str | os.PathLike[str]) -> str:
     """A printable, valid-UTF-8 name for ``path`` (undecodable bytes as ``\\xNN``)."""
-    return _path_text(path)
+    return printable_path(path)
 
 
 # ---------------------------------------------------------------------- declared sizes
