@@ -32,6 +32,7 @@ import secrets
 import shutil
 import stat
 import tempfile
+import threading
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any, BinaryIO
@@ -74,7 +75,13 @@ def commit_section() -> Iterator[None]:
     steps that make a temporary name and hand it to its clean-up) are never cut in half.
     Exceptions the body raises itself propagate as usual, unless a stop request is pending:
     it is raised instead.
+
+    Python runs signal handlers in the main thread only, so only the main thread's sections
+    count; on another thread (e.g. a batch of glslang runs on a pool) the body just runs.
     """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
     _Commit.depth += 1
     try:
         yield

@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .._atomic import commit_section
 from .._io import write_text_atomic
 from ..errors import ProfileError, ShaderError
 from ..limits import MAX_EXPRESSION_DEPTH
@@ -142,7 +143,10 @@ def scratch() -> Path:
     global _workdir
     with _workdir_lock:
         if _workdir is None:
-            _workdir = tempfile.TemporaryDirectory(prefix="andar-glslang-")
+            # A stop signal between making the folder and registering its removal would leak
+            # it: the pair runs as one step (the signal is raised right after).
+            with commit_section():
+                _workdir = tempfile.TemporaryDirectory(prefix="andar-glslang-")
         return Path(_workdir.name)
 
 
@@ -581,16 +585,19 @@ def _run_batch(inputs: Sequence[GlslangInput], conf: Path) -> list[StageResult]:
     """One glslangValidator process for ``inputs`` (same resource table)."""
     from . import _tool
 
-    folder = Path(tempfile.mkdtemp(prefix="run-", dir=scratch()))
-    names = []
+    names: list[str] = []
+    folder: Path | None = None
     try:
+        with commit_section():  # the folder is made and handed to the finally as one step
+            folder = Path(tempfile.mkdtemp(prefix="run-", dir=scratch()))
         for i, inp in enumerate(inputs):
             name = f"s{i:04d}.{'vert' if inp.stage == 'vertex' else 'frag'}"
             write_text_atomic(folder / name, inp.text)
             names.append(name)
         rc, out = _tool.run_glslang(["-i", str(conf), *names], cwd=folder)
     finally:
-        shutil.rmtree(folder, ignore_errors=True)
+        if folder is not None:
+            shutil.rmtree(folder, ignore_errors=True)
     sections: dict[str, list[str]] = {}
     current: list[str] | None = None
     wanted = set(names)
