@@ -558,7 +558,7 @@ def calibration_report(
     Parameters
     ----------
     trace_by_device : mapping device name → FrameTrace
-        The paper's reflection workload rendered (or hand-built) at each device's screen size,
+        The paper's reflection workload recorded from a render at each device's screen size,
         for any of ``droid``, ``harmony``, ``xoom``.
     tolerance : float
         Allowed relative error of the FPS.

@@ -4,7 +4,6 @@ error line (exit 2) instead of other numbers."""
 
 from __future__ import annotations
 
-import importlib
 import json
 import os
 import subprocess
@@ -18,22 +17,6 @@ from andar_py.cli import main
 from andar_py.errors import RenderError, ShaderError
 
 REPO = Path(__file__).resolve().parents[2]
-
-
-def _fallback_analyser_present() -> bool:
-    """Whether the device layer still swaps in its own regex analyser (and fixed cycle
-    counts) when the shader validator raises: then the failures below become other numbers."""
-    gles = importlib.import_module("andar_py.device.gles")
-    return hasattr(gles, "FALLBACK_CYCLES_PER_FRAGMENT")
-
-
-# Strict: while the device layer's fallback exists these must fail; once it is gone they run
-# as plain tests and must pass.
-DEVICE_LAYER_FALLBACK = pytest.mark.xfail(
-    _fallback_analyser_present(),
-    reason="andar_py.device.gles still replaces a failing validator by its regex analyser",
-    strict=True,
-)
 
 
 def _one_error_line(capsys: pytest.CaptureFixture[str]) -> str:
@@ -90,7 +73,6 @@ def _break_the_analyser(monkeypatch: pytest.MonkeyPatch) -> None:
             monkeypatch.setattr(mod, "analyze_program", broken)
 
 
-@DEVICE_LAYER_FALLBACK
 def test_a_broken_shader_analyser_is_one_error_line_not_other_numbers(
     monkeypatch, capsys, gl_context
 ):
@@ -99,7 +81,6 @@ def test_a_broken_shader_analyser_is_one_error_line_not_other_numbers(
     assert "shader analyser failed (test)" in _one_error_line(capsys)
 
 
-@DEVICE_LAYER_FALLBACK
 def test_missing_glslang_is_one_error_line_not_other_numbers(tmp_path):
     # glslang is looked for on PATH and beside sys.executable: hide both
     script = (
