@@ -101,7 +101,7 @@ def test_camera_file_errors_name_the_file_in_their_path_field(tmp_path: Path) ->
 
 @pytest.mark.parametrize("bad", [None, 5, 1.5, ["camera_para.dat"], object()])
 def test_load_refuses_what_is_not_a_path(bad: object) -> None:
-    with pytest.raises(ConfigError, match=r"camera file must be a file path"):
+    with pytest.raises(ConfigError, match=r"camera file must be a path"):
         CameraParams.load(bad)  # type: ignore[arg-type]
 
 

@@ -50,7 +50,15 @@ from typing import Any
 import numpy as np
 
 from .. import limits
-from .._io import brief, parse_json, parse_yaml, read_limited, write_bytes_atomic, write_text_atomic
+from .._io import (
+    as_path,
+    brief,
+    parse_json,
+    parse_yaml,
+    read_limited,
+    write_bytes_atomic,
+    write_text_atomic,
+)
 from ..errors import ConfigError, FormatError
 from ._checks import check_size
 from .constants import DAT_SIZES, IDENTITY_FRAME
@@ -71,22 +79,6 @@ _OPENCV_NAMES = {
 _OPENCV_IGNORED = ("calibration_time", "nframes", "flags", "avg_reprojection_error")
 
 
-def _path_arg(path: Any, what: str) -> Path:
-    """``path`` as a Path; ConfigError for anything that is not a str, bytes or os.PathLike."""
-    if isinstance(path, bytes):
-        return Path(os.fsdecode(path))
-    if not isinstance(path, (str, os.PathLike)):
-        raise ConfigError(
-            f"{what} must be a file path (str or os.PathLike), got {type(path).__name__}",
-            key="path",
-            value=path,
-        )
-    try:
-        return Path(path)
-    except TypeError:  # an os.PathLike whose __fspath__ returns neither str nor bytes
-        raise ConfigError(f"{what} must be a file path, got {brief(path)}", key="path") from None
-
-
 def load(path: str | bytes | os.PathLike[str]) -> CameraParams:
     """Load a ``camera_para.dat`` (v1–v5 by length), ``.yaml`` / ``.yml`` or ``.json`` file.
 
@@ -97,7 +89,7 @@ def load(path: str | bytes | os.PathLike[str]) -> CameraParams:
     ConfigError
         ``path`` is not a path.
     """
-    p = _path_arg(path, "camera file")
+    p = as_path(path, what="camera file", key="path")
     data = read_limited(
         p,
         what="camera file",
@@ -374,7 +366,7 @@ def _from_text(data: bytes, source: str, suffix: str) -> CameraParams:
 
 def save(cam: CameraParams, path: str | os.PathLike[str], *, version: int | None = None) -> Path:
     """Write ``cam`` atomically as ``.dat``, ``.yaml`` / ``.yml`` or ``.json`` (by suffix)."""
-    p = _path_arg(path, "camera file")
+    p = as_path(path, what="camera file", key="path")
     suffix = p.suffix.lower()
     if suffix in _TEXT_SUFFIXES:
         if version is not None:

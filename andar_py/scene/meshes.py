@@ -18,7 +18,7 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from .._io import brief, read_limited
+from .._io import as_path, brief, read_limited
 from ..errors import ConfigError, FormatError
 from .constants import MAX_COORDINATE, MAX_OBJ_BYTES, MAX_OBJ_FACES, MAX_OBJ_VERTICES
 from .thickness import thickness_along_normals
@@ -332,15 +332,7 @@ def load_obj(path: str | os.PathLike[str]) -> Mesh:
     ConfigError
         ``path`` is not a path.
     """
-    if isinstance(path, bytes):
-        path = os.fsdecode(path)
-    if not isinstance(path, (str, os.PathLike)):
-        raise ConfigError(
-            f"OBJ file must be a file path (str or os.PathLike), got {type(path).__name__}",
-            key="path",
-            value=path,
-        )
-    p = Path(path)
+    p = as_path(path, what="OBJ file", key="path")
     reader = _ObjReader(p)
     reader.read(_read_obj_text(p))
     return reader.mesh()

@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 
 from .. import limits
-from .._io import brief, is_file, load_yaml
+from .._io import as_path, brief, is_file, load_yaml
 from ..errors import AndarError, ConfigError, SceneError
 from ._reader import Reader, tname
 from .constants import (
@@ -453,15 +453,7 @@ class Scene:
         ConfigError
             ``path`` is not a path.
         """
-        if isinstance(path, bytes):
-            path = os.fsdecode(path)
-        if not isinstance(path, (str, os.PathLike)):
-            raise ConfigError(
-                f"scene file must be a file path (str or os.PathLike), got {tname(path)}",
-                key="path",
-                value=path,
-            )
-        p = Path(path)
+        p = as_path(path, what="scene file", key="path")
         data = load_yaml(p, what="scene file", error=SceneError)
         return cls._build(data if data is not None else {}, str(p), p.parent, str(p))
 

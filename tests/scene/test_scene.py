@@ -306,7 +306,7 @@ def test_identical_primitives_in_a_scene_share_one_mesh_and_one_thickness():
 def test_scene_load_refuses_what_is_not_a_path(bad):
     from andar_py.errors import ConfigError
 
-    with pytest.raises(ConfigError, match="scene file must be a file path"):
+    with pytest.raises(ConfigError, match="scene file must be a path"):
         Scene.load(bad)
 
 
