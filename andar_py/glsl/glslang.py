@@ -45,10 +45,11 @@ from typing import Any
 
 from .._atomic import commit_section
 from .._io import write_text_atomic
-from ..errors import ProfileError, ShaderError
+from ..errors import ShaderError
 from ..limits import MAX_EXPRESSION_DEPTH
 from ..profiles.rules import Rule
 from .ast import StageAst, parse_stage_dump
+from .checks import limit
 from .lexer import Token, TokenKind
 from .preprocessor import Preprocessed
 
@@ -112,15 +113,6 @@ _BATCH_STAGES = 400  # stages per glslangValidator run (one process, one resourc
 _PARALLEL_RUNS = max(2, min(4, os.cpu_count() or 2))  # glslang processes at once
 
 
-def _limit(profile: Any, key: str) -> int:
-    try:
-        return int(profile.limits[key])
-    except (KeyError, TypeError, ValueError):
-        raise ProfileError(
-            f"device profile {getattr(profile, 'name', profile)!r} has no limit {key!r}"
-        ) from None
-
-
 def profile_key(profile: Any) -> tuple[Any, ...]:
     """What of a profile changes a verdict (name, limits, extensions, fragment highp)."""
     return (
@@ -162,9 +154,9 @@ def glslang_config(profile: Any) -> str:
 
     values = dict(default_config())
     for conf_key, limit_key in _CONF_FROM_LIMITS.items():
-        values[conf_key] = _limit(profile, limit_key)
+        values[conf_key] = limit(profile, limit_key)
     for conf_key, limit_key in _CONF_COMPONENTS.items():
-        values[conf_key] = 4 * _limit(profile, limit_key)
+        values[conf_key] = 4 * limit(profile, limit_key)
     values["MaxDrawBuffers"] = ES2_DRAW_BUFFERS
     for switch in APPENDIX_A_SWITCHES:
         values[switch] = 0
