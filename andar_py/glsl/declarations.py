@@ -28,6 +28,7 @@ from .lexer import Token, TokenKind
 
 __all__ = [
     "Declaration",
+    "HiddenParameter",
     "Member",
     "SignatureStruct",
     "StageDeclarations",
@@ -92,15 +93,26 @@ class SignatureStruct:
     line: int
 
 
+@dataclass(frozen=True)
+class HiddenParameter:
+    """A declaration in the outermost scope of a function body named like a parameter."""
+
+    function: str
+    name: str
+    string: int
+    line: int
+
+
 @dataclass
 class StageDeclarations:
-    """What one stage declares at global scope."""
+    """What one stage declares at global scope (and which function bodies hide a parameter)."""
 
     stage: str
     structs: dict[str, StructType] = field(default_factory=dict)
     declarations: list[Declaration] = field(default_factory=list)
     invariant_names: dict[str, tuple[int, int]] = field(default_factory=dict)
     signature_structs: list[SignatureStruct] = field(default_factory=list)
+    hidden_parameters: list[HiddenParameter] = field(default_factory=list)
 
     def find(self, name: str, storage: str | None = None) -> Declaration | None:
         for d in self.declarations:
@@ -109,9 +121,10 @@ class StageDeclarations:
         return None
 
 
-def _statements(tokens: Sequence[Token]) -> list[tuple[list[Token], bool]]:
-    """Global statements: (tokens, is_function_definition); bodies are left out."""
-    out: list[tuple[list[Token], bool]] = []
+def _statements(tokens: Sequence[Token]) -> list[tuple[list[Token], list[Token] | None]]:
+    """Global statements: (tokens, body); ``body`` is a function definition's body tokens (without
+    its braces), None for any other statement."""
+    out: list[tuple[list[Token], list[Token] | None]] = []
     current: list[Token] = []
     i, n = 0, len(tokens)
     while i < n:
@@ -119,7 +132,7 @@ def _statements(tokens: Sequence[Token]) -> list[tuple[list[Token], bool]]:
         text = tok.text
         if text == ";":
             if current:
-                out.append((current, False))
+                out.append((current, None))
             current = []
         elif text == "{":
             depth, j = 1, i + 1
@@ -131,7 +144,7 @@ def _statements(tokens: Sequence[Token]) -> list[tuple[list[Token], bool]]:
                 j += 1
             header_has_call = any(t.text == "(" for t in current)
             if header_has_call:
-                out.append((current, True))  # a function definition: the body is skipped
+                out.append((current, list(tokens[i + 1 : j - 1])))  # a function definition
                 current = []
             else:
                 current.extend(tokens[i:j])  # a structure body stays in the statement
@@ -141,7 +154,7 @@ def _statements(tokens: Sequence[Token]) -> list[tuple[list[Token], bool]]:
             current.append(tok)
         i += 1
     if current:
-        out.append((current, False))
+        out.append((current, None))
     return out
 
 
@@ -158,6 +171,42 @@ def _split(tokens: Sequence[Token], sep: str) -> list[list[Token]]:
         else:
             parts[-1].append(tok)
     return parts
+
+
+def _body_statements(body: Sequence[Token]) -> list[list[Token]]:
+    """The statements of a body's outermost scope: split at ``;`` and after a closing ``}``
+    at depth 0 (nested blocks, ``for (...)`` headers and calls stay inside their statement)."""
+    out: list[list[Token]] = []
+    current: list[Token] = []
+    depth = 0
+    for tok in body:
+        current.append(tok)
+        if tok.text in ("(", "[", "{"):
+            depth += 1
+        elif tok.text in (")", "]", "}"):
+            depth -= 1
+            if tok.text == "}" and depth == 0:
+                out.append(current)
+                current = []
+        elif tok.text == ";" and depth == 0:
+            out.append(current)
+            current = []
+    if current:
+        out.append(current)
+    return out
+
+
+def _parameter_names(header: Sequence[Token]) -> set[str]:
+    """Names declared in a function header's parameter list (``float x``, ``in vec2 uv[2]``):
+    per parameter, qualifiers aside, the identifier after the type (§6.1.1)."""
+    paren = next(i for i, t in enumerate(header) if t.text == "(")
+    close = max((i for i, t in enumerate(header) if t.text == ")"), default=len(header))
+    names = set()
+    for part in _split(header[paren + 1 : close], ","):
+        words = [t for t in part if t.text not in ("in", "out", "inout", "const", *_PRECISIONS)]
+        if len(words) >= 2 and words[1].kind is TokenKind.IDENT:
+            names.add(words[1].text)
+    return names
 
 
 class _Reader:
@@ -197,6 +246,27 @@ class _Reader:
                     Member(decl[0].text, type_name, self.precision_of(type_name, precision), array)
                 )
         return StructType(name, tuple(members), at.string, at.line)
+
+    def hidden_parameters(self, header: list[Token], body: Sequence[Token]) -> None:
+        """Body declarations at the outermost scope that take a parameter's name (§4.2.2)."""
+        params = _parameter_names(header)
+        if not params:
+            return
+        paren = next(i for i, t in enumerate(header) if t.text == "(")
+        function = header[paren - 1].text if paren > 0 else "?"
+        types = _BASIC | set(self.out.structs)
+        for statement in _body_statements(body):
+            words = [t for t in statement if t.text not in ("const", *_PRECISIONS)]
+            if len(words) < 2 or words[0].text not in types:
+                continue
+            if words[1].kind is not TokenKind.IDENT:
+                continue  # a constructor call or an expression, not a declaration
+            for declarator in _split(words[1:], ","):
+                if declarator and declarator[0].text in params:
+                    at = declarator[0]
+                    self.out.hidden_parameters.append(
+                        HiddenParameter(function, at.text, at.string, at.line)
+                    )
 
     def function(self, tokens: list[Token]) -> None:
         paren = next(i for i, t in enumerate(tokens) if t.text == "(")
@@ -303,11 +373,12 @@ def _array(declarator: Sequence[Token]) -> str:
 def read_declarations(tokens: Sequence[Token], stage: str) -> StageDeclarations:
     """The global declarations of one stage's preprocessed tokens."""
     reader = _Reader(stage)
-    for statement, is_function in _statements(tokens):
+    for statement, body in _statements(tokens):
         if not statement:
             continue
-        if is_function:
+        if body is not None:
             reader.function(statement)
+            reader.hidden_parameters(statement, body)
             continue
         reader.statement(statement)
     return reader.out

@@ -7,6 +7,9 @@ Per stage:
   ``info`` note, never an error);
 * :func:`check_signatures` — §6.1.1: "Structure declarations are not permitted as part of
   parameter declarations or return type declarations";
+* :func:`warn_hidden_parameters` — §4.2.2: a function body is a scope nested inside the
+  definition, so a body declaration may hide a parameter; GLSL ES 3.00, WebGL and Mesa make
+  them one scope and reject it, so it is a ``warning`` (portability), never an error;
 * :func:`check_entry_point` — §6.1: each stage has a ``void main()``;
 * :func:`check_recursion` — §6.1: "Static and dynamic recursion is not allowed" (a cycle in the
   static call graph);
@@ -51,6 +54,7 @@ __all__ = [
     "check_varyings",
     "check_version",
     "note_prefix_loops",
+    "warn_hidden_parameters",
 ]
 
 
@@ -90,6 +94,21 @@ def check_signatures(out: Collector, stage: str, decls: StageDeclarations) -> No
             f"structure declared in the {found.where} of {found.function!r}: §6.1.1 does not "
             f"permit structure declarations in parameter or return type declarations (declare "
             f"the struct at global scope first)",
+        )
+
+
+def warn_hidden_parameters(out: Collector, stage: str, decls: StageDeclarations) -> None:
+    """§4.2.2: a body declaration may hide a parameter in 1.00, but not everywhere it will run."""
+    for found in decls.hidden_parameters:
+        out.add(
+            stage,
+            (found.string, found.line),
+            Rule.PARAMETER_HIDDEN,
+            f"{found.name!r} declared in the outermost scope of {found.function}()'s body hides "
+            f"its parameter: valid GLSL ES 1.00 (§4.2.2: the body is a nested scope; dEQP "
+            f"expects it to build), but GLSL ES 3.00, WebGL and Mesa's compiler reject it; "
+            f"rename one of them to be portable",
+            Severity.WARNING,
         )
 
 

@@ -163,6 +163,7 @@ def _stage_checks(out: Collector, stage: str, st: _Stage, arch: Any) -> dict[str
     """Single-stage rules and numbers (uniform rows, samplers, attributes, cost)."""
     language.check_version(out, stage, st.pp)
     language.check_signatures(out, stage, st.decls)
+    language.warn_hidden_parameters(out, stage, st.decls)
     checks.check_extensions(out, stage, st.pp)
     if stage == "fragment":
         checks.check_highp(out, st.pp)

@@ -235,6 +235,12 @@ class Rule(str, enum.Enum):
         "GLSL ES 1.00 §3.4 (an unknown extension warns unless required)",
     )
     RECURSION = ("recursion", Scope.LANGUAGE, "GLSL ES 1.00 §6.1 (no recursion)")
+    PARAMETER_HIDDEN = (
+        "parameter_hidden",
+        Scope.LANGUAGE,
+        "GLSL ES 1.00 §4.2.2 (a function body is a scope nested inside its definition; GLSL ES "
+        "3.00 §4.2.2 makes them one scope) — a portability warning, never an error",
+    )
     ENTRY_POINT = ("entry_point", Scope.LANGUAGE, "GLSL ES 1.00 §2.1 (main)")
     LINK = ("link", Scope.LANGUAGE, "GLSL ES 1.00 §2.2 / ES 2.0 §2.10.3 (linking)")
     VARYING_TYPE = (

@@ -28,8 +28,10 @@ def _check(case):
 def test_corpus_has_one_bad_shader_per_rule():
     fired = {rule for name in BAD for _, _, rule in corpus_case(name).expected}
     unreachable_here = {Rule.EXTENSION_UNKNOWN.value, Rule.ENTRY_POINT.value, Rule.LINK.value}
+    # a portability warning never fails a shader: test_a_parameter_hidden_by_the_body_warns
+    warning_only = {Rule.PARAMETER_HIDDEN.value}
     validator_rules = {r.value for r in Rule if r.scope is not Scope.GL}
-    missing = validator_rules - fired - unreachable_here
+    missing = validator_rules - fired - unreachable_here - warning_only
     assert not missing, f"no corpus shader exercises {sorted(missing)}"
 
 
@@ -116,3 +118,36 @@ def test_lines_stay_put_with_injected_defines_and_includes(corpus: Path, defines
     }
     direct = validate_shader(corpus / "bad_fragment_highp.frag", "harmony", defines)
     assert [(d.line, d.rule) for d in direct.diagnostics] == [(4, "fragment_highp")]
+
+
+def test_a_parameter_hidden_by_the_body_warns_but_validates(corpus: Path):
+    report = validate_shader(corpus / "good_parameter_hidden.frag", "droid")
+    assert report.ok
+    hidden = [(d.line, d.severity) for d in report.diagnostics if d.rule == "parameter_hidden"]
+    assert hidden == [(12, "warning")]
+
+
+@pytest.mark.parametrize(
+    ("body", "warned"),
+    [
+        ("float x = 2.0; return x;", True),  # the body's outermost scope
+        ("const mediump float y = 1.0, x = 2.0; return x + y;", True),  # a later declarator
+        ("{ float x = 2.0; return x; }", False),  # an inner block may hide it anywhere
+        ("if (x > 0.0) { float x = 1.0; return x; } return x;", False),
+        ("for (int i = 0; i < 2; i++) { float x = 1.0; } return x;", False),
+        ("x = 2.0; return x;", False),  # an assignment, not a declaration
+        ("float y = float(x); return y;", False),
+        ("vec2 v = vec2(x); return v.x;", False),
+    ],
+)
+def test_only_outermost_body_declarations_count_as_hiding_a_parameter(tmp_path, body, warned):
+    src = tmp_path / "f.frag"
+    src.write_text(
+        "precision mediump float;\n"
+        f"float f(in float x) {{ {body} }}\n"
+        "void main() { gl_FragColor = vec4(f(1.0)); }\n",
+        encoding="utf-8",
+    )
+    report = validate_shader(src, "droid")
+    assert report.ok, [d.format() for d in report.diagnostics]
+    assert any(d.rule == "parameter_hidden" for d in report.diagnostics) is warned

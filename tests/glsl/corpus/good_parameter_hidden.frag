@@ -1,5 +1,5 @@
 #version 100
-// good-for: struct_in_signature
+// good-for: struct_in_signature parameter_hidden
 // Section 4.2.2: "A function body has a scope nested inside the function's definition", so a
 // body declaration may hide a parameter (dEQP scoping.valid.local_variable_hides_function_
 // parameter). Structures used in signatures are declared at global scope (section 6.1.1).
