@@ -64,13 +64,13 @@ def marker_size_mm(value: Any, where: str, key: str = "size") -> float:
         except (TypeError, ValueError, OverflowError):
             size = math.nan
     if math.isnan(size) or size <= 0.0:
-        raise ConfigError(f"{where}: {key} must be > 0 mm, got {brief(value)}", value=brief(value))
+        raise ConfigError(f"{where}: {key} must be > 0 mm, got {brief(value)}", value=value)
     if not MIN_MARKER_SIZE_MM <= size <= MAX_MARKER_SIZE_MM:
         raise ConfigError(
             f"{where}: {key} {brief(value)} is outside {MIN_MARKER_SIZE_MM:g}.."
             f"{MAX_MARKER_SIZE_MM:g} mm (andar_py.limits.MIN_MARKER_SIZE_MM .. "
             "MAX_MARKER_SIZE_MM)",
-            value=brief(value),
+            value=value,
         )
     return size
 
@@ -103,15 +103,13 @@ def parse_marker(text: str, *, option: str = "--marker") -> MarkerArg:
         raise ConfigError(f"{option} must be NAME=PATT[:SIZE_MM], got {brief(text)}")
     name, sep, rest = text.partition("=")
     if not sep or not name or not rest:
-        raise ConfigError(
-            f"{option} must be NAME=PATT[:SIZE_MM], got {brief(text)}", value=brief(text)
-        )
+        raise ConfigError(f"{option} must be NAME=PATT[:SIZE_MM], got {brief(text)}", value=text)
     where = f"{option} {brief(text)}"
     if not _NAME.match(name):
         raise ConfigError(
             f"{where}: marker name {brief(name)} must be letters, digits, '_', '-', '.' "
             "(a file name)",
-            value=brief(name),
+            value=name,
         )
     path, colon, tail = rest.rpartition(":")
     size = DEFAULT_MARKER_SIZE_MM
@@ -119,9 +117,7 @@ def parse_marker(text: str, *, option: str = "--marker") -> MarkerArg:
         size = marker_size_mm(tail, where)  # "inf", "nan" and 1e400 are refused there
     elif colon and path and tail[:1].isdigit():
         # "80mm", "8O": meant as a size, not part of the file name.
-        raise ConfigError(
-            f"{where}: size {brief(tail)} is not a number of millimetres", value=brief(tail)
-        )
+        raise ConfigError(f"{where}: size {brief(tail)} is not a number of millimetres", value=tail)
     else:
         path = rest
     return MarkerArg(name, Path(path), size)
