@@ -26,6 +26,7 @@ __all__ = [
     "GlslType",
     "StageAst",
     "Variable",
+    "callee",
     "parse_stage_dump",
     "parse_type",
 ]
@@ -307,6 +308,30 @@ class StageAst:
                 name = name.rsplit(" (", 1)[0].strip()
                 out[name] = node
         return out
+
+    @cached_property
+    def call_graph(self) -> dict[str, tuple[str, ...]]:
+        """The static call graph: for each function defined here (mangled name), the functions
+        defined here that its body calls, each once, in the order of their first call.
+
+        Read by the recursion rule (:mod:`.language`) and the cost model (:mod:`.opcount`).
+        """
+        functions = self.functions()
+        graph: dict[str, tuple[str, ...]] = {}
+        for name, node in functions.items():
+            called = (callee(n) for n in node.walk())
+            graph[name] = tuple(dict.fromkeys(c for c in called if c in functions))
+        return graph
+
+
+_CALL = "Function Call: "
+
+
+def callee(node: AstNode) -> str | None:
+    """The mangled name a ``Function Call:`` node calls (``"f(f1;"``), None for other nodes."""
+    if not node.text.startswith(_CALL):
+        return None
+    return node.text[len(_CALL) :].rsplit(" (", 1)[0].strip()
 
 
 def _parse_lines(lines: list[str], renames: Mapping[str, str]) -> AstNode:

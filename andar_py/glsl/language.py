@@ -155,22 +155,10 @@ def check_fragment_outputs(out: Collector, ast: StageAst) -> None:
         )
 
 
-def _calls(node_text: str) -> str:
-    return node_text[len("Function Call: ") :].rsplit(" (", 1)[0].strip()
-
-
 def check_recursion(out: Collector, stage: str, ast: StageAst) -> None:
     """A cycle in the static call graph (iterative depth-first search)."""
     functions = ast.functions()
-    graph: dict[str, list[str]] = {}
-    for name, node in functions.items():
-        callees = []
-        for n in node.walk():
-            if n.text.startswith("Function Call: "):
-                callee = _calls(n.text)
-                if callee in functions and callee not in callees:
-                    callees.append(callee)
-        graph[name] = callees
+    graph = ast.call_graph
     state: dict[str, int] = {}  # 1: on the stack, 2: done
     for start in graph:
         if state.get(start):

@@ -48,7 +48,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from .ast import AstNode, GlslType, StageAst
+from .ast import AstNode, GlslType, StageAst, callee
 
 __all__ = [
     "ARCHITECTURES",
@@ -362,10 +362,6 @@ def _total(parts: list[OpCounts]) -> OpCounts:
     )
 
 
-def _callee(text: str) -> str:
-    return text[len("Function Call: ") :].rsplit(" (", 1)[0].strip()
-
-
 class _Counter:
     """Counts a stage's operations without recursion (any AST depth is safe).
 
@@ -393,17 +389,13 @@ class _Counter:
         """Cost of function ``name`` (glslang's mangled name, ``"main("``), calls inlined."""
         if name not in self.functions:
             return _ZERO
-        for callee in self._call_order(name):
-            if callee not in self.memo:
-                self.memo[callee] = self._body(self.functions[callee])
+        for fname in self._call_order(name):
+            if fname not in self.memo:
+                self.memo[fname] = self._body(self.functions[fname])
         return self.memo[name]
 
     def _call_order(self, root: str) -> list[str]:
-        calls: dict[str, list[str]] = {}
-        for fname, node in self.functions.items():
-            calls[fname] = [
-                _callee(n.text) for n in node.walk() if n.text.startswith("Function Call: ")
-            ]
+        calls = self.ast.call_graph
         order: list[str] = []
         seen = {root}
         stack = [(root, iter(calls.get(root, [])))]
@@ -413,7 +405,7 @@ class _Counter:
             if nxt is None:
                 order.append(fname)
                 stack.pop()
-            elif nxt in self.functions and nxt not in seen:
+            elif nxt not in seen:
                 seen.add(nxt)
                 stack.append((nxt, iter(calls.get(nxt, []))))
         return order
@@ -438,8 +430,9 @@ class _Counter:
 
     def _combine(self, node: AstNode, parts: list[OpCounts]) -> OpCounts:
         text = node.text
-        if text.startswith("Function Call: "):
-            return _total([*parts, self.memo.get(_callee(text), _ZERO)])
+        called = callee(node)
+        if called is not None:
+            return _total([*parts, self.memo.get(called, _ZERO)])
         op = node.op
         if op == "Test condition and select":
             return self.select(node, parts)
