@@ -7,6 +7,7 @@ glslang or the driver.
 from __future__ import annotations
 
 import enum
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -26,6 +27,7 @@ __all__ = [
     "Severity",
     "StageReport",
     "ValidationReport",
+    "outcome_of",
 ]
 
 
@@ -87,6 +89,16 @@ class Diagnostic:
     def format(self) -> str:
         """``file:line: severity rule: message``."""
         return f"{self.file}:{self.line}: {self.severity} {self.rule}: {self.message}"
+
+
+def outcome_of(errors: Sequence[Diagnostic]) -> str:
+    """The dEQP verdict of a set of errors: ``"pass"`` when there is none, ``"compile_fail"``
+    when one is found compiling a stage, else ``"link_fail"``."""
+    if not errors:
+        return "pass"
+    if any(d.phase == Phase.COMPILE.value for d in errors):
+        return "compile_fail"
+    return "link_fail"
 
 
 @dataclass(frozen=True)
@@ -155,12 +167,7 @@ class ProgramReport:
     @property
     def outcome(self) -> str:
         """``"pass"``, ``"compile_fail"`` or ``"link_fail"`` (the dEQP vocabulary)."""
-        errors = self.errors
-        if not errors:
-            return "pass"
-        if any(d.phase == Phase.COMPILE.value for d in errors):
-            return "compile_fail"
-        return "link_fail"
+        return outcome_of(self.errors)
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from typing import Any
 
 from ..profiles.rules import Rule, Scope
 from .driver import DriverVerdict
-from .report import Phase, ProgramReport, Severity
+from .report import Phase, ProgramReport, Severity, outcome_of
 
 __all__ = [
     "DRIVER_COMPARABLE",
@@ -67,6 +67,8 @@ OWNER: dict[Rule, VerdictSource] = {
     for r in Rule
     if r.scope is not Scope.GL
 }
+# Diagnostic.rule is the rule's value; a value outside OWNER (a GL-call rule) is the project's
+_OWNER_BY_VALUE: dict[str, VerdictSource] = {r.value: source for r, source in OWNER.items()}
 #: The rules a driver is expected to agree with: the language itself, without Appendix A's
 #: loop and indexing limitations (a full GLSL ES 1.00 driver need not enforce them) and
 #: without the device limits (SHADER scope).
@@ -146,31 +148,17 @@ def _disagreement(stage: str, ours: bool, theirs: bool, mine: list[Any], log: st
     return Disagreement(stage, verb[0] if ours else verb[1], verb[0] if theirs else verb[1], detail)
 
 
-def _outcome(diagnostics: list[Any]) -> str:
-    if not diagnostics:
-        return "pass"
-    if any(d.phase == Phase.COMPILE.value for d in diagnostics):
-        return "compile_fail"
-    return "link_fail"
-
-
 def by_source(report: ProgramReport) -> dict[str, str]:
     """Each source's own verdict on a program: ``{"glslang": ..., "project": ...,
     "driver": ...}``, each ``"pass"``, ``"compile_fail"`` or ``"link_fail"`` (``"driver"``
     only when the driver was asked)."""
     errors = [d for d in report.diagnostics if d.severity == Severity.ERROR.value]
     out = {
-        source.value: _outcome([d for d in errors if _owner(d.rule) is source])
+        source.value: outcome_of(
+            [d for d in errors if _OWNER_BY_VALUE.get(d.rule, VerdictSource.PROJECT) is source]
+        )
         for source in (VerdictSource.GLSLANG, VerdictSource.PROJECT)
     }
     if report.driver is not None:
         out[VerdictSource.DRIVER.value] = report.driver.outcome
     return out
-
-
-_BY_VALUE = {r.value: r for r in Rule}
-
-
-def _owner(rule: str) -> VerdictSource:
-    found = _BY_VALUE.get(rule)
-    return OWNER.get(found, VerdictSource.PROJECT) if found is not None else VerdictSource.PROJECT
