@@ -178,16 +178,31 @@ def _generate_fragment(case: DeqpCase) -> str:
     return text
 
 
-def _specialize_vertex(case: DeqpCase, template: str) -> str:
+def _vertex_inputs(case: DeqpCase) -> tuple[str, str]:
+    """(declarations, setup) of the tested vertex stage's inputs: ``dEQP_Position``, then a
+    float-typed value as an attribute of its own name, any other through an ``a_`` attribute
+    converted in the setup."""
     decl = "attribute highp vec4 dEQP_Position;\n"
     setup = ""
-    output = "gl_Position = dEQP_Position;\n"
     for v in case.of("input"):
         if v.scalar == "float":
-            decl += f"attribute {v.float_type} {v.name};\n"
+            decl += f"attribute {v.type} {v.name};\n"
         else:
             decl += f"attribute {v.float_type} a_{v.name};\n"
             setup += f"{v.type} {v.name} = {v.type}(a_{v.name});\n"
+    return decl, setup
+
+
+def _output_references(case: DeqpCase) -> str:
+    """Each output of the tested fragment stage: its ``ref_`` uniform and its variable."""
+    return "".join(
+        f"uniform {v.type} ref_{v.name};\n{v.type} {v.name};\n" for v in case.of("output")
+    )
+
+
+def _specialize_vertex(case: DeqpCase, template: str) -> str:
+    decl, setup = _vertex_inputs(case)
+    output = "gl_Position = dEQP_Position;\n"
     for v in case.of("output"):
         if v.scalar == "float":
             decl += f"varying {v.float_type} {v.name};\n"
@@ -213,8 +228,7 @@ def _specialize_fragment(case: DeqpCase, template: str) -> str:
             decl += f"varying {v.float_type} v_{v.name};\n"
             offset = " * 1.0025" if v.scalar == "int" else ""  # dEQP's interpolation margin
             setup += f"{v.type} {v.name} = {v.type}(v_{v.name}{offset});\n"
-    for v in case.of("output"):
-        decl += f"uniform {v.type} ref_{v.name};\n{v.type} {v.name};\n"
+    decl += _output_references(case)
     params = {
         "DECLARATIONS": decl,
         "SETUP": setup,
@@ -229,14 +243,7 @@ def _uniform_declarations(case: DeqpCase) -> str:
 
 
 def _complete_vertex_params(case: DeqpCase) -> dict[str, str]:
-    decl = "attribute highp vec4 dEQP_Position;\n"
-    setup = ""
-    for v in case.of("input"):
-        if v.scalar == "float":
-            decl += f"attribute {v.type} {v.name};\n"
-        else:
-            decl += f"attribute {v.float_type} a_{v.name};\n"
-            setup += f"{v.type} {v.name} = {v.type}(a_{v.name});\n"
+    decl, setup = _vertex_inputs(case)
     decl += _uniform_declarations(case)
     return {
         "VERTEX_DECLARATIONS": decl,
@@ -246,9 +253,7 @@ def _complete_vertex_params(case: DeqpCase) -> dict[str, str]:
 
 
 def _complete_fragment_params(case: DeqpCase) -> dict[str, str]:
-    decl = _compare_functions(case, False)
-    for v in case.of("output"):
-        decl += f"uniform {v.type} ref_{v.name};\n{v.type} {v.name};\n"
+    decl = _compare_functions(case, False) + _output_references(case)
     decl += _uniform_declarations(case)
     return {
         "FRAGMENT_DECLARATIONS": decl,
