@@ -344,8 +344,10 @@ def _mtime(path: Path) -> int:
 # --------------------------------------------------------------------------- cache + entry
 
 
-_CacheKey = tuple[Path, int, tuple[tuple[str, str], ...], str | None, tuple[Path, ...]]
-_cache: dict[_CacheKey, tuple[dict[Path, int], ShaderSource]] = {}
+# (file, its mtime, defines, include folders) -> (every file read with its mtime, the source
+# per profile name): the text does not depend on the profile, so one build serves them all
+_CacheKey = tuple[Path, int, tuple[tuple[str, str], ...], tuple[Path, ...]]
+_cache: dict[_CacheKey, tuple[dict[Path, int], dict[str | None, ShaderSource]]] = {}
 _cache_lock = threading.Lock()
 
 
@@ -405,17 +407,15 @@ def load_source(
     for extra in (path.parent / "include", INCLUDE_DIR):
         if extra.resolve() not in dirs:
             dirs.append(extra.resolve())
-    key: _CacheKey = (path, _mtime(path), defs, prof, tuple(dirs))
+    key: _CacheKey = (path, _mtime(path), defs, tuple(dirs))
     with _cache_lock:
         hit = _cache.get(key)
-        # the text does not depend on the profile: a source built for another profile serves
-        built = next((v for k, v in _cache.items() if k[:3] == key[:3] and k[4] == key[4]), None)
     if hit is not None and all(_mtime(p) == m for p, m in hit[0].items()):
-        return hit[1]
-    if built is not None and all(_mtime(p) == m for p, m in built[0].items()):
-        source = replace(built[1], profile=prof)
+        by_profile = hit[1]
         with _cache_lock:
-            _cache[key] = (built[0], source)
+            source = by_profile.get(prof)
+            if source is None:
+                source = by_profile[prof] = replace(next(iter(by_profile.values())), profile=prof)
         return source
 
     text = _read(path, context=f"shader {path.name!r}")
@@ -443,7 +443,7 @@ def load_source(
         profile=prof,
     )
     with _cache_lock:
-        _cache[key] = (dict(builder.deps), source)
+        _cache[key] = (dict(builder.deps), {prof: source})
     return source
 
 
