@@ -698,7 +698,7 @@ EXTENSION_LOOKUPS = {
 }
 
 
-def classify(raw: RawDiagnostic, inp: GlslangInput | None = None) -> Rule:
+def classify(raw: RawDiagnostic) -> Rule:
     """The :class:`Rule` a glslang message reports."""
     msg, token = raw.message, raw.token
     if "loops not available" in msg or "inductive" in msg or "loop index" in msg:

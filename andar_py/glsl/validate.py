@@ -23,8 +23,7 @@ from __future__ import annotations
 import os
 import re
 import threading
-from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -60,7 +59,6 @@ __all__ = [
     "glslang_config",
     "program_results",
     "resolve_profile",
-    "validate_many",
     "validate_programs",
     "validate_shader",
     "validate_sources",
@@ -68,7 +66,6 @@ __all__ = [
 
 APPENDIX_A_SWITCHES = gl.APPENDIX_A_SWITCHES
 glslang_config = gl.glslang_config
-_PARALLEL_JOBS = max(2, min(8, (os.cpu_count() or 2) * 2))  # validate_many threads
 
 
 def resolve_profile(device: Any) -> Any:
@@ -144,7 +141,7 @@ def _record_front_end(out: Collector, stage: str, st: _Stage) -> None:
         return
     enabled = {e.name for e in st.pp.extensions if e.behavior != "disable"}
     for raw in st.result.diagnostics:
-        rule = gl.classify(raw, st.inp)
+        rule = gl.classify(raw)
         severity = Severity.ERROR if raw.severity == "error" else Severity.WARNING
         message = gl.explain(raw, rule, st.inp)
         needed = _REQUIRED_EXTENSION.search(raw.message)
@@ -459,17 +456,3 @@ def validate_shader(
     pair = (src, None) if src.stage == "vertex" else (None, src)
     report = validate_sources(pair[0], pair[1], profile, driver=driver)
     return stage_result(report, src)
-
-
-def validate_many(
-    jobs: Sequence[Callable[[], Any]], *, max_workers: int | None = None
-) -> list[Any]:
-    """Run validation callables on a thread pool; results in the order of ``jobs``."""
-    if not jobs:
-        return []
-    workers = max_workers or _PARALLEL_JOBS
-    if workers <= 1 or len(jobs) == 1:
-        return [job() for job in jobs]
-    with ThreadPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-        futures = [pool.submit(job) for job in jobs]
-        return [f.result() for f in futures]
