@@ -139,7 +139,9 @@ class ShaderSource:
             What diagnostics call it (``file`` of each :class:`~andar_py.glsl.Diagnostic`).
         """
         if stage not in ("vertex", "fragment"):
-            raise ShaderError(f"stage must be 'vertex' or 'fragment', got {stage!r}")
+            raise ShaderError(f"stage must be 'vertex' or 'fragment', got {brief(stage)}")
+        if not isinstance(name, str):
+            raise ShaderError(f"a shader's name must be a str, got {type(name).__name__}")
         if not isinstance(text, str):
             raise ShaderError(f"shader text for {name!r} must be a str, got {type(text).__name__}")
         path = Path(name)

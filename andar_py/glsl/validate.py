@@ -28,6 +28,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from .._io import brief
 from ..errors import ConfigError, ShaderError
 from ..profiles.rules import Rule
 from . import checks, language, opcount
@@ -258,15 +259,30 @@ def _source_key(src: ShaderSource | None) -> tuple[Any, ...] | None:
     return (str(src.path), src.stage, src.text, src.files)
 
 
-def _check_slots(vertex: ShaderSource | None, fragment: ShaderSource | None) -> None:
+def _check_program(program: Any) -> Program:
+    """``program`` as a (vertex, fragment, profile) triple whose stages are in their slots."""
+    try:
+        vertex, fragment, profile = program
+    except (TypeError, ValueError):
+        raise ShaderError(
+            f"a program must be a (vertex, fragment, profile) triple, got "
+            f"{type(program).__name__} {brief(program)}"
+        ) from None
     if vertex is None and fragment is None:
         raise ShaderError("validate_sources needs a vertex or a fragment shader")
     for src, stage in ((vertex, "vertex"), (fragment, "fragment")):
+        if src is not None and not isinstance(src, ShaderSource):
+            raise ShaderError(
+                f"the {stage} stage must be a ShaderSource (load_source or "
+                f"ShaderSource.from_text) or None, got {type(src).__name__} {brief(src)}",
+                key=stage,
+            )
         if src is not None and src.stage != stage:
             raise ShaderError(
                 f"{src.path.name!r} is a {src.stage} shader, given as the {stage} stage",
                 path=src.path,
             )
+    return vertex, fragment, profile
 
 
 def validate_programs(programs: Sequence[Program], *, driver: bool = False) -> list[ProgramReport]:
@@ -284,13 +300,14 @@ def validate_programs(programs: Sequence[Program], *, driver: bool = False) -> l
     Raises
     ------
     ShaderError
-        A stage is in the wrong slot, glslang is missing, or an input exceeds a documented
-        limit (:mod:`andar_py.limits`); ``DriverUnavailable`` (a ShaderError) when ``driver``
-        is asked for and there is none.
+        A program is not a (vertex, fragment, profile) triple, a stage is not a
+        :class:`ShaderSource` or is in the wrong slot, glslang is missing, or an input exceeds
+        a documented limit (:mod:`andar_py.limits`); ``DriverUnavailable`` (a ShaderError)
+        when ``driver`` is asked for and there is none.
     """
     resolved = []
-    for vertex, fragment, profile in programs:
-        _check_slots(vertex, fragment)
+    for program in programs:
+        vertex, fragment, profile = _check_program(program)
         resolved.append((vertex, fragment, resolve_profile(profile)))
     keys = [(_source_key(v), _source_key(f), gl.profile_key(p), driver) for v, f, p in resolved]
     with _report_lock:

@@ -79,3 +79,25 @@ def test_shader_with_wrong_stage_for_slot_is_rejected(corpus: Path):
     fs = load_source(corpus / "good_minimal.frag")
     with pytest.raises(ShaderError, match="is a fragment shader, given as the vertex stage"):
         analyze_program(fs, vs, "droid")
+
+
+def test_a_stage_that_is_not_a_shader_source_is_a_shader_error_naming_the_slot():
+    from andar_py.glsl import validate_sources
+
+    with pytest.raises(ShaderError, match=r"the fragment stage must be a ShaderSource .*got str"):
+        validate_sources(None, "void main() {}", "droid")
+
+
+@pytest.mark.parametrize("program", [1, (None, None), ("a.vert", "a.frag", "droid", "extra")])
+def test_a_program_that_is_not_a_triple_is_a_shader_error(program):
+    from andar_py.glsl import validate_programs
+
+    with pytest.raises(ShaderError, match=r"a program must be a \(vertex, fragment, profile\)"):
+        validate_programs([program])
+
+
+def test_a_text_source_needs_a_str_name():
+    from andar_py.glsl import ShaderSource
+
+    with pytest.raises(ShaderError, match="a shader's name must be a str, got int"):
+        ShaderSource.from_text("void main() {}", "fragment", 3)
