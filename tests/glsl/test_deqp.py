@@ -58,9 +58,7 @@ def reports(cases, programs):
 
 def test_the_vendored_suite_is_dEQPs_19_files_of_1443_case_blocks(cases):
     assert len(FILES) == 19
-    assert (DEQP / "LICENSE").read_text().startswith("\n") or "Apache License" in (
-        DEQP / "LICENSE"
-    ).read_text()
+    assert "Apache License" in (DEQP / "LICENSE").read_text()
     blocks = sum(
         1
         for path in FILES
