@@ -702,7 +702,10 @@ def preprocess(
     for line in lines:
         if not line.tokens:
             continue
-        located = tuple(t.at(st.string, t.line + st.delta) for t in line.tokens)
+        if st.string == 0 and st.delta == 0:
+            located = line.tokens  # the lexer's tokens already sit at string 0, physical line
+        else:
+            located = tuple(t.at(st.string, t.line + st.delta) for t in line.tokens)
         if located[0].text == "#":
             _directive(st, located, line.last)
             continue
