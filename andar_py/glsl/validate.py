@@ -309,7 +309,12 @@ def validate_programs(programs: Sequence[Program], *, driver: bool = False) -> l
     for program in programs:
         vertex, fragment, profile = _check_program(program)
         resolved.append((vertex, fragment, resolve_profile(profile)))
-    keys = [(_source_key(v), _source_key(f), gl.profile_key(p), driver) for v, f, p in resolved]
+    profile_keys: dict[int, tuple[Any, ...]] = {}  # by profile object: a batch shares a few
+    keys = []
+    for v, f, p in resolved:
+        if id(p) not in profile_keys:
+            profile_keys[id(p)] = gl.profile_key(p)
+        keys.append((_source_key(v), _source_key(f), profile_keys[id(p)], driver))
     with _report_lock:
         missing = {k: prog for k, prog in zip(keys, resolved) if k not in _report_cache}
     if missing:
