@@ -303,20 +303,29 @@ def _flush(st: _State) -> None:
             )
 
 
+def _outside_character_set(
+    st: _State, at: tuple[int, int], where: str, tokens: Sequence[Token]
+) -> bool:
+    """Report the first of ``tokens`` outside the §3.1 character set; True if there is one."""
+    for tok in tokens:
+        if tok.kind is TokenKind.OTHER:
+            st.error(
+                at,
+                f"{where}: {describe_char(tok.text)} is not a GLSL ES character (§3.1)",
+                Rule.CHARACTER_SET,
+            )
+            return True
+    return False
+
+
 def _condition(st: _State, hash_tok: Token, tokens: list[Token], directive: str) -> bool:
     at = _loc(hash_tok)
     if not tokens:
         st.error(at, f"#{directive} without an expression")
         return False
     expanded = _expand(st, tokens, in_if=True)
-    for tok in expanded:
-        if tok.kind is TokenKind.OTHER:
-            st.error(
-                at,
-                f"#{directive}: {describe_char(tok.text)} is not a GLSL ES character (§3.1)",
-                Rule.CHARACTER_SET,
-            )
-            return False
+    if _outside_character_set(st, at, f"#{directive}", expanded):
+        return False
     try:
         value, used = evaluate(expanded, st.macros)
     except ExprError as exc:
@@ -467,14 +476,8 @@ def _extension(st: _State, hash_tok: Token, args: list[Token], physical: int) ->
             Rule.EXTENSION_DIRECTIVE,
         )
         return
-    for tok in args:
-        if tok.kind is TokenKind.OTHER:
-            st.error(
-                at,
-                f"{where}: {describe_char(tok.text)} is not a GLSL ES character (§3.1)",
-                Rule.CHARACTER_SET,
-            )
-            return
+    if _outside_character_set(st, at, where, args):
+        return
     if not args or args[0].kind is not TokenKind.IDENT:
         st.error(at, f"{where} needs an extension name", Rule.EXTENSION_DIRECTIVE)
         return
@@ -623,17 +626,11 @@ def _directive(st: _State, tokens: tuple[Token, ...], physical: int) -> None:
     if name not in _DIRECTIVES:
         st.error(_loc(hash_tok), f"unknown preprocessor directive {'#' + name_tok.text!r} (§3.4)")
         return
-    if name in ("pragma", "error", "extension", "version"):
-        pass
-    else:
-        for tok in args:
-            if tok.kind is TokenKind.OTHER:
-                st.error(
-                    _loc(hash_tok),
-                    f"#{name}: {describe_char(tok.text)} is not a GLSL ES character (§3.1)",
-                    Rule.CHARACTER_SET,
-                )
-                return
+    # #pragma and #error take any text; #extension and #version check their own arguments
+    if name not in ("pragma", "error", "extension", "version") and _outside_character_set(
+        st, _loc(hash_tok), f"#{name}", args
+    ):
+        return
     if name == "define":
         _define(st, hash_tok, args)
     elif name == "undef":
