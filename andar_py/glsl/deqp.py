@@ -456,8 +456,15 @@ def parse_text(text: str, path: str = "<text>") -> list[DeqpCase]:
     Raises
     ------
     FormatError
-        On anything the format does not allow; the message names the file and line.
+        ``text`` is not a str, or on anything the format does not allow; the message names
+        the file and line.
     """
+    if not isinstance(text, str):
+        raise FormatError(
+            f"{path}: a .test file's text must be a str (parse_file reads and decodes a file), "
+            f"got {type(text).__name__}",
+            path=path,
+        )
     p = _Parser(text, path)
     p.advance()
     cases: list[DeqpCase] = []

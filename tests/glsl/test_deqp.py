@@ -184,6 +184,11 @@ def test_malformed_test_files_raise_format_error_naming_file_and_line(text, mess
         parse_text(text, "t.test")
 
 
+def test_text_that_is_not_a_str_is_a_format_error():
+    with pytest.raises(FormatError, match=r"t\.test: a \.test file's text must be a str.*bytes"):
+        parse_text(b"case x\nend\n", "t.test")
+
+
 def test_an_undefined_template_parameter_is_a_format_error():
     (case, _) = parse_text(BOTH.replace("${OUTPUT}", "${NOT_A_PARAMETER}"), "t.test")
     with pytest.raises(FormatError, match=r"NOT_A_PARAMETER.*vertex stage"):
