@@ -74,7 +74,11 @@ def resolve_profile(device: Any) -> Any:
     if hasattr(device, "limits") and hasattr(device, "extensions"):
         return device
     if not isinstance(device, str | os.PathLike):
-        raise ConfigError(f"device must be a profile name or DeviceProfile, got {device!r}")
+        raise ConfigError(
+            f"device must be a profile name or DeviceProfile, got {type(device).__name__} "
+            f"{brief(device)}",
+            key="device",
+        )
     from ..profiles import load_profile
 
     return load_profile(device if isinstance(device, str) else Path(device))
