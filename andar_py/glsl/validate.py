@@ -23,12 +23,12 @@ from __future__ import annotations
 import os
 import re
 import threading
-from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from .._io import brief
 from ..errors import ConfigError, ShaderError
 from ..profiles.rules import Rule
 from . import checks, language, opcount
@@ -60,7 +60,6 @@ __all__ = [
     "glslang_config",
     "program_results",
     "resolve_profile",
-    "validate_many",
     "validate_programs",
     "validate_shader",
     "validate_sources",
@@ -68,7 +67,6 @@ __all__ = [
 
 APPENDIX_A_SWITCHES = gl.APPENDIX_A_SWITCHES
 glslang_config = gl.glslang_config
-_PARALLEL_JOBS = max(2, min(8, (os.cpu_count() or 2) * 2))  # validate_many threads
 
 
 def resolve_profile(device: Any) -> Any:
@@ -76,7 +74,11 @@ def resolve_profile(device: Any) -> Any:
     if hasattr(device, "limits") and hasattr(device, "extensions"):
         return device
     if not isinstance(device, str | os.PathLike):
-        raise ConfigError(f"device must be a profile name or DeviceProfile, got {device!r}")
+        raise ConfigError(
+            f"device must be a profile name or DeviceProfile, got {type(device).__name__} "
+            f"{brief(device)}",
+            key="device",
+        )
     from ..profiles import load_profile
 
     return load_profile(device if isinstance(device, str) else Path(device))
@@ -144,7 +146,7 @@ def _record_front_end(out: Collector, stage: str, st: _Stage) -> None:
         return
     enabled = {e.name for e in st.pp.extensions if e.behavior != "disable"}
     for raw in st.result.diagnostics:
-        rule = gl.classify(raw, st.inp)
+        rule = gl.classify(raw)
         severity = Severity.ERROR if raw.severity == "error" else Severity.WARNING
         message = gl.explain(raw, rule, st.inp)
         needed = _REQUIRED_EXTENSION.search(raw.message)
@@ -261,15 +263,30 @@ def _source_key(src: ShaderSource | None) -> tuple[Any, ...] | None:
     return (str(src.path), src.stage, src.text, src.files)
 
 
-def _check_slots(vertex: ShaderSource | None, fragment: ShaderSource | None) -> None:
+def _check_program(program: Any) -> Program:
+    """``program`` as a (vertex, fragment, profile) triple whose stages are in their slots."""
+    try:
+        vertex, fragment, profile = program
+    except (TypeError, ValueError):
+        raise ShaderError(
+            f"a program must be a (vertex, fragment, profile) triple, got "
+            f"{type(program).__name__} {brief(program)}"
+        ) from None
     if vertex is None and fragment is None:
         raise ShaderError("validate_sources needs a vertex or a fragment shader")
     for src, stage in ((vertex, "vertex"), (fragment, "fragment")):
+        if src is not None and not isinstance(src, ShaderSource):
+            raise ShaderError(
+                f"the {stage} stage must be a ShaderSource (load_source or "
+                f"ShaderSource.from_text) or None, got {type(src).__name__} {brief(src)}",
+                key=stage,
+            )
         if src is not None and src.stage != stage:
             raise ShaderError(
                 f"{src.path.name!r} is a {src.stage} shader, given as the {stage} stage",
                 path=src.path,
             )
+    return vertex, fragment, profile
 
 
 def validate_programs(programs: Sequence[Program], *, driver: bool = False) -> list[ProgramReport]:
@@ -287,15 +304,21 @@ def validate_programs(programs: Sequence[Program], *, driver: bool = False) -> l
     Raises
     ------
     ShaderError
-        A stage is in the wrong slot, glslang is missing, or an input exceeds a documented
-        limit (:mod:`andar_py.limits`); ``DriverUnavailable`` (a ShaderError) when ``driver``
-        is asked for and there is none.
+        A program is not a (vertex, fragment, profile) triple, a stage is not a
+        :class:`ShaderSource` or is in the wrong slot, glslang is missing, or an input exceeds
+        a documented limit (:mod:`andar_py.limits`); ``DriverUnavailable`` (a ShaderError)
+        when ``driver`` is asked for and there is none.
     """
     resolved = []
-    for vertex, fragment, profile in programs:
-        _check_slots(vertex, fragment)
+    for program in programs:
+        vertex, fragment, profile = _check_program(program)
         resolved.append((vertex, fragment, resolve_profile(profile)))
-    keys = [(_source_key(v), _source_key(f), gl.profile_key(p), driver) for v, f, p in resolved]
+    profile_keys: dict[int, tuple[Any, ...]] = {}  # by profile object: a batch shares a few
+    keys = []
+    for v, f, p in resolved:
+        if id(p) not in profile_keys:
+            profile_keys[id(p)] = gl.profile_key(p)
+        keys.append((_source_key(v), _source_key(f), profile_keys[id(p)], driver))
     with _report_lock:
         missing = {k: prog for k, prog in zip(keys, resolved) if k not in _report_cache}
     if missing:
@@ -459,17 +482,3 @@ def validate_shader(
     pair = (src, None) if src.stage == "vertex" else (None, src)
     report = validate_sources(pair[0], pair[1], profile, driver=driver)
     return stage_result(report, src)
-
-
-def validate_many(
-    jobs: Sequence[Callable[[], Any]], *, max_workers: int | None = None
-) -> list[Any]:
-    """Run validation callables on a thread pool; results in the order of ``jobs``."""
-    if not jobs:
-        return []
-    workers = max_workers or _PARALLEL_JOBS
-    if workers <= 1 or len(jobs) == 1:
-        return [job() for job in jobs]
-    with ThreadPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-        futures = [pool.submit(job) for job in jobs]
-        return [f.result() for f in futures]

@@ -58,9 +58,7 @@ def reports(cases, programs):
 
 def test_the_vendored_suite_is_dEQPs_19_files_of_1443_case_blocks(cases):
     assert len(FILES) == 19
-    assert (DEQP / "LICENSE").read_text().startswith("\n") or "Apache License" in (
-        DEQP / "LICENSE"
-    ).read_text()
+    assert "Apache License" in (DEQP / "LICENSE").read_text()
     blocks = sum(
         1
         for path in FILES
@@ -184,6 +182,11 @@ def test_single_line_templates_keep_the_line_numbers():
 def test_malformed_test_files_raise_format_error_naming_file_and_line(text, message):
     with pytest.raises(FormatError, match=message):
         parse_text(text, "t.test")
+
+
+def test_text_that_is_not_a_str_is_a_format_error():
+    with pytest.raises(FormatError, match=r"t\.test: a \.test file's text must be a str.*bytes"):
+        parse_text(b"case x\nend\n", "t.test")
 
 
 def test_an_undefined_template_parameter_is_a_format_error():
