@@ -20,17 +20,14 @@ progress bar goes to stderr when it is a terminal (never with ``--json``); ``--j
 Every argument is checked before the work starts: an unknown device, a flag of the other
 benchmark, an ``--out`` that cannot or must not be replaced. A failing renderer, shader
 validator or glslang ends the command with its error (exit 2), never with other numbers.
-SIGTERM unwinds like an interrupt, so no temporary folder is left behind.
+SIGTERM, SIGHUP and Ctrl-C unwind it as they do every command (:mod:`andar_py.cli`), so no
+temporary folder is left behind.
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
-import signal
 import sys
-import threading
-from collections.abc import Iterator
 from typing import Any
 
 from ..errors import ConfigError
@@ -42,7 +39,6 @@ DEFAULT_TRADEOFFS_OUT = "tradeoffs"  # folder, replaced whole
 DEVICES_KIND = "bench-devices"  # the kind of andar output folder --out holds
 #: Flags that belong to one of the two benchmarks only (refused on the other, not ignored).
 ONLY_FOR = {"quick": "tradeoffs", "study": "tradeoffs", "fit": "devices", "shadows": "devices"}
-EXIT_SIGTERM = 128 + signal.SIGTERM  # the status a shell reports for a process killed by it
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -96,31 +92,12 @@ def _check_flags(args: argparse.Namespace) -> None:
             raise ConfigError(f"--{flag} applies to 'andar bench {owner}' only", key=f"--{flag}")
 
 
-@contextlib.contextmanager
-def _sigterm_unwinds() -> Iterator[None]:
-    """While the benchmark runs, SIGTERM raises ``SystemExit(143)`` so that every ``finally``
-    and context manager (the report's temporary folder) cleans up, as an interrupt does."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def terminate(signum: int, frame: Any) -> None:
-        raise SystemExit(EXIT_SIGTERM)
-
-    previous = signal.signal(signal.SIGTERM, terminate)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-
-
 def run(args: argparse.Namespace) -> int:
     _check_flags(args)
     devices = _devices(args)
-    with _sigterm_unwinds():
-        if args.what == "tradeoffs":
-            return _tradeoffs(args, devices)
-        return _bench_devices(args, devices)
+    if args.what == "tradeoffs":
+        return _tradeoffs(args, devices)
+    return _bench_devices(args, devices)
 
 
 # ---------------------------------------------------------------------------------- devices
