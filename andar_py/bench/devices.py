@@ -16,12 +16,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..device.cost import PAPER_FPS, FrameCost, estimate
-from ..errors import ConfigError
 from ..profiles import DeviceProfile, load_profile
 from ..render import PassOrder
 from .calibration import CALIBRATION_EFFECT
-from .scenes import EFFECTS
-from .workloads import Workbench, bench_trace
+from .scenes import EFFECTS, check_effect
+from .workloads import Workbench, bench_trace, planned_order
 
 __all__ = ["EffectCost", "price_effects"]
 
@@ -123,16 +122,13 @@ def price_effects(
     """
     profiles = [load_profile(d) for d in devices]
     for effect in effects:  # refuse an unknown effect before minutes of rendering
-        if effect not in EFFECTS:
-            raise ConfigError(
-                f"effect must be one of {list(EFFECTS)}, got {effect!r}", key="effect", value=effect
-            )
+        check_effect(effect)
     if bench is None:
         with Workbench() as own:
             return price_effects(profiles, effects=effects, shadows=shadows, bench=own)
     rows = []
     for p in profiles:
-        planner = PassOrder.FBO_FIRST if p.tiler else PassOrder.PAPER
+        planner = planned_order(p)
         for effect in effects:
             costs = {
                 o: estimate(bench_trace(effect, p, order=o, shadows=shadows, bench=bench), p)

@@ -18,11 +18,19 @@ from collections.abc import Mapping
 from functools import lru_cache
 from typing import Any
 
+from .._io import brief
 from ..errors import ConfigError
 from ..render import PASSES_FOR_MATERIAL
 from ..scene import Scene
 
-__all__ = ["BACKGROUND", "EFFECTS", "SPHERE_RADIUS_MM", "bench_frame", "bench_scene"]
+__all__ = [
+    "BACKGROUND",
+    "EFFECTS",
+    "SPHERE_RADIUS_MM",
+    "bench_frame",
+    "bench_scene",
+    "check_effect",
+]
 
 #: The effect with no object: the camera frame drawn to the screen.
 BACKGROUND = "background"
@@ -32,6 +40,23 @@ EFFECTS: tuple[str, ...] = (BACKGROUND, *(kind.value for kind in PASSES_FOR_MATE
 #: The bench object: the quick start's sphere (mm), resting on the marker plane.
 SPHERE_RADIUS_MM = 30.0  # mm
 _SPHERE: Mapping[str, Any] = {"primitive": "sphere", "radius": SPHERE_RADIUS_MM}
+
+
+def check_effect(effect: Any) -> str:
+    """``effect`` if it is one of :data:`EFFECTS`.
+
+    Raises
+    ------
+    ConfigError
+        ``effect`` is not one of :data:`EFFECTS` (key ``effect``).
+    """
+    if effect not in EFFECTS:
+        raise ConfigError(
+            f"effect must be one of {list(EFFECTS)}, got {brief(effect)}",
+            key="effect",
+            value=effect,
+        )
+    return str(effect)
 
 
 def bench_scene(effect: str, *, shadows: bool = False) -> Scene:
@@ -49,10 +74,7 @@ def bench_scene(effect: str, *, shadows: bool = False) -> Scene:
     ConfigError
         ``effect`` is not one of :data:`EFFECTS`.
     """
-    if effect not in EFFECTS:
-        raise ConfigError(
-            f"effect must be one of {list(EFFECTS)}, got {effect!r}", key="effect", value=effect
-        )
+    check_effect(effect)
     objects = []
     if effect != BACKGROUND:
         objects.append(

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from .._io import brief
 from ..device import DeviceProfile, load_profile
 from ..device.trace import FrameTrace
 from ..errors import ConfigError
@@ -25,19 +26,30 @@ from ..render import PassOrder, Renderer
 from ..scene import Scene
 from .scenes import EFFECTS, bench_frame, bench_scene
 
-__all__ = ["EFFECTS", "Workbench", "bench_trace", "record_trace"]
+__all__ = ["EFFECTS", "Workbench", "bench_trace", "planned_order", "record_trace"]
 
 _MODE = "emulate"  # what the device did, as users' renders default to
 
 
-def _order(order: PassOrder | str | None) -> PassOrder | None:
-    if order is None or isinstance(order, PassOrder):
+def planned_order(profile: DeviceProfile, order: PassOrder | str | None = None) -> PassOrder:
+    """``order``, or when None the order the planner picks for ``profile``: every FBO pass
+    first on a tiler, the paper's order on an immediate-mode GPU
+    (:func:`andar_py.render.plan.plan`).
+
+    Raises
+    ------
+    ConfigError
+        ``order`` is not a :class:`~andar_py.render.PassOrder` or its value (key ``order``).
+    """
+    if order is None:
+        return PassOrder.FBO_FIRST if profile.tiler else PassOrder.PAPER
+    if isinstance(order, PassOrder):
         return order
     try:
         return PassOrder(order)
     except ValueError:
         raise ConfigError(
-            f"order must be one of {[o.value for o in PassOrder]}, got {order!r}",
+            f"order must be one of {[o.value for o in PassOrder]}, got {brief(order)}",
             key="order",
             value=order,
         ) from None
@@ -108,8 +120,7 @@ class Workbench:
             raise ConfigError("record: give both frame and tracking, or neither")
         if frame is None:
             frame, tracking = bench_frame()
-        forced = _order(order)
-        ran = forced or (PassOrder.FBO_FIRST if p.tiler else PassOrder.PAPER)
+        ran = planned_order(p, order)
         r = self.renderer(p)
         r.render(scene, frame, tracking, camera=camera, order=ran.value)  # creates resources
         out = r.render(scene, frame, tracking, camera=camera, order=ran.value)
