@@ -69,19 +69,28 @@ class Workbench:
 
     def __init__(self, *, ctx: Any = None) -> None:
         self._ctx = ctx
-        self._renderers: dict[tuple[str, tuple[int, int]], Renderer] = {}
+        self._renderers: dict[tuple[str, tuple[int, ...]], Renderer] = {}
 
     def renderer(
         self, profile: DeviceProfile | str, size: tuple[int, int] | None = None
     ) -> Renderer:
-        """The renderer for ``profile`` at ``size`` (default: the profile's display size)."""
+        """The renderer for ``profile`` at ``size`` (default: the profile's display size).
+
+        Raises
+        ------
+        ConfigError
+            ``size`` is not two integers in range (the :class:`~andar_py.render.Renderer`'s
+            own check, ``andar_py.limits.MAX_RENDER_SIZE_PX``).
+        """
         p = load_profile(profile)
-        w, h = size if size is not None else p.display.size
-        key = (p.name, (int(w), int(h)))
-        r = self._renderers.get(key)
+        wanted = p.display.size if size is None else size
+        try:
+            r = self._renderers.get((p.name, tuple(wanted)))
+        except TypeError:  # not a pair of numbers: the Renderer below says what is wrong
+            r = None
         if r is None:
-            r = Renderer(p, key[1], _MODE, ctx=self._ctx)
-            self._renderers[key] = r
+            r = Renderer(p, wanted, _MODE, ctx=self._ctx)
+            self._renderers[(p.name, r.size)] = r
         return r
 
     def record(
