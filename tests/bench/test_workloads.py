@@ -116,6 +116,20 @@ def test_a_workbench_keeps_one_renderer_per_profile_and_size_and_closes_them(gl_
     assert wb._renderers == {}
 
 
+@pytest.mark.parametrize(
+    ("size", "message"),
+    [
+        ("ab", r"size must be two integers, got 'ab'"),
+        (5, r"size must be \(width, height\), got 5"),
+        ((10.5, 480), r"size must be two integers, got \(10\.5, 480\)"),
+    ],
+)
+def test_a_workbench_refuses_the_sizes_a_renderer_refuses(size, message):
+    with Workbench() as wb, pytest.raises(ConfigError, match=message):
+        wb.renderer("xoom", size)
+    assert wb._renderers == {}
+
+
 def test_price_effects_rows_follow_the_planner_and_the_paper(bench):
     rows = price_effects(DEVICES, bench=bench)
     assert [(r.device, r.effect) for r in rows] == [(d, e) for d in DEVICES for e in EFFECTS]
