@@ -19,7 +19,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from .._io import check_output_dir, write_folder
+from .._io import brief, check_output_dir, write_folder
 from ..errors import ConfigError
 from ..profiles import load_profile
 from . import _report, _rig
@@ -59,7 +59,7 @@ def _names(names: Sequence[str]) -> tuple[str, ...]:
     unknown = [n for n in names if n not in STUDY_NAMES]
     if unknown:
         raise ConfigError(
-            f"unknown study {unknown[0]!r}; expected one of {list(STUDY_NAMES)!r}",
+            f"unknown study {brief(unknown[0])}; expected one of {list(STUDY_NAMES)!r}",
             value=unknown[0],
         )
     if not names:
