@@ -26,6 +26,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from .._io import brief
 from ..device.cost import PAPER_FPS, CalibrationReport, calibration_report, fit_parameter
 from ..device.trace import FrameTrace
 from ..errors import ProfileError
@@ -102,9 +103,9 @@ def calibration_traces(
     """
     names = tuple(PAPER_FPS) if devices is None else tuple(devices)
     for name in names:
-        if name not in PAPER_FPS:
+        if not isinstance(name, str) or name not in PAPER_FPS:
             raise ProfileError(
-                f"no paper figure for device {name!r}; known: {sorted(PAPER_FPS)}",
+                f"no paper figure for device {brief(name)}; known: {sorted(PAPER_FPS)}",
                 value=name,
             )
     if bench is None:

@@ -12,6 +12,7 @@ import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
+from .._io import brief
 from ..errors import ConfigError
 from ._core import StudyResult
 
@@ -324,7 +325,7 @@ def render_plots(
 
     for fmt in formats:
         if fmt not in PLOT_FORMATS:
-            raise ConfigError(f"plot format must be one of {list(PLOT_FORMATS)}, got {fmt!r}")
+            raise ConfigError(f"plot format must be one of {list(PLOT_FORMATS)}, got {brief(fmt)}")
     out = {}
     with matplotlib.rc_context({"svg.hashsalt": "andar-tradeoffs", "svg.fonttype": "none"}):
         fig = plot_figure(results)

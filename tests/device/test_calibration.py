@@ -90,6 +90,11 @@ def test_calibration_report_rejects_devices_without_a_paper_figure(bench):
         check_calibration(["desktop"], bench=bench)
 
 
+def test_a_device_that_is_not_a_name_is_a_profile_error_not_a_type_error():
+    with pytest.raises(ProfileError, match=r"no paper figure for device \['droid'\]"):
+        check_calibration([["droid"]])
+
+
 @pytest.mark.parametrize("device", ["droid", "harmony", "xoom"])
 def test_effects_cost_more_as_they_add_passes(bench, device):
     ms = [estimate(bench_trace(e, device, bench=bench), device).gpu_ms for e in EFFECTS]
