@@ -122,8 +122,8 @@ def default_thickness_n(n_fragments: int) -> np.ndarray | None:
 #: Whether a device profile's fragment shaders can run at each emulated precision.
 PRECISION_OFFERED: Mapping[Precision, Callable[[Any], bool]] = {
     Precision.HIGHP: lambda p: bool(p.fragment_highp),
-    Precision.MEDIUMP: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 16,
-    Precision.TEGRA2: lambda p: int(getattr(p, "fragment_mediump_bits", 16)) == 20,
+    Precision.MEDIUMP: lambda p: p.fragment_mediump_bits == 16,
+    Precision.TEGRA2: lambda p: p.fragment_mediump_bits == 20,
 }
 
 
@@ -149,8 +149,9 @@ def shader_precision(source: str, shader: str = "reflection.frag") -> Any:
     asks_highp = "GL_FRAGMENT_PRECISION_HIGH" in text and "precision highp float" in text
     if prof.fragment_highp and (asks_highp or "precision mediump float" not in text):
         return Precision.HIGHP
-    bits = int(getattr(prof, "fragment_mediump_bits", 16))
-    return {16: Precision.MEDIUMP, 20: Precision.TEGRA2}.get(bits, Precision.HIGHP)
+    return {16: Precision.MEDIUMP, 20: Precision.TEGRA2}.get(
+        prof.fragment_mediump_bits, Precision.HIGHP
+    )
 
 
 def eye_dirs(r: Rig) -> np.ndarray:
@@ -291,15 +292,6 @@ def render_frame(scene: Any, *, device: str = REFERENCE_DEVICE, keep: bool = Fal
     if keep:
         kwargs["keep_intermediates"] = True
     return rend.render(scene, r.image, tracking_result(r), **kwargs)
-
-
-def intermediates(frame: Any) -> Mapping[str, np.ndarray]:
-    """The read-back intermediates of a frame rendered with ``keep=True``."""
-    for attr in ("intermediates",):
-        if hasattr(frame, attr):
-            return getattr(frame, attr)  # type: ignore[no-any-return]
-    stats = getattr(frame, "stats", {}) or {}
-    return stats.get("intermediates", {})  # type: ignore[no-any-return]
 
 
 def with_render_times(

@@ -58,7 +58,7 @@ def run(cfg: StudyConfig) -> StudyResult:
             material, {"cube_face": face_px, "projective": projective, "front_triangles": n}
         )
         frame = _rig.render_frame(scene, keep=True)
-        cube_rgb = _rig.intermediates(frame)["cube[hiro]"]
+        cube_rgb = frame.intermediates["cube[hiro]"]
         cube = np.asarray(cube_rgb, dtype=np.float64)[..., ::-1]  # RGB → BGR like the frame
         if reference is None:
             regions = _rig.fold_regions_of(frame, scene)
