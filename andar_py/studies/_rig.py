@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from ..bench.scenes import bench_frame
 from ..bench.workloads import Workbench
 from ._core import ModelledMs, Setting, StudyConfig
 from ._shader_model import Arith, BackMaps, back_maps, refract_model
@@ -63,6 +64,8 @@ class Rig:
         GL matrices (row-major).
     centre : (3,) float64
         Sphere centre, GL eye space, mm.
+    tracking : TrackingResult
+        The ground-truth pose of ``hiro`` in the frame, with ``camera``.
     """
 
     image: np.ndarray
@@ -72,6 +75,7 @@ class Rig:
     modelview: np.ndarray
     projection: np.ndarray
     centre: np.ndarray
+    tracking: Any
 
     @property
     def size(self) -> tuple[int, int]:
@@ -84,16 +88,23 @@ class Rig:
 
 @functools.lru_cache(maxsize=1)
 def rig() -> Rig:
-    """The default rig (cached)."""
-    from ..bench import synth
-    from ..geometry import modelview_from_pose
-
-    fr = synth.default_frame()
-    cam = synth.default_camera()
-    mv = modelview_from_pose(fr.rotation, fr.translation)
-    proj = cam.gl_projection()
+    """The default rig (cached): the bench frame and its ground truth
+    (:func:`andar_py.bench.scenes.bench_frame`, the frame ``andar bench devices`` prices)."""
+    image, tracking = bench_frame()
+    (pose,) = tracking.markers
+    cam = tracking.camera
+    mv = pose.modelview
     centre = (mv @ np.array([0.0, 0.0, SPHERE_HEIGHT_MM, 1.0]))[:3]
-    return Rig(np.array(fr.image), cam, fr.rotation, fr.translation, mv, proj, centre)
+    return Rig(
+        np.array(image),
+        cam,
+        pose.rotation,
+        pose.translation,
+        mv,
+        cam.gl_projection(),
+        centre,
+        tracking,
+    )
 
 
 def defaults() -> Any:
@@ -242,24 +253,6 @@ def sphere_scene(material: Mapping[str, Any], render: Mapping[str, Any]) -> Any:
     )
 
 
-def tracking_result(r: Rig) -> Any:
-    """A TrackingResult holding the ground-truth pose of the rig's marker."""
-    from ..tracking import MarkerPose, TrackingResult
-
-    corners = np.zeros((4, 2))
-    mp = MarkerPose(
-        name="hiro",
-        confidence=1.0,
-        corners=corners,
-        rotation=r.rotation,
-        translation=r.translation,
-        modelview=r.modelview,
-        error_px=0.0,
-    )
-    w, h = r.size
-    return TrackingResult(markers=(mp,), width=w, height=h, ms=0.0, camera=r.camera)
-
-
 _bench: Workbench | None = None
 
 
@@ -291,7 +284,7 @@ def render_frame(scene: Any, *, device: str = REFERENCE_DEVICE, keep: bool = Fal
     kwargs: dict[str, Any] = {"camera": r.camera}
     if keep:
         kwargs["keep_intermediates"] = True
-    return rend.render(scene, r.image, tracking_result(r), **kwargs)
+    return rend.render(scene, r.image, r.tracking, **kwargs)
 
 
 def with_render_times(
@@ -329,9 +322,7 @@ def modelled_ms(
         if available is not None and not available(prof):
             out[dev] = gpu[dev] = None
             continue
-        trace = workbench().record(
-            scene, prof, frame=r.image, tracking=tracking_result(r), camera=r.camera
-        )
+        trace = workbench().record(scene, prof, frame=r.image, tracking=r.tracking, camera=r.camera)
         cost = estimate(trace, prof)
         out[dev] = float(cost.ms) if math.isfinite(cost.ms) else None
         gpu[dev] = float(cost.gpu_ms) if math.isfinite(cost.gpu_ms) else None
