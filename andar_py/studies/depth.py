@@ -18,6 +18,7 @@ precision, fp16 the Droid's mediump).
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -163,8 +164,9 @@ def run(cfg: StudyConfig) -> StudyResult:
         models[storage] = _rig.modelled_ms(cfg, scenes[storage])
     first = frames["texture"]
     reference, _ = _rig.reference_refraction(_rig.fold_regions_of(first, scenes["texture"]), ETA)
+    modes = _modes(lo, hi)
     settings = []
-    for mode in _modes(lo, hi):
+    for mode in modes:
         stored = mode.decode(true_dist)
         out, _ = _rig.model_refraction(
             Arith(None),
@@ -193,10 +195,12 @@ def run(cfg: StudyConfig) -> StudyResult:
             )
         )
         cfg.tick(f"depth: {mode.value}")
-    timed = _rig.with_render_times(cfg, settings[:2], list(scenes.values()))
-    times: Mapping[str, float] = {s: t.ms for s, t in zip(scenes, timed, strict=True)}
-    by_value = {m.value: m.storage for m in _modes(lo, hi)}
-    settings = [dataclasses.replace(s, ms=times[by_value[s.value]]) for s in settings]
+    # The two storages' scenes timed round-robin; each mode takes its storage's time.
+    timed = cfg.time_many([functools.partial(_rig.render_frame, sc) for sc in scenes.values()])
+    times: Mapping[str, float] = dict(zip(scenes, timed, strict=True))
+    settings = [
+        dataclasses.replace(s, ms=times[m.storage]) for s, m in zip(settings, modes, strict=True)
+    ]
     return StudyResult(
         name=NAME,
         knob="depth",
