@@ -7,6 +7,7 @@ after warm-up) and, for GPU knobs, the frame cost the device model predicts on e
 
 from __future__ import annotations
 
+import math
 import statistics
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -94,7 +95,8 @@ class Setting:
 
 
 def _finite(x: float | None) -> float | None:
-    if x is None or x != x or x in (float("inf"), float("-inf")):
+    """``x`` rounded to 6 decimals for JSON, or None when it is None, NaN or infinite."""
+    if x is None or not math.isfinite(x):
         return None
     return round(float(x), 6)
 
@@ -168,14 +170,24 @@ def pareto_front(times: Sequence[float | None], errors: Sequence[float]) -> list
 
 def median_ms(fn: Callable[[], object], *, repeats: int = REPEATS, warmup: int = WARMUP) -> float:
     """Median wall time of ``fn()`` in milliseconds over ``repeats`` calls after ``warmup``."""
+    return _medians_round_robin([fn], repeats, warmup)[0]
+
+
+def _medians_round_robin(
+    fns: Sequence[Callable[[], object]], repeats: int, warmup: int
+) -> list[float]:
+    """Median ms of each of ``fns`` over ``repeats`` rounds of one call each, after
+    ``warmup`` such rounds untimed."""
     for _ in range(warmup):
-        fn()
-    samples = []
+        for fn in fns:
+            fn()
+    samples: list[list[float]] = [[] for _ in fns]
     for _ in range(max(1, repeats)):
-        t0 = time.perf_counter()
-        fn()
-        samples.append((time.perf_counter() - t0) * 1e3)
-    return float(statistics.median(samples))
+        for k, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            samples[k].append((time.perf_counter() - t0) * 1e3)
+    return [float(statistics.median(x)) for x in samples]
 
 
 @dataclass(frozen=True)
@@ -207,16 +219,7 @@ class StudyConfig:
         Interleaving spreads any change in the machine's load over every setting alike, so the
         ratios between settings hold even when the absolute times drift.
         """
-        for _ in range(self.warmup):
-            for fn in fns:
-                fn()
-        samples: list[list[float]] = [[] for _ in fns]
-        for _ in range(max(1, self.repeats)):
-            for k, fn in enumerate(fns):
-                t0 = time.perf_counter()
-                fn()
-                samples[k].append((time.perf_counter() - t0) * 1e3)
-        return [float(statistics.median(x)) for x in samples]
+        return _medians_round_robin(fns, self.repeats, self.warmup)
 
     def tick(self, label: str) -> None:
         """Report one finished step."""

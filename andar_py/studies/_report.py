@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 from .._io import brief
 from ..errors import ConfigError
-from ._core import StudyResult
+from ._core import StudyResult, _finite
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -71,9 +71,8 @@ def defaults_summary(results: Sequence[StudyResult]) -> dict[str, dict[str, bool
 
 
 def _round(v: float | str | None) -> float | str | None:
-    if v is None or isinstance(v, str):
-        return v
-    return round(float(v), 6) if math.isfinite(float(v)) else None
+    """A detail or time for JSON: text as it is, a number as :func:`._core._finite` gives it."""
+    return v if isinstance(v, str) else _finite(v)
 
 
 def to_json(results: Sequence[StudyResult], *, full: bool) -> dict[str, Any]:
