@@ -170,11 +170,11 @@ def _bench_devices(args: argparse.Namespace, devices: list[str]) -> int:
     from .._io import check_output_dir, write_folder
     from .._output import emit_json
 
-    if args.out:
+    if args.out is not None:
         check_output_dir(args.out, kind=DEVICES_KIND)
     result = bench_devices(devices, shadows=args.shadows, fit=args.fit)
     table = _table(result)
-    if args.out:
+    if args.out is not None:
         files = {
             "bench_devices.json": (json.dumps(result, indent=2) + "\n").encode("utf-8"),
             "bench_devices.txt": (table + "\n").encode("utf-8"),
@@ -194,7 +194,7 @@ def _tradeoffs(args: argparse.Namespace, devices: list[str]) -> int:
     from .._output import emit_json
     from ..studies import STUDY_NAMES, check_output_folder, run_tradeoffs, study_steps
 
-    out = args.out or DEFAULT_TRADEOFFS_OUT
+    out = DEFAULT_TRADEOFFS_OUT if args.out is None else args.out
     names = args.study or list(STUDY_NAMES)
     check_output_folder(out)  # before minutes of work
     bar = _Progress(study_steps(names, quick=args.quick), enabled=not args.json)

@@ -135,3 +135,19 @@ def test_the_report_folder_is_one_set_and_a_foreign_folder_is_refused_first(
     assert "not an unchanged previous andar output" in line
     assert (mine / "notes.txt").read_text() == "keep me"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "report"]
+
+
+@pytest.mark.parametrize("what", ["devices", "tradeoffs"])
+def test_an_empty_out_is_refused_not_taken_for_no_out(what, tmp_path, monkeypatch, capsys):
+    import andar_py.bench.devices as devices
+    import andar_py.studies._runner as runner
+
+    def never(*a, **k):
+        raise AssertionError("worked before checking --out")
+
+    monkeypatch.setattr(devices, "bench_trace", never)
+    monkeypatch.setattr(runner, "_module", never)
+    monkeypatch.chdir(tmp_path)
+    assert main(["bench", what, "--out", ""]) == 2
+    assert "output folder is an empty name" in _one_error_line(capsys)
+    assert list(tmp_path.iterdir()) == []  # nor the default tradeoffs/ folder
