@@ -30,7 +30,7 @@ import argparse
 import sys
 from typing import Any
 
-from ..errors import ConfigError
+from ..errors import ConfigError, printable_path
 
 HELP = "benchmarks: 'devices' (modelled FPS per device and effect) or 'tradeoffs' (studies)"
 
@@ -208,7 +208,7 @@ def _tradeoffs(args: argparse.Namespace, devices: list[str]) -> int:
     for name, row in run.defaults_on_front().items():
         flags = ", ".join(f"{k}: {'on' if v else 'OFF'}" for k, v in row.items() if v is not None)
         print(f"{name:10s} default on the Pareto front: {flags or 'n/a'}")
-    print("wrote " + ", ".join(str(p) for p in run.files))
+    print("wrote " + ", ".join(printable_path(p) for p in run.files))
     sys.stdout.flush()
     return 0
 

@@ -20,7 +20,7 @@ from types import ModuleType
 from typing import Any
 
 from .._io import brief, check_output_dir, write_folder
-from ..errors import ConfigError
+from ..errors import ConfigError, printable_path
 from ..profiles import load_profile
 from . import _report, _rig
 from ._core import DEVICES, StudyConfig, StudyResult
@@ -234,7 +234,12 @@ def run_tradeoffs(
     if out is None:
         return run
     if command is None:
-        command = "andar bench tradeoffs" + (" --quick" if quick else "") + f" --out {out}"
+        # printable: a name that is not UTF-8 would not encode into the Markdown
+        command = (
+            "andar bench tradeoffs"
+            + (" --quick" if quick else "")
+            + f" --out {printable_path(out)}"
+        )
         if profiles != DEVICES:
             command += "".join(f" --device {d}" for d in profiles)
     return write_tradeoffs(run, out, command=command)

@@ -339,3 +339,19 @@ def test_the_progress_bar_is_tqdm_on_a_terminal_stderr_and_off_with_json(tmp_pat
     code, out, terminal = _on_a_terminal(tmp_path, "--json")
     assert code == 0 and json.loads(out)["studies"][0]["name"] == "precision"
     assert terminal == ""
+
+
+def test_a_report_folder_whose_name_is_not_utf8_is_written_and_named_printably(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import andar_py.studies._runner as runner
+    from andar_py.studies import Setting, StudyResult
+
+    canned = StudyResult(
+        "precision", "k", "Canned", "deg", "ref", "t", (Setting("a", 1.0, "deg", 2.0),)
+    )
+    monkeypatch.setattr(runner, "run_studies", lambda *a, **k: (canned,))
+    out = tmp_path / os.fsdecode(b"caf\xe9")
+    run = run_tradeoffs(out, quick=True, studies=["precision"])
+    assert run.folder == out and all(p.stat().st_size > 0 for p in run.files)
+    assert f"--out {tmp_path}/caf\\xe9`" in (out / "tradeoffs.md").read_text(encoding="utf-8")
