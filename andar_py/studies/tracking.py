@@ -17,11 +17,11 @@ from __future__ import annotations
 
 import inspect
 import itertools
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..bench.synth import SynthFrame
 from ..limits import DEFAULT_MARKER_SIZE_MM
 from ._core import Setting, StudyConfig, StudyResult
 
@@ -38,26 +38,19 @@ SIZE_MM = DEFAULT_MARKER_SIZE_MM  # marker side, mm
 MIN_SIDE_PX = 30.0  # px, shortest projected marker side kept
 
 
-@dataclass(frozen=True)
-class _Truth:
-    image: np.ndarray
-    corners: np.ndarray
-    rotation: np.ndarray
-    translation: np.ndarray
-
-
 def rotation_error_deg(r_est: np.ndarray, r_true: np.ndarray) -> float:
     """Geodesic angle of ``r_est @ r_true.T``, degrees (0 when equal)."""
     c = (np.trace(r_est @ r_true.T) - 1.0) * 0.5
     return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
 
 
-def _frames(n: int, seed: int) -> tuple[Any, list[_Truth]]:
+def _frames(n: int, seed: int) -> tuple[Any, list[SynthFrame]]:
+    """``n`` seeded frames of the Hiro marker, each with its ground truth, and their camera."""
     from ..bench import synth
 
     camera = synth.default_camera()
     rng = np.random.default_rng(seed)
-    out: list[_Truth] = []
+    out: list[SynthFrame] = []
     k = 0
     while len(out) < n:
         k += 1
@@ -93,7 +86,7 @@ def _frames(n: int, seed: int) -> tuple[Any, list[_Truth]]:
             gradient=0.3,
             seed=seed + k,
         )
-        out.append(_Truth(fr.image, fr.corners, fr.rotation, fr.translation))
+        out.append(fr)
     return camera, out
 
 
