@@ -191,8 +191,13 @@ def _bench_devices(args: argparse.Namespace, devices: list[str]) -> int:
 
 
 def _tradeoffs(args: argparse.Namespace, devices: list[str]) -> int:
+    try:
+        from ..studies import STUDY_NAMES, check_output_folder, run_tradeoffs, study_steps
+    except ImportError as exc:
+        raise ConfigError(
+            f"'andar bench tradeoffs' needs the andar_py.studies package ({exc})"
+        ) from exc
     from .._output import emit_json
-    from ..studies import STUDY_NAMES, check_output_folder, run_tradeoffs, study_steps
 
     out = DEFAULT_TRADEOFFS_OUT if args.out is None else args.out
     names = args.study or list(STUDY_NAMES)
