@@ -19,8 +19,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from .._io import check_output_dir, write_folder
-from ..errors import ConfigError
+from .._io import brief, check_output_dir, write_folder
+from ..errors import ConfigError, printable_path
 from ..profiles import load_profile
 from . import _report, _rig
 from ._core import DEVICES, StudyConfig, StudyResult
@@ -59,7 +59,7 @@ def _names(names: Sequence[str]) -> tuple[str, ...]:
     unknown = [n for n in names if n not in STUDY_NAMES]
     if unknown:
         raise ConfigError(
-            f"unknown study {unknown[0]!r}; expected one of {list(STUDY_NAMES)!r}",
+            f"unknown study {brief(unknown[0])}; expected one of {list(STUDY_NAMES)!r}",
             value=unknown[0],
         )
     if not names:
@@ -234,7 +234,12 @@ def run_tradeoffs(
     if out is None:
         return run
     if command is None:
-        command = "andar bench tradeoffs" + (" --quick" if quick else "") + f" --out {out}"
+        # printable: a name that is not UTF-8 would not encode into the Markdown
+        command = (
+            "andar bench tradeoffs"
+            + (" --quick" if quick else "")
+            + f" --out {printable_path(out)}"
+        )
         if profiles != DEVICES:
             command += "".join(f" --device {d}" for d in profiles)
     return write_tradeoffs(run, out, command=command)
