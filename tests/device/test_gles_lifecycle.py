@@ -13,7 +13,7 @@ from andar_py.device.gles import DeviceContext
 from andar_py.device.trace import Upload
 from andar_py.errors import ConfigError, RenderError
 
-from .conftest import SIZE, program
+from .conftest import SIZE, program, quad
 
 TRIANGLE = np.array([[-1, -1], [1, -1], [-1, 1]], np.float32)  # the lower-left half, NDC
 
@@ -72,6 +72,55 @@ def test_wrong_arguments_are_config_errors_before_any_gl_context(monkeypatch, kw
     with pytest.raises(ConfigError, match=message.replace("(", r"\(").replace(")", r"\)")) as exc:
         DeviceContext(args.pop("profile"), **args)
     assert exc.value.key == key
+
+
+def _solid(dc):
+    return program(dc, "quad.vert", "solid.frag", label="solid")
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda dc: dc.clear(viewport=(1, 2)), r"viewport must be \(x, y, width, height\)"),
+        (lambda dc: dc.clear(viewport=(0, 0, None, 3)), "viewport must be .* integers"),
+        (lambda dc: dc.clear(viewport=(0, 0, -5, 5)), "is not inside the 64x48 target"),
+        (lambda dc: dc.read(viewport=(0, 0, 4)), r"viewport must be \(x, y, width, height\)"),
+        (lambda dc: dc.read(viewport=(0, 0, 4.5, 4)), "viewport must be .* integers"),
+        (lambda dc: dc.read(viewport=(0, 0, 65, 48)), "is not inside the 64x48 target"),
+        (lambda dc: dc.draw(_solid(dc), quad(dc), vertices="3"), "must be integers"),
+        (lambda dc: dc.draw(_solid(dc), quad(dc), first=1.0), "must be integers"),
+        (lambda dc: dc.draw(_solid(dc), quad(dc), vertices=5), "the geometry has 4 vertices"),
+        (lambda dc: dc.draw(_solid(dc), quad(dc), first=2, vertices=3), "has 4 vertices"),
+        (lambda dc: dc.draw(_solid(dc), quad(dc), textures=[1]), "textures must be a mapping"),
+        (lambda dc: dc.draw(_solid(dc), quad(dc), uniforms=[1]), "uniforms must be a mapping"),
+        (lambda dc: dc.geometry("g", {"a_position": np.zeros((0, 2))}), "hold no vertices"),
+        (
+            lambda dc: dc.upload(dc.texture("t", (4, 4), 4), np.zeros((4, 4, 4), np.uint8), face=0),
+            "face= is for cube maps",
+        ),
+    ],
+    ids=[
+        "clear-short",
+        "clear-none",
+        "clear-negative",
+        "read-short",
+        "read-float",
+        "read-outside",
+        "draw-vertices-str",
+        "draw-first-float",
+        "draw-past-end",
+        "draw-range-past-end",
+        "draw-textures-list",
+        "draw-uniforms-list",
+        "geometry-empty",
+        "upload-face-on-2d",
+    ],
+)
+def test_wrong_call_arguments_are_config_errors_not_gl_errors(make_dc, call, message):
+    dc = make_dc("droid")
+    with pytest.raises(ConfigError, match=message):
+        call(dc)
+    assert [e for e in dc.trace.events if e.kind.value in ("clear", "draw", "readback")] == []
 
 
 def _lit_pixels(dc, geom) -> int:

@@ -123,6 +123,8 @@ class DrawMixin(DeviceBase):
             data[name] = _vertex_array(str(label), name, values, n)
             n = data[name].shape[0]
         assert n is not None  # arrays is not empty
+        if n == 0:
+            raise ConfigError(f"geometry {brief(label)}: the arrays hold no vertices")
         label = self._label(label)
         bufs = {
             name: (self._own(self.ctx.buffer(arr.tobytes())), arr.shape[1])
@@ -262,7 +264,8 @@ class DrawMixin(DeviceBase):
         blend : bool
             SRC_ALPHA, ONE_MINUS_SRC_ALPHA.
         vertices, first : int
-            Draw a sub-range (default: all).
+            Draw a sub-range (default: all), inside the geometry's vertices (indices when
+            indexed).
         count : bool
             True: read the fragment count now and return it. False: leave the query pending
             and fill the count in when :attr:`trace` or :meth:`end_frame` is read (no
@@ -286,6 +289,13 @@ class DrawMixin(DeviceBase):
         check_choice("depth_func", depth_func, _DEPTH_FUNCS)
         if cull not in (None, "back", "front"):
             raise ConfigError(f"cull must be None, 'back' or 'front', got {brief(cull)}")
+        for name, arg in (("textures", textures), ("uniforms", uniforms)):
+            if arg is not None and not isinstance(arg, Mapping):
+                raise ConfigError(
+                    f"{name} must be a mapping keyed by uniform name, got {brief(arg)}",
+                    key=name,
+                    value=arg,
+                )
         fb = self._bound
         textures = dict(textures or {})
         call = f"draw({program.label!r} into {fb.target!r})"
@@ -388,9 +398,18 @@ class DrawMixin(DeviceBase):
                 key="geometry",
                 value=geometry,
             )
-        n_vertices = total - first if vertices is None else int(vertices)
-        if n_vertices < 0 or first < 0:
-            raise ConfigError(f"{call}: bad range first={first!r}, vertices={vertices!r}")
+        counts = (first,) if vertices is None else (first, vertices)
+        if not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in counts):
+            raise ConfigError(
+                f"{call}: first and vertices must be integers, got first={brief(first)}, "
+                f"vertices={brief(vertices)}"
+            )
+        n_vertices = total - int(first) if vertices is None else int(vertices)
+        if n_vertices < 0 or first < 0 or first + n_vertices > total:
+            raise ConfigError(
+                f"{call}: bad range first={first!r}, vertices={vertices!r} (the geometry has "
+                f"{total} vertices)"
+            )
         return vao, n_vertices
 
     def _issue(

@@ -22,7 +22,7 @@ from ...errors import ConfigError
 from ...profiles.rules import Rule
 from .. import _glraw
 from ..trace import SCREEN
-from ._base import DeviceBase, check_face, check_size
+from ._base import DeviceBase, check_face, check_region, check_size
 from .resources import CubeMap, Framebuffer, Renderbuffer, Texture, label_of
 
 __all__ = ["FramebufferMixin"]
@@ -225,8 +225,9 @@ class FramebufferMixin(DeviceBase):
         depth : bool
             Clear depth to 1.0.
         viewport : (x, y, w, h), optional
-            Scissored partial clear (GL window coordinates); default the whole target. On a
-            tiler a partial clear cannot take the fast path (recorded as ``whole=False``).
+            Scissored partial clear (GL window coordinates, inside the target); default the
+            whole target. On a tiler a partial clear cannot take the fast path (recorded as
+            ``whole=False``).
         """
         self._live("clear()")
         fb = self._bound
@@ -242,13 +243,9 @@ class FramebufferMixin(DeviceBase):
                     value=color,
                 )
         if viewport is not None:
-            x, y, w, h = (int(v) for v in viewport)
-            viewport = self._clamp_viewport((x, y, w, h), f"clear(viewport={viewport!r})")
-        px = (
-            fb.size[0] * fb.size[1]
-            if viewport is None
-            else max(viewport[2], 0) * max(viewport[3], 0)
-        )
+            region = check_region("viewport", viewport, fb.size)
+            viewport = self._clamp_viewport(region, f"clear(viewport={region!r})")
+        px = fb.size[0] * fb.size[1] if viewport is None else viewport[2] * viewport[3]
         if color is None and not depth:
             return
         self._builder.clear(color=color is not None, depth=depth, pixels=px)
@@ -283,7 +280,7 @@ class FramebufferMixin(DeviceBase):
         fb : Framebuffer or "screen"
         components : {3, 4}
         viewport : (x, y, w, h), optional
-            GL window coordinates (origin bottom-left).
+            GL window coordinates (origin bottom-left), inside the target.
         bgr : bool
             Return BGR(A) channel order (OpenCV), else RGB(A).
         record : bool
@@ -304,7 +301,10 @@ class FramebufferMixin(DeviceBase):
                 key="components",
                 value=components,
             )
-        vp = viewport or (0, 0, *target.size)
+        if viewport is None:
+            vp = (0, 0, *target.size)
+        else:
+            vp = check_region("viewport", viewport, target.size)
         w, h = vp[2], vp[3]
         if record:
             self._builder.readback(target.target, w * h * 4, "rgba8", (w, h))

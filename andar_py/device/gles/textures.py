@@ -549,6 +549,12 @@ class TextureMixin(DeviceBase):
             if face is None:
                 raise ConfigError(f"upload to cube map {tex.label!r} needs face=")
             index = check_face(face)
+        elif face is not None:
+            raise ConfigError(
+                f"upload to texture {tex.label!r}: face= is for cube maps, got {brief(face)}",
+                key="face",
+                value=face,
+            )
         if viewport is not None:
             viewport = check_region("viewport", viewport, tex.size)
         w, h = (viewport[2], viewport[3]) if viewport else tex.size
