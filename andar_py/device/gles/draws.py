@@ -25,7 +25,7 @@ import numpy as np
 from ..._io import brief
 from ...errors import ConfigError
 from ...profiles.rules import Rule
-from ._base import DeviceBase, check_choice
+from ._base import DROPPED, DeviceBase, check_choice
 from .frames import release_query
 from .resources import CubeMap, Framebuffer, Geometry, Program, Texture
 from .textures import luminance_swizzle
@@ -43,7 +43,6 @@ DRAW_MODES = {
     "triangle_fan": ("TRIANGLE_FAN", lambda v: max(v - 2, 0)),
 }
 _DEPTH_FUNCS = ("<", "<=", ">", ">=", "==", "!=", "always", "never")
-_DROPPED = "the framebuffer is incomplete on the device: GL_INVALID_FRAMEBUFFER_OPERATION"
 
 
 def _vertex_array(label: str, name: str, values: Any, rows: int | None) -> np.ndarray:
@@ -436,7 +435,7 @@ class DrawMixin(DeviceBase):
             )
             return 0, None, False
         if fb.incomplete_rule is not None:
-            self._builder.warn(fb.incomplete_rule, call, f"{_DROPPED}, the draw does nothing")
+            self._builder.warn(fb.incomplete_rule, call, f"{DROPPED}, the draw does nothing")
             return 0, None, False
         if n_vertices <= 0:
             return 0, None, False

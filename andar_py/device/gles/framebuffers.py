@@ -22,12 +22,10 @@ from ...errors import ConfigError
 from ...profiles.rules import Rule
 from .. import _glraw
 from ..trace import SCREEN
-from ._base import DeviceBase, check_face, check_region, check_size
+from ._base import DROPPED, DeviceBase, check_face, check_region, check_size
 from .resources import CubeMap, Framebuffer, Renderbuffer, Texture, label_of
 
 __all__ = ["FramebufferMixin"]
-
-_DROPPED = "the framebuffer is incomplete on the device: GL_INVALID_FRAMEBUFFER_OPERATION"
 
 
 def _check_attachments(label: str, color: Any, depth: Any) -> None:
@@ -251,7 +249,7 @@ class FramebufferMixin(DeviceBase):
         self._builder.clear(color=color is not None, depth=depth, pixels=px)
         if fb.incomplete_rule is not None:
             self._builder.warn(
-                fb.incomplete_rule, f"clear() on {fb.target!r}", f"{_DROPPED}, nothing is cleared"
+                fb.incomplete_rule, f"clear() on {fb.target!r}", f"{DROPPED}, nothing is cleared"
             )
             return
         gl = fb.gl
