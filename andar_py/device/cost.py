@@ -376,7 +376,7 @@ class _Walk:
         b["driver_calls"] = self.calls * r.call_us / 1e3 * r.dbg
         b["frame"] = r.frame_us / 1e3 * r.dbg
         if r.tiler:
-            sb = self.screen_bind or FramebufferBind(SCREEN, tuple(meta.get("size", (0, 0))))  # type: ignore[arg-type]
+            sb = self.screen_bind or FramebufferBind(SCREEN, _meta_size(meta, "size", (0, 0)))
             b["screen_store"] = _pixels(sb.size) * sb.color_bytes_per_pixel / r.bw * 1e3
 
     def counts(self) -> dict[str, int]:
@@ -405,12 +405,29 @@ _ON_EVENT: Mapping[type, Any] = MappingProxyType(
 )
 
 
-def _camera_size(meta: Mapping[str, Any]) -> tuple[int, int]:
-    cam = meta.get("camera_size", DEFAULT_CAMERA_SIZE)
+def _meta_size(meta: Mapping[str, Any], key: str, default: tuple[int, int]) -> tuple[int, int]:
+    """``meta[key]`` as (width, height) pixels, ``default`` when the trace does not say.
+
+    A trace loaded from a file may hold anything there: a value that is not two counts is a
+    ConfigError naming the key, never a traceback or a silently different size.
+    """
+    value = meta.get(key)
+    if value is None:
+        return default
     try:
-        return (int(cam[0]), int(cam[1]))
-    except (TypeError, ValueError, IndexError):
-        return DEFAULT_CAMERA_SIZE
+        if isinstance(value, (str, bytes)):
+            raise ValueError(value)
+        w, h = (int(v) for v in value)
+    except (TypeError, ValueError, OverflowError):
+        w = h = -1
+    if w < 0 or h < 0:
+        raise ConfigError(
+            f"estimate: the trace's meta {key!r} must be (width, height) in pixels, got "
+            f"{brief(value)}",
+            key=f"trace.meta.{key}",
+            value=value,
+        )
+    return (w, h)
 
 
 def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
@@ -430,6 +447,9 @@ def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
 
     Raises
     ------
+    ConfigError
+        ``trace`` is not a FrameTrace, or its meta ``size`` / ``camera_size`` is not
+        (width, height) (names the key).
     ProfileError
         A rate the model divides by is missing, zero or negative (names the key).
     """
@@ -448,7 +468,7 @@ def estimate(trace: FrameTrace, profile: DeviceProfile | str) -> FrameCost:
         if on_event is not None:
             on_event(walk, ev)
     walk.per_frame(trace.meta)
-    track_ms = tracking_cost(p, _camera_size(trace.meta))
+    track_ms = tracking_cost(p, _meta_size(trace.meta, "camera_size", DEFAULT_CAMERA_SIZE))
     shared_core = rates.cores < 2  # AndAR's tracking thread and the render thread share it
     if shared_core:
         walk.b["tracking_shared_core"] = track_ms

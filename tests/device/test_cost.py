@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from andar_py.device import load_profile
 from andar_py.device.cost import BREAKDOWN_KEYS, estimate, tracking_cost
 from andar_py.device.trace import FrameTrace, TraceBuilder
-from andar_py.errors import ProfileError
+from andar_py.errors import ConfigError, ProfileError
 
 DEVICES = ["droid", "harmony", "xoom", "es2-minimum", "desktop"]
 
@@ -192,6 +192,21 @@ def test_tracking_is_reported_separately_and_shares_the_core_only_on_one_core():
     assert xoom.tracking_fps == pytest.approx(min(30.0, 1000 / xoom.tracking_ms))
     assert xoom.fps == 60.0
     assert tracking_cost("xoom", (640, 480)) == pytest.approx(xoom.tracking_ms)
+
+
+def test_the_camera_size_in_the_trace_meta_sets_the_tracking_cost():
+    small = FrameTrace.from_json({"events": [], "meta": {"camera_size": [320, 240]}})
+    default = estimate(FrameTrace(), "droid").tracking_ms
+    assert estimate(small, "droid").tracking_ms == pytest.approx(default / 4)
+
+
+@pytest.mark.parametrize("key", ["size", "camera_size"])
+@pytest.mark.parametrize("bad", ["640x480", [640], ["a", "b"], [640, -1], {"w": 1}])
+def test_a_malformed_size_in_the_trace_meta_is_a_config_error_naming_it(key, bad):
+    trace = FrameTrace.from_json({"events": [], "meta": {key: bad}})
+    with pytest.raises(ConfigError, match=f"the trace's meta '{key}' must be") as exc:
+        estimate(trace, "droid")
+    assert exc.value.key == f"trace.meta.{key}"
 
 
 def test_tracking_scales_with_pixels_clock_and_neon():
