@@ -27,6 +27,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DROPPED",
+    "RULES_BY_NAME",
     "DeviceBase",
     "Mode",
     "check_choice",
@@ -44,6 +45,9 @@ class Mode(str, enum.Enum):
     EMULATE = "emulate"
 
 
+#: Every rule by its name (``RULES_BY_NAME["npot_wrap"] is Rule.NPOT_WRAP``); ``Rule(name)``
+#: does the same lookup but does not type-check against Rule's four-argument ``__new__``.
+RULES_BY_NAME: dict[str, Rule] = {r.value: r for r in Rule}
 #: What the device does with a clear or draw into an incomplete framebuffer (ES 2.0 §4.4.5).
 DROPPED = "the framebuffer is incomplete on the device: GL_INVALID_FRAMEBUFFER_OPERATION"
 
@@ -110,10 +114,7 @@ def check_region(name: str, region: Any, size: tuple[int, int]) -> tuple[int, in
 
 def rule_of(rule: Rule | str, scopes: tuple[Scope, ...] = (Scope.GL, Scope.SHADER)) -> Rule:
     """``rule`` as a :class:`Rule` of one of ``scopes`` (ConfigError for any other name)."""
-    try:
-        member = Rule(rule) if isinstance(rule, str) else None
-    except ValueError:
-        member = None
+    member = RULES_BY_NAME.get(rule) if isinstance(rule, str) else None
     if member is None or member.scope not in scopes:
         names = sorted(r.value for r in Rule if r.scope in scopes)
         raise ConfigError(

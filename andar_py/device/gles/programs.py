@@ -19,7 +19,7 @@ import moderngl
 from ..._io import brief
 from ...errors import ConfigError, ShaderError
 from ...profiles.rules import Rule
-from ._base import DeviceBase
+from ._base import RULES_BY_NAME, DeviceBase
 from .resources import Program
 
 if TYPE_CHECKING:
@@ -141,9 +141,9 @@ class ProgramMixin(DeviceBase):
             try:
                 if d.severity != "error":
                     continue
-                rule = Rule(d.rule)
+                rule = RULES_BY_NAME[d.rule]
                 detail = f"{d.message} ({d.file}:{d.line})"
-            except (AttributeError, ValueError, TypeError) as exc:
+            except (AttributeError, KeyError, TypeError) as exc:
                 raise _validator_failed(
                     call, ValueError(f"it reported a diagnostic with no known rule: {brief(d)}")
                 ) from exc
