@@ -37,13 +37,14 @@ path (``gpu.clock_mhz``) and quoting the offending value.
 from __future__ import annotations
 
 import enum
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from .._io import is_file, load_yaml
+from .._io import brief, is_file, load_yaml
 from ..errors import ProfileError
 
 __all__ = [
@@ -355,12 +356,12 @@ def profile_names() -> list[str]:
 _CACHE: dict[tuple[str, float], DeviceProfile] = {}
 
 
-def load_profile(name_or_path: str | Path | DeviceProfile) -> DeviceProfile:
+def load_profile(name_or_path: str | os.PathLike[str] | DeviceProfile) -> DeviceProfile:
     """Load a device profile by bundled name or from a YAML file.
 
     Parameters
     ----------
-    name_or_path : str, Path or DeviceProfile
+    name_or_path : str, os.PathLike or DeviceProfile
         A bundled name (see :func:`profile_names`), a path to a ``.yaml`` file, or a profile
         (returned unchanged).
 
@@ -376,9 +377,11 @@ def load_profile(name_or_path: str | Path | DeviceProfile) -> DeviceProfile:
     """
     if isinstance(name_or_path, DeviceProfile):
         return name_or_path
+    if isinstance(name_or_path, os.PathLike) and isinstance(os.fspath(name_or_path), str):
+        name_or_path = Path(name_or_path)
     if not isinstance(name_or_path, (str, Path)):
         raise ProfileError(
-            f"device profile must be a name, a path or a DeviceProfile, got {name_or_path!r}"
+            f"device profile must be a name, a path or a DeviceProfile, got {brief(name_or_path)}"
         )
     text = str(name_or_path)
     bundled = PROFILE_DIR / f"{text}.yaml"

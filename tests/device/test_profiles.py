@@ -117,6 +117,21 @@ def test_load_profile_returns_a_profile_unchanged_and_loads_paths():
     assert load_profile(PROFILE_DIR / "xoom.yaml") == p
 
 
+def test_any_path_like_names_a_profile_file_and_other_types_are_refused():
+    class ProfilePath:  # an os.PathLike that is not a pathlib.Path
+        def __fspath__(self) -> str:
+            return str(PROFILE_DIR / "xoom.yaml")
+
+    assert load_profile(ProfilePath()) == load_profile("xoom")  # type: ignore[arg-type]
+    with pytest.raises(
+        ProfileError, match=r"must be a name, a path or a DeviceProfile, got \[0, "
+    ) as exc:
+        load_profile(list(range(10_000)))  # type: ignore[arg-type]
+    assert len(str(exc.value)) < 200  # the value is quoted briefly, not in full
+    with pytest.raises(ProfileError, match=r"got 5$"):
+        load_profile(5)  # type: ignore[arg-type]
+
+
 def test_unknown_profile_name_lists_the_known_ones():
     with pytest.raises(ProfileError, match=r"unknown device profile 'nexus'.*droid"):
         load_profile("nexus")

@@ -16,7 +16,6 @@ part                      what it does
 from __future__ import annotations
 
 import os
-from pathlib import Path
 from typing import Any
 
 import moderngl
@@ -46,7 +45,7 @@ def _check_profile_arg(profile: Any) -> DeviceProfile:
             key="profile",
             value=profile,
         )
-    return load_profile(Path(profile) if isinstance(profile, os.PathLike) else profile)
+    return load_profile(profile)
 
 
 class DeviceContext(FrameMixin, TextureMixin, FramebufferMixin, ProgramMixin, DrawMixin):
