@@ -28,7 +28,7 @@ from types import MappingProxyType
 from typing import Any, ClassVar
 
 from .. import limits
-from .._io import as_path, load_json, parse_json, write_text_atomic
+from .._io import as_path, brief, load_json, parse_json, write_text_atomic
 from ..errors import FormatError
 
 __all__ = [
@@ -232,11 +232,11 @@ _BY_KIND: dict[str, type[Event]] = {
 
 def _event_from_json(d: Any, where: str) -> Event:
     if not isinstance(d, dict):
-        raise FormatError(f"{where}: expected an event object, got {d!r}")
+        raise FormatError(f"{where}: expected an event object, got {brief(d)}")
     kind = d.get("kind")
     cls = _BY_KIND.get(kind) if isinstance(kind, str) else None
     if cls is None:
-        raise FormatError(f"{where}: unknown event kind {kind!r}; known: {sorted(_BY_KIND)}")
+        raise FormatError(f"{where}: unknown event kind {brief(kind)}; known: {sorted(_BY_KIND)}")
     kwargs: dict[str, Any] = {}
     for f in fields(cls):
         if f.name in d:
@@ -244,7 +244,7 @@ def _event_from_json(d: Any, where: str) -> Event:
     try:
         return cls(**kwargs)
     except TypeError as exc:
-        raise FormatError(f"{where}: bad {kind!r} event {d!r} ({exc})") from exc
+        raise FormatError(f"{where}: bad {kind!r} event {brief(d)} ({exc})") from exc
 
 
 def _field_from_json(name: str, annotation: str, v: Any, where: str) -> Any:
@@ -254,17 +254,17 @@ def _field_from_json(name: str, annotation: str, v: Any, where: str) -> Any:
     if annotation == "float":
         return _rate(name, v, where)
     if annotation == "str" and not isinstance(v, str):
-        raise FormatError(f"{where}: field {name!r} must be a string, got {v!r}")
+        raise FormatError(f"{where}: field {name!r} must be a string, got {brief(v)}")
     if annotation == "bool" and not isinstance(v, bool):
-        raise FormatError(f"{where}: field {name!r} must be true or false, got {v!r}")
+        raise FormatError(f"{where}: field {name!r} must be true or false, got {brief(v)}")
     if annotation == "tuple[int, int]":
         if not isinstance(v, list) or len(v) != 2:
-            raise FormatError(f"{where}: field {name!r} must be [w, h], got {v!r}")
+            raise FormatError(f"{where}: field {name!r} must be [w, h], got {brief(v)}")
         return (_count(name, v[0], where), _count(name, v[1], where))
     if annotation == "tuple[str, ...]" and not (
         isinstance(v, list) and all(isinstance(x, str) for x in v)
     ):
-        raise FormatError(f"{where}: field {name!r} must be a list of strings, got {v!r}")
+        raise FormatError(f"{where}: field {name!r} must be a list of strings, got {brief(v)}")
     return tuple(v) if isinstance(v, list) else v
 
 
@@ -338,10 +338,12 @@ class FrameTrace:
     def from_json(cls, data: Any, *, source: str = "<trace>") -> FrameTrace:
         """Rebuild a trace from :meth:`to_json` output; FormatError names the bad event."""
         if not isinstance(data, dict) or not isinstance(data.get("events"), list):
-            raise FormatError(f"{source}: expected {{'meta': ..., 'events': [...]}}, got {data!r}")
+            raise FormatError(
+                f"{source}: expected {{'meta': ..., 'events': [...]}}, got {brief(data)}"
+            )
         meta = data.get("meta") or {}
         if not isinstance(meta, dict):
-            raise FormatError(f"{source}: key 'meta': expected an object, got {meta!r}")
+            raise FormatError(f"{source}: key 'meta': expected an object, got {brief(meta)}")
         events = tuple(
             _event_from_json(e, f"{source}: events[{i}]") for i, e in enumerate(data["events"])
         )
@@ -373,9 +375,11 @@ def _count(name: str, value: Any, where: str = "") -> int:
     if not integral and (
         isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value)
     ):
-        raise FormatError(f"{at}trace event field {name!r} must be a finite count, got {value!r}")
+        raise FormatError(
+            f"{at}trace event field {name!r} must be a finite count, got {brief(value)}"
+        )
     if value < 0:
-        raise FormatError(f"{at}trace event field {name!r} must be >= 0, got {value!r}")
+        raise FormatError(f"{at}trace event field {name!r} must be >= 0, got {brief(value)}")
     return int(value) if integral else int(float(value))
 
 
@@ -384,9 +388,11 @@ def _rate(name: str, value: Any, where: str = "") -> float:
     if isinstance(value, numbers.Integral) and not isinstance(value, bool):
         value = min(int(value), 10**300)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise FormatError(f"{at}trace event field {name!r} must be a finite number, got {value!r}")
+        raise FormatError(
+            f"{at}trace event field {name!r} must be a finite number, got {brief(value)}"
+        )
     if value < 0:
-        raise FormatError(f"{at}trace event field {name!r} must be >= 0, got {value!r}")
+        raise FormatError(f"{at}trace event field {name!r} must be >= 0, got {brief(value)}")
     return float(value)
 
 

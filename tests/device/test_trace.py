@@ -88,6 +88,22 @@ def test_every_event_kind_survives_json():
     assert {Upload, FramebufferBind, Clear, Draw, ProgramBind, TraceWarning} <= types
 
 
+def test_a_malformed_trace_file_is_quoted_briefly_in_the_error(tmp_path):
+    path = tmp_path / "trace.json"
+    path.write_text("[" + ", ".join(["1"] * 100_000) + "]")
+    with pytest.raises(
+        FormatError, match=r"expected \{'meta': \.\.\., 'events'.*got \[1, 1"
+    ) as exc:
+        FrameTrace.load(path)
+    assert len(str(exc.value)) < 400
+    missing_fields = {"events": [{"kind": "draw", "program": "x" * 100_000}]}
+    with pytest.raises(
+        FormatError, match=r"bad 'draw' event \{'kind': 'draw', 'program': 'xx"
+    ) as exc:
+        FrameTrace.from_json(missing_fields)
+    assert len(str(exc.value)) < 400
+
+
 def test_bad_json_names_the_event():
     with pytest.raises(FormatError, match=r"events\[0\]: unknown event kind 'teleport'"):
         FrameTrace.from_json({"events": [{"kind": "teleport"}]})
