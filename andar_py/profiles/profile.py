@@ -407,7 +407,9 @@ def load_profile(name_or_path: str | os.PathLike[str] | DeviceProfile) -> Device
 def _read_yaml(path: Path) -> dict[str, Any]:
     data = load_yaml(path, what="device profile", error=ProfileError)
     if not isinstance(data, dict):
-        raise ProfileError(f"{path}: a device profile must be a mapping, got {type(data).__name__}")
+        raise ProfileError(
+            f"{path}: a device profile must be a mapping, got {type(data).__name__}", path=path
+        )
     return data
 
 
@@ -424,19 +426,25 @@ def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
 def _read_merged(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
     if path in chain:
         raise ProfileError(
-            f"{path}: key 'base': profiles inherit in a cycle {[str(p) for p in chain]}"
+            f"{path}: key 'base': profiles inherit in a cycle {[str(p) for p in chain]}",
+            path=path,
+            key="base",
         )
     data = _read_yaml(path)
     base = data.pop("base", None)
     if base is None:
         return data
     if not isinstance(base, str):
-        raise ProfileError(f"{path}: key 'base': expected a profile name, got {base!r}")
+        raise ProfileError(
+            f"{path}: key 'base': expected a profile name, got {brief(base)}", path=path, key="base"
+        )
     base_path = PROFILE_DIR / f"{base}.yaml"
     if not is_file(base_path):
         base_path = (path.parent / base).resolve()
         if not is_file(base_path):
-            raise ProfileError(f"{path}: key 'base': unknown profile {base!r}")
+            raise ProfileError(
+                f"{path}: key 'base': unknown profile {brief(base)}", path=path, key="base"
+            )
     return _merge(_read_merged(base_path, (*chain, path)), data)
 
 
@@ -450,13 +458,13 @@ class _Reader:
         self.calibrated: dict[str, CalibratedParameter] = {}
 
     def fail(self, key: str, what: str) -> ProfileError:
-        return ProfileError(f"{self.path}: key {key!r}: {what}")
+        return ProfileError(f"{self.path}: key {key!r}: {what}", path=self.path, key=key)
 
     def raw(self, key: str) -> Any:
         node: Any = self.data
         for part in key.split("."):
             if not isinstance(node, dict):
-                raise self.fail(key, f"expected a mapping above it, got {node!r}")
+                raise self.fail(key, f"expected a mapping above it, got {brief(node)}")
             if part not in node:
                 raise self.fail(key, "missing")
             node = node[part]
@@ -465,22 +473,22 @@ class _Reader:
     def section(self, key: str) -> dict[str, Any]:
         node = self.raw(key)
         if not isinstance(node, dict):
-            raise self.fail(key, f"expected a mapping, got {node!r}")
+            raise self.fail(key, f"expected a mapping, got {brief(node)}")
         return node
 
     def text(self, key: str) -> str:
         v = self.raw(key)
         if not isinstance(v, str) or not v:
-            raise self.fail(key, f"expected a non-empty string, got {v!r}")
+            raise self.fail(key, f"expected a non-empty string, got {brief(v)}")
         return v
 
     def sourced(self, key: str) -> Any:
         node = self.raw(key)
         if not isinstance(node, dict) or "value" not in node:
-            raise self.fail(key, f"expected {{value: ..., source: ...}}, got {node!r}")
+            raise self.fail(key, f"expected {{value: ..., source: ...}}, got {brief(node)}")
         src = node.get("source")
         if not isinstance(src, str) or not src:
-            raise self.fail(f"{key}.source", f"every number needs a source, got {src!r}")
+            raise self.fail(f"{key}.source", f"every number needs a source, got {brief(src)}")
         self.sources[key] = src
         fitted = node.get("fitted_to")
         if src == "calibrated" and not (isinstance(fitted, str) and fitted):
@@ -488,42 +496,42 @@ class _Reader:
         if fitted is not None:
             v = node["value"]
             if isinstance(v, bool) or not isinstance(v, (int, float)):
-                raise self.fail(key, f"a calibrated value must be a number, got {v!r}")
+                raise self.fail(key, f"a calibrated value must be a number, got {brief(v)}")
             self.calibrated[key] = CalibratedParameter(key, float(v), str(fitted))
         return node["value"]
 
     def boolean(self, key: str) -> bool:
         v = self.sourced(key)
         if not isinstance(v, bool):
-            raise self.fail(key, f"expected true or false, got {v!r}")
+            raise self.fail(key, f"expected true or false, got {brief(v)}")
         return v
 
     def number(self, key: str, *, minimum: float = 0.0, strict: bool = True) -> float:
         v = self.sourced(key)
         if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise self.fail(key, f"expected a number, got {v!r}")
+            raise self.fail(key, f"expected a number, got {brief(v)}")
         if v != v or v in (float("inf"), float("-inf")):
-            raise self.fail(key, f"expected a finite number, got {v!r}")
+            raise self.fail(key, f"expected a finite number, got {brief(v)}")
         if (strict and v <= minimum) or (not strict and v < minimum):
             op = ">" if strict else ">="
-            raise self.fail(key, f"must be {op} {minimum:g}, got {v!r}")
+            raise self.fail(key, f"must be {op} {minimum:g}, got {brief(v)}")
         return float(v)
 
     def integer(self, key: str, *, minimum: int = 0) -> int:
         v = self.sourced(key)
         if isinstance(v, bool) or not isinstance(v, int):
-            raise self.fail(key, f"expected an integer, got {v!r}")
+            raise self.fail(key, f"expected an integer, got {brief(v)}")
         if v < minimum:
-            raise self.fail(key, f"must be >= {minimum}, got {v!r}")
+            raise self.fail(key, f"must be >= {minimum}, got {brief(v)}")
         return v
 
     def names(self, key: str, allowed: frozenset[str]) -> frozenset[str]:
         v = self.sourced(key)
         if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
-            raise self.fail(key, f"expected a list of format names, got {v!r}")
+            raise self.fail(key, f"expected a list of format names, got {brief(v)}")
         bad = sorted(set(v) - allowed)
         if bad:
-            raise self.fail(key, f"unknown format names {bad!r}; known: {sorted(allowed)}")
+            raise self.fail(key, f"unknown format names {brief(bad)}; known: {sorted(allowed)}")
         return frozenset(v)
 
 
@@ -535,29 +543,30 @@ def _parse(data: dict[str, Any], path: Path) -> DeviceProfile:
         renderer = RendererKind(renderer_raw)
     except ValueError:
         raise r.fail(
-            "renderer", f"expected one of {[m.value for m in RendererKind]}, got {renderer_raw!r}"
+            "renderer",
+            f"expected one of {[m.value for m in RendererKind]}, got {brief(renderer_raw)}",
         ) from None
 
     limits_node = r.section("limits")
     unknown = sorted(set(limits_node) - set(LIMIT_KEYS), key=str)
     if unknown:
-        raise r.fail("limits", f"unknown limit keys {unknown!r}; known: {list(LIMIT_KEYS)}")
+        raise r.fail("limits", f"unknown limit keys {brief(unknown)}; known: {list(LIMIT_KEYS)}")
     limits = {k: r.integer(f"limits.{k}") for k in LIMIT_KEYS}
 
     ext_node = r.raw("extensions")
     if not isinstance(ext_node, list):
-        raise r.fail("extensions", f"expected a list of {{name, source}}, got {ext_node!r}")
+        raise r.fail("extensions", f"expected a list of {{name, source}}, got {brief(ext_node)}")
     extensions: set[str] = set()
     for i, item in enumerate(ext_node):
         key = f"extensions[{i}]"
         if not isinstance(item, dict) or not isinstance(item.get("name"), str):
-            raise r.fail(key, f"expected {{name: GL_..., source: ...}}, got {item!r}")
+            raise r.fail(key, f"expected {{name: GL_..., source: ...}}, got {brief(item)}")
         ename = item["name"]
         if not ename.startswith("GL_"):
-            raise r.fail(f"{key}.name", f"extension names start with 'GL_', got {ename!r}")
+            raise r.fail(f"{key}.name", f"extension names start with 'GL_', got {brief(ename)}")
         src = item.get("source")
         if not isinstance(src, str) or not src:
-            raise r.fail(f"{key}.source", f"every extension needs a source, got {src!r}")
+            raise r.fail(f"{key}.source", f"every extension needs a source, got {brief(src)}")
         r.sources[f"extensions.{ename}"] = src
         extensions.add(ename)
 
@@ -565,10 +574,14 @@ def _parse(data: dict[str, Any], path: Path) -> DeviceProfile:
     if not isinstance(rb_bits, list) or not all(
         isinstance(b, int) and not isinstance(b, bool) and b in (16, 24, 32) for b in rb_bits
     ):
-        raise r.fail("depth.renderbuffer_bits", f"expected a list of 16/24/32, got {rb_bits!r}")
+        raise r.fail(
+            "depth.renderbuffer_bits", f"expected a list of 16/24/32, got {brief(rb_bits)}"
+        )
     depth_bits = r.integer("depth.bits", minimum=16)
     if depth_bits not in rb_bits:
-        raise r.fail("depth.bits", f"{depth_bits!r} is not in depth.renderbuffer_bits {rb_bits!r}")
+        raise r.fail(
+            "depth.bits", f"{brief(depth_bits)} is not in depth.renderbuffer_bits {brief(rb_bits)}"
+        )
 
     formats = Formats(
         color_renderable=r.names("formats.color_renderable", COLOR_FORMATS),
@@ -618,7 +631,7 @@ def _parse(data: dict[str, Any], path: Path) -> DeviceProfile:
     )
     cites = data.get("sources") or {}
     if not isinstance(cites, dict):
-        raise r.fail("sources", f"expected a mapping of tag to citation, got {cites!r}")
+        raise r.fail("sources", f"expected a mapping of tag to citation, got {brief(cites)}")
     return DeviceProfile(
         name=name,
         display_name=r.text("display_name"),

@@ -188,6 +188,18 @@ def test_wrong_type_names_the_key(tmp_path):
         load_profile(_write(tmp_path, d))
 
 
+def test_an_error_carries_the_file_and_key_and_quotes_a_big_value_briefly(tmp_path):
+    d = _droid()
+    d["gpu"]["clock_mhz"]["value"] = list(range(10_000))
+    path = _write(tmp_path, d)
+    with pytest.raises(
+        ProfileError, match=r"'gpu\.clock_mhz': expected a number, got \[0, 1,"
+    ) as exc:
+        load_profile(path)
+    assert exc.value.key == "gpu.clock_mhz" and exc.value.path == str(path.resolve())
+    assert len(str(exc.value)) < len(str(path.resolve())) + 200
+
+
 def test_boolean_where_a_number_is_expected_is_rejected(tmp_path):
     d = _droid()
     d["cpu"]["mhz"]["value"] = True
