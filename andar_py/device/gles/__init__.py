@@ -7,8 +7,8 @@ Each call is checked against the :class:`~andar_py.device.DeviceProfile` and rec
 
 The package holds one module per concern (:mod:`.context` lists them): ``resources`` (the
 objects handed out), ``textures``, ``framebuffers``, ``programs``, ``draws`` and ``frames``
-(a frame's lifecycle and its trace). moderngl is imported only here and in
-:mod:`andar_py.device._glraw`.
+(a frame's lifecycle and its trace). moderngl is imported only by this package; the few raw
+GL calls moderngl cannot make are in :mod:`andar_py.device._glraw`.
 
 Modes
 -----
