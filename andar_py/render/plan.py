@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from .._io import brief
 from ..errors import ConfigError
 from ..scene import DepthMode, MaterialKind, Scene
 from .passes import (
@@ -107,10 +108,22 @@ def resolve_depth_mode(requested: DepthMode, profile: Any) -> DepthMode:
 
 
 def _modelview(tracking: Any, marker: str) -> np.ndarray | None:
+    """The (4, 4) float64 modelview ``tracking`` gives ``marker``, None when it is not tracked."""
     pose = tracking.get(marker) if tracking is not None else None
     if pose is None:
         return None
-    return np.asarray(pose.modelview, dtype=np.float64)
+    try:
+        mv = np.asarray(getattr(pose, "modelview", None), dtype=np.float64)
+    except (TypeError, ValueError):
+        mv = np.empty(0)
+    if mv.shape != (4, 4) or not np.all(np.isfinite(mv)):
+        raise ConfigError(
+            f"tracking.get({marker!r}) must give a pose whose modelview is a finite (4, 4) "
+            f"matrix (a MarkerPose), got {brief(pose)}",
+            key="tracking",
+            value=pose,
+        )
+    return mv
 
 
 def _pass_kwargs(cls: type[Pass], draw: ObjectDraw, depth: DepthMode) -> dict[str, Any]:

@@ -16,7 +16,7 @@ from andar_py.errors import ConfigError, RenderError
 from andar_py.render import Renderer
 from andar_py.scene import Scene
 
-from .helpers import SIZE, camera, facing_pose, gradient_image, sphere_scene, tracking
+from .helpers import SIZE, Pose, camera, facing_pose, gradient_image, sphere_scene, tracking
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -110,6 +110,24 @@ def test_a_tracking_result_with_a_wrong_camera_is_a_config_error(own_renderer):
     with pytest.raises(ConfigError, match=r"tracking\.camera must be a CameraParams") as exc:
         own_renderer().render(Scene.from_dict({}), np.zeros((8, 8, 3), np.uint8), bad)
     assert exc.value.key == "tracking.camera"
+
+
+@pytest.mark.parametrize(
+    "pose",
+    [np.eye(4), Pose("hiro", np.eye(3)), Pose("hiro", np.full((4, 4), np.nan))],
+    ids=["bare-matrix", "3x3-modelview", "nan-modelview"],
+)
+def test_a_tracking_result_whose_pose_has_no_usable_modelview_is_a_config_error(own_renderer, pose):
+    from .helpers import Tracking
+
+    class Poses(Tracking):
+        def get(self, name):
+            return pose
+
+    scene = Scene.from_dict(sphere_scene({"type": "diffuse"}))
+    with pytest.raises(ConfigError, match=r"tracking\.get\('hiro'\) must give a pose whose") as e:
+        own_renderer().render(scene, gradient_image(), Poses((), camera()))
+    assert e.value.key == "tracking"
 
 
 def test_a_broken_egl_driver_is_one_stderr_line_from_the_cli(tmp_path):
