@@ -535,6 +535,27 @@ class _Reader:
         return frozenset(v)
 
 
+def _extensions(r: _Reader) -> set[str]:
+    """The ``extensions`` list as names, each with its source recorded in ``r.sources``."""
+    ext_node = r.raw("extensions")
+    if not isinstance(ext_node, list):
+        raise r.fail("extensions", f"expected a list of {{name, source}}, got {brief(ext_node)}")
+    extensions: set[str] = set()
+    for i, item in enumerate(ext_node):
+        key = f"extensions[{i}]"
+        if not isinstance(item, dict) or not isinstance(item.get("name"), str):
+            raise r.fail(key, f"expected {{name: GL_..., source: ...}}, got {brief(item)}")
+        ename = item["name"]
+        if not ename.startswith("GL_"):
+            raise r.fail(f"{key}.name", f"extension names start with 'GL_', got {brief(ename)}")
+        src = item.get("source")
+        if not isinstance(src, str) or not src:
+            raise r.fail(f"{key}.source", f"every extension needs a source, got {brief(src)}")
+        r.sources[f"extensions.{ename}"] = src
+        extensions.add(ename)
+    return extensions
+
+
 def _parse(data: dict[str, Any], path: Path) -> DeviceProfile:
     r = _Reader(data, path)
     name = r.text("name")
@@ -553,22 +574,7 @@ def _parse(data: dict[str, Any], path: Path) -> DeviceProfile:
         raise r.fail("limits", f"unknown limit keys {brief(unknown)}; known: {list(LIMIT_KEYS)}")
     limits = {k: r.integer(f"limits.{k}") for k in LIMIT_KEYS}
 
-    ext_node = r.raw("extensions")
-    if not isinstance(ext_node, list):
-        raise r.fail("extensions", f"expected a list of {{name, source}}, got {brief(ext_node)}")
-    extensions: set[str] = set()
-    for i, item in enumerate(ext_node):
-        key = f"extensions[{i}]"
-        if not isinstance(item, dict) or not isinstance(item.get("name"), str):
-            raise r.fail(key, f"expected {{name: GL_..., source: ...}}, got {brief(item)}")
-        ename = item["name"]
-        if not ename.startswith("GL_"):
-            raise r.fail(f"{key}.name", f"extension names start with 'GL_', got {brief(ename)}")
-        src = item.get("source")
-        if not isinstance(src, str) or not src:
-            raise r.fail(f"{key}.source", f"every extension needs a source, got {brief(src)}")
-        r.sources[f"extensions.{ename}"] = src
-        extensions.add(ename)
+    extensions = _extensions(r)
 
     rb_bits = r.sourced("depth.renderbuffer_bits")
     if not isinstance(rb_bits, list) or not all(
