@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from andar_py.device.trace import Readback
 from andar_py.errors import ProfileViolation
+from andar_py.profiles.rules import Rule
 
 from .conftest import draw_sample, program, quad
 
@@ -221,6 +223,19 @@ def test_rendering_into_a_half_float_texture_both_modes(make_dc):
     desk = make_dc("desktop")
     t2 = desk.texture("h", (16, 16), 4, dtype="f2")
     assert desk.framebuffer("fb", color=t2).complete
+
+
+def test_reading_an_incomplete_framebuffer_gives_zeros_and_a_warning_not_stray_memory(make_dc):
+    dc = make_dc("xoom")
+    tex = dc.texture("h", (16, 16), 4, dtype="f2", min_filter="nearest", mag_filter="nearest")
+    fb = dc.framebuffer("fb", color=tex)
+    dc.bind_framebuffer(fb)
+    dc.clear((1, 0, 0, 1))
+    img = dc.read(fb, components=4)
+    assert img.shape == (16, 16, 4) and not img.any()
+    last = dc.trace.warnings[-1]
+    assert last.rule is Rule.FORMAT_RENDER and last.call == "read() from 'fb'"
+    assert dc.trace.of(Readback)[-1].size == (16, 16)  # the device app still paid the call
 
 
 # --- depth --------------------------------------------------------------------------------

@@ -289,7 +289,8 @@ class FramebufferMixin(DeviceBase):
         Returns
         -------
         (H, W, components) uint8 ndarray
-            Origin top-left (rows flipped from GL's bottom-left).
+            Origin top-left (rows flipped from GL's bottom-left). Zeros from a framebuffer the
+            device reports incomplete (emulate mode; a warning names its rule).
         """
         self._live("read()")
         target = self._target(fb)
@@ -306,6 +307,15 @@ class FramebufferMixin(DeviceBase):
         w, h = vp[2], vp[3]
         if record:
             self._builder.readback(target.target, w * h * 4, "rgba8", (w, h))
+        if target.incomplete_rule is not None:
+            # The desktop stand-in is 1 x 1: reading it at the device's size would return
+            # whatever memory lies beyond it.
+            self._builder.warn(
+                target.incomplete_rule,
+                f"read() from {target.target!r}",
+                f"{DROPPED}, nothing is read: the pixels are zeros",
+            )
+            return np.zeros((h, w, components), np.uint8)
         raw = target.gl.read(viewport=vp, components=components)
         img = np.frombuffer(raw, dtype=np.uint8).reshape(h, w, components)[::-1]
         if bgr:
