@@ -117,6 +117,21 @@ def test_load_profile_returns_a_profile_unchanged_and_loads_paths():
     assert load_profile(PROFILE_DIR / "xoom.yaml") == p
 
 
+def test_any_path_like_names_a_profile_file_and_other_types_are_refused():
+    class ProfilePath:  # an os.PathLike that is not a pathlib.Path
+        def __fspath__(self) -> str:
+            return str(PROFILE_DIR / "xoom.yaml")
+
+    assert load_profile(ProfilePath()) == load_profile("xoom")  # type: ignore[arg-type]
+    with pytest.raises(
+        ProfileError, match=r"must be a name, a path or a DeviceProfile, got \[0, "
+    ) as exc:
+        load_profile(list(range(10_000)))  # type: ignore[arg-type]
+    assert len(str(exc.value)) < 200  # the value is quoted briefly, not in full
+    with pytest.raises(ProfileError, match=r"got 5$"):
+        load_profile(5)  # type: ignore[arg-type]
+
+
 def test_unknown_profile_name_lists_the_known_ones():
     with pytest.raises(ProfileError, match=r"unknown device profile 'nexus'.*droid"):
         load_profile("nexus")
@@ -171,6 +186,18 @@ def test_wrong_type_names_the_key(tmp_path):
         ProfileError, match=r"'limits\.MAX_TEXTURE_SIZE': expected an integer, got '2048'"
     ):
         load_profile(_write(tmp_path, d))
+
+
+def test_an_error_carries_the_file_and_key_and_quotes_a_big_value_briefly(tmp_path):
+    d = _droid()
+    d["gpu"]["clock_mhz"]["value"] = list(range(10_000))
+    path = _write(tmp_path, d)
+    with pytest.raises(
+        ProfileError, match=r"'gpu\.clock_mhz': expected a number, got \[0, 1,"
+    ) as exc:
+        load_profile(path)
+    assert exc.value.key == "gpu.clock_mhz" and exc.value.path == str(path.resolve())
+    assert len(str(exc.value)) < len(str(path.resolve())) + 200
 
 
 def test_boolean_where_a_number_is_expected_is_rejected(tmp_path):

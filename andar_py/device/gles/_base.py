@@ -26,6 +26,7 @@ if TYPE_CHECKING:
     from ...profiles import DeviceProfile
 
 __all__ = [
+    "DROPPED",
     "RULES_BY_NAME",
     "DeviceBase",
     "Mode",
@@ -44,8 +45,11 @@ class Mode(str, enum.Enum):
     EMULATE = "emulate"
 
 
-#: Every rule by its name (``RULES_BY_NAME["npot_wrap"] is Rule.NPOT_WRAP``).
+#: Every rule by its name (``RULES_BY_NAME["npot_wrap"] is Rule.NPOT_WRAP``); ``Rule(name)``
+#: does the same lookup but does not type-check against Rule's four-argument ``__new__``.
 RULES_BY_NAME: dict[str, Rule] = {r.value: r for r in Rule}
+#: What the device does with a clear or draw into an incomplete framebuffer (ES 2.0 §4.4.5).
+DROPPED = "the framebuffer is incomplete on the device: GL_INVALID_FRAMEBUFFER_OPERATION"
 
 
 def check_size(name: str, size: Any) -> tuple[int, int]:

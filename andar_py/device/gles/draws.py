@@ -25,7 +25,7 @@ import numpy as np
 from ..._io import brief
 from ...errors import ConfigError
 from ...profiles.rules import Rule
-from ._base import DeviceBase, check_choice
+from ._base import DROPPED, DeviceBase, check_choice
 from .frames import release_query
 from .resources import CubeMap, Framebuffer, Geometry, Program, Texture
 from .textures import luminance_swizzle
@@ -43,7 +43,6 @@ DRAW_MODES = {
     "triangle_fan": ("TRIANGLE_FAN", lambda v: max(v - 2, 0)),
 }
 _DEPTH_FUNCS = ("<", "<=", ">", ">=", "==", "!=", "always", "never")
-_DROPPED = "the framebuffer is incomplete on the device: GL_INVALID_FRAMEBUFFER_OPERATION"
 
 
 def _vertex_array(label: str, name: str, values: Any, rows: int | None) -> np.ndarray:
@@ -123,6 +122,8 @@ class DrawMixin(DeviceBase):
             data[name] = _vertex_array(str(label), name, values, n)
             n = data[name].shape[0]
         assert n is not None  # arrays is not empty
+        if n == 0:
+            raise ConfigError(f"geometry {brief(label)}: the arrays hold no vertices")
         label = self._label(label)
         bufs = {
             name: (self._own(self.ctx.buffer(arr.tobytes())), arr.shape[1])
@@ -262,7 +263,8 @@ class DrawMixin(DeviceBase):
         blend : bool
             SRC_ALPHA, ONE_MINUS_SRC_ALPHA.
         vertices, first : int
-            Draw a sub-range (default: all).
+            Draw a sub-range (default: all), inside the geometry's vertices (indices when
+            indexed).
         count : bool
             True: read the fragment count now and return it. False: leave the query pending
             and fill the count in when :attr:`trace` or :meth:`end_frame` is read (no
@@ -286,6 +288,13 @@ class DrawMixin(DeviceBase):
         check_choice("depth_func", depth_func, _DEPTH_FUNCS)
         if cull not in (None, "back", "front"):
             raise ConfigError(f"cull must be None, 'back' or 'front', got {brief(cull)}")
+        for name, arg in (("textures", textures), ("uniforms", uniforms)):
+            if arg is not None and not isinstance(arg, Mapping):
+                raise ConfigError(
+                    f"{name} must be a mapping keyed by uniform name, got {brief(arg)}",
+                    key=name,
+                    value=arg,
+                )
         fb = self._bound
         textures = dict(textures or {})
         call = f"draw({program.label!r} into {fb.target!r})"
@@ -388,9 +397,18 @@ class DrawMixin(DeviceBase):
                 key="geometry",
                 value=geometry,
             )
-        n_vertices = total - first if vertices is None else int(vertices)
-        if n_vertices < 0 or first < 0:
-            raise ConfigError(f"{call}: bad range first={first!r}, vertices={vertices!r}")
+        counts = (first,) if vertices is None else (first, vertices)
+        if not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in counts):
+            raise ConfigError(
+                f"{call}: first and vertices must be integers, got first={brief(first)}, "
+                f"vertices={brief(vertices)}"
+            )
+        n_vertices = total - int(first) if vertices is None else int(vertices)
+        if n_vertices < 0 or first < 0 or first + n_vertices > total:
+            raise ConfigError(
+                f"{call}: bad range first={first!r}, vertices={vertices!r} (the geometry has "
+                f"{total} vertices)"
+            )
         return vao, n_vertices
 
     def _issue(
@@ -417,7 +435,7 @@ class DrawMixin(DeviceBase):
             )
             return 0, None, False
         if fb.incomplete_rule is not None:
-            self._builder.warn(fb.incomplete_rule, call, f"{_DROPPED}, the draw does nothing")
+            self._builder.warn(fb.incomplete_rule, call, f"{DROPPED}, the draw does nothing")
             return 0, None, False
         if n_vertices <= 0:
             return 0, None, False

@@ -22,12 +22,10 @@ from ...errors import ConfigError
 from ...profiles.rules import Rule
 from .. import _glraw
 from ..trace import SCREEN
-from ._base import DeviceBase, check_face, check_size
+from ._base import DROPPED, DeviceBase, check_face, check_region, check_size
 from .resources import CubeMap, Framebuffer, Renderbuffer, Texture, label_of
 
 __all__ = ["FramebufferMixin"]
-
-_DROPPED = "the framebuffer is incomplete on the device: GL_INVALID_FRAMEBUFFER_OPERATION"
 
 
 def _check_attachments(label: str, color: Any, depth: Any) -> None:
@@ -225,8 +223,9 @@ class FramebufferMixin(DeviceBase):
         depth : bool
             Clear depth to 1.0.
         viewport : (x, y, w, h), optional
-            Scissored partial clear (GL window coordinates); default the whole target. On a
-            tiler a partial clear cannot take the fast path (recorded as ``whole=False``).
+            Scissored partial clear (GL window coordinates, inside the target); default the
+            whole target. On a tiler a partial clear cannot take the fast path (recorded as
+            ``whole=False``).
         """
         self._live("clear()")
         fb = self._bound
@@ -242,19 +241,15 @@ class FramebufferMixin(DeviceBase):
                     value=color,
                 )
         if viewport is not None:
-            x, y, w, h = (int(v) for v in viewport)
-            viewport = self._clamp_viewport((x, y, w, h), f"clear(viewport={viewport!r})")
-        px = (
-            fb.size[0] * fb.size[1]
-            if viewport is None
-            else max(viewport[2], 0) * max(viewport[3], 0)
-        )
+            region = check_region("viewport", viewport, fb.size)
+            viewport = self._clamp_viewport(region, f"clear(viewport={region!r})")
+        px = fb.size[0] * fb.size[1] if viewport is None else viewport[2] * viewport[3]
         if color is None and not depth:
             return
         self._builder.clear(color=color is not None, depth=depth, pixels=px)
         if fb.incomplete_rule is not None:
             self._builder.warn(
-                fb.incomplete_rule, f"clear() on {fb.target!r}", f"{_DROPPED}, nothing is cleared"
+                fb.incomplete_rule, f"clear() on {fb.target!r}", f"{DROPPED}, nothing is cleared"
             )
             return
         gl = fb.gl
@@ -283,7 +278,7 @@ class FramebufferMixin(DeviceBase):
         fb : Framebuffer or "screen"
         components : {3, 4}
         viewport : (x, y, w, h), optional
-            GL window coordinates (origin bottom-left).
+            GL window coordinates (origin bottom-left), inside the target.
         bgr : bool
             Return BGR(A) channel order (OpenCV), else RGB(A).
         record : bool
@@ -294,7 +289,8 @@ class FramebufferMixin(DeviceBase):
         Returns
         -------
         (H, W, components) uint8 ndarray
-            Origin top-left (rows flipped from GL's bottom-left).
+            Origin top-left (rows flipped from GL's bottom-left). Zeros from a framebuffer the
+            device reports incomplete (emulate mode; a warning names its rule).
         """
         self._live("read()")
         target = self._target(fb)
@@ -304,10 +300,22 @@ class FramebufferMixin(DeviceBase):
                 key="components",
                 value=components,
             )
-        vp = viewport or (0, 0, *target.size)
+        if viewport is None:
+            vp = (0, 0, *target.size)
+        else:
+            vp = check_region("viewport", viewport, target.size)
         w, h = vp[2], vp[3]
         if record:
             self._builder.readback(target.target, w * h * 4, "rgba8", (w, h))
+        if target.incomplete_rule is not None:
+            # The desktop stand-in is 1 x 1: reading it at the device's size would return
+            # whatever memory lies beyond it.
+            self._builder.warn(
+                target.incomplete_rule,
+                f"read() from {target.target!r}",
+                f"{DROPPED}, nothing is read: the pixels are zeros",
+            )
+            return np.zeros((h, w, components), np.uint8)
         raw = target.gl.read(viewport=vp, components=components)
         img = np.frombuffer(raw, dtype=np.uint8).reshape(h, w, components)[::-1]
         if bgr:
