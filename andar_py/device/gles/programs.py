@@ -28,7 +28,6 @@ if TYPE_CHECKING:
 
 __all__ = ["ProgramMixin"]
 
-#: How to (re)install the validator's glslang (the PyPI packages that provide glslangValidator).
 _SAMPLER_GL_TYPES = (0x8B5E, 0x8B60)  # GL_SAMPLER_2D, GL_SAMPLER_CUBE
 
 
