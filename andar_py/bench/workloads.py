@@ -18,41 +18,17 @@ from __future__ import annotations
 
 from typing import Any
 
-from .._io import brief
 from ..device import DeviceProfile, load_profile
 from ..device.trace import FrameTrace
 from ..errors import ConfigError
 from ..render import PassOrder, Renderer
+from ..render.plan import planned_order
 from ..scene import Scene
 from .scenes import EFFECTS, bench_frame, bench_scene
 
 __all__ = ["EFFECTS", "Workbench", "bench_trace", "planned_order", "record_trace"]
 
 _MODE = "emulate"  # what the device did, as users' renders default to
-
-
-def planned_order(profile: DeviceProfile, order: PassOrder | str | None = None) -> PassOrder:
-    """``order``, or when None the order the planner picks for ``profile``: every FBO pass
-    first on a tiler, the paper's order on an immediate-mode GPU
-    (:func:`andar_py.render.plan.plan`).
-
-    Raises
-    ------
-    ConfigError
-        ``order`` is not a :class:`~andar_py.render.PassOrder` or its value (key ``order``).
-    """
-    if order is None:
-        return PassOrder.FBO_FIRST if profile.tiler else PassOrder.PAPER
-    if isinstance(order, PassOrder):
-        return order
-    try:
-        return PassOrder(order)
-    except ValueError:
-        raise ConfigError(
-            f"order must be one of {[o.value for o in PassOrder]}, got {brief(order)}",
-            key="order",
-            value=order,
-        ) from None
 
 
 class Workbench:

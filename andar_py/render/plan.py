@@ -54,6 +54,7 @@ __all__ = [
     "PassOrder",
     "pass_names",
     "plan",
+    "planned_order",
     "resolve_depth_mode",
 ]
 
@@ -89,14 +90,27 @@ class PassOrder(enum.Enum):
     PAPER = "paper"  # background first, then each marker's FBO passes before its objects
 
 
-def _order_for(profile: Any, order: PassOrder | str | None) -> PassOrder:
+def planned_order(profile: Any, order: PassOrder | str | None = None) -> PassOrder:
+    """``order``, or when None the order the planner picks for ``profile``: every FBO pass
+    first on a tiler, the paper's order on an immediate-mode GPU
+    (what :func:`plan` does).
+
+    Raises
+    ------
+    ConfigError
+        ``order`` is not a :class:`~andar_py.render.PassOrder` or its value (key ``order``).
+    """
     if order is None:
         return PassOrder.FBO_FIRST if profile.tiler else PassOrder.PAPER
+    if isinstance(order, PassOrder):
+        return order
     try:
         return PassOrder(order)
     except ValueError:
         raise ConfigError(
-            f"order must be one of {[o.value for o in PassOrder]}, got {order!r}"
+            f"order must be one of {[o.value for o in PassOrder]}, got {brief(order)}",
+            key="order",
+            value=order,
         ) from None
 
 
@@ -205,7 +219,7 @@ def plan(
         per_marker.append(passes)
 
     flat = [p for group in per_marker for p in group]
-    if _order_for(profile, order) is PassOrder.FBO_FIRST:
+    if planned_order(profile, order) is PassOrder.FBO_FIRST:
         offscreen = [p for p in flat if p.target is not PassTarget.SCREEN]
         onscreen = [p for p in flat if p.target is PassTarget.SCREEN]
         return [*offscreen, BackgroundPass(), *shadows, *onscreen]
