@@ -32,6 +32,20 @@ def _is_number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def _is_finite_number(v: Any) -> bool:
+    """A real number a float holds: not a bool, NaN, infinity or an int beyond 1.8e308.
+
+    ``math.isfinite`` raises OverflowError for such an int, which YAML reads from a long
+    run of digits (``radius: 1000...0``); it must be refused like any other bad value.
+    """
+    if not _is_number(v):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:
+        return False
+
+
 class Reader:
     """One mapping of a scene at key path ``path``; rejects keys nobody asked for.
 
@@ -99,7 +113,7 @@ class Reader:
         ``limit`` names the :mod:`andar_py.limits` constant ``hi`` comes from, for the message.
         """
         v = self.get(k, default)
-        if not _is_number(v) or not math.isfinite(v):
+        if not _is_finite_number(v):
             self.fail(f"expected a finite number, got {tname(v)} {brief(v)}", k, v)
         if lo is not None and (v < lo or (lo_open and v == lo)):
             self.fail(f"expected a number {'>' if lo_open else '>='} {lo}, got {brief(v)}", k, v)
@@ -143,8 +157,7 @@ class Reader:
         if (
             not isinstance(v, (list, tuple))
             or len(v) != n
-            or not all(_is_number(x) for x in v)
-            or not all(math.isfinite(x) for x in v)
+            or not all(_is_finite_number(x) for x in v)
         ):
             self.fail(f"expected a list of {n} finite numbers, got {brief(v)}", k, v)
         return tuple(float(x) for x in v)

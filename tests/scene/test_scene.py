@@ -324,3 +324,31 @@ def test_a_400_byte_alias_bomb_scene_is_refused_at_once_in_one_short_line(tmp_pa
         Scene.load(p)
     assert time.perf_counter() - start < 5.0
     assert "\n" not in str(info.value) and len(str(info.value)) < 400
+
+
+@pytest.mark.parametrize(
+    ("obj", "key"),
+    [
+        ({"mesh": {"primitive": "sphere", "radius": 10**400}}, "objects[0].mesh.radius"),
+        ({"material": {"type": "refraction", "eta": 10**400}}, "objects[0].material.eta"),
+        ({"transform": {"scale": 10**400}}, "objects[0].transform.scale"),
+        ({"transform": {"translate": [0, -(10**400), 0]}}, "objects[0].transform.translate"),
+    ],
+    ids=["radius", "eta", "scale", "translate"],
+)
+def test_an_integer_too_large_for_a_float_is_a_scene_error_naming_the_key(obj, key):
+    # YAML reads a long run of digits as a Python int that no float holds
+    expected = r"expected a (finite number|list of 3 finite numbers)"
+    with pytest.raises(SceneError, match=expected) as err:
+        Scene.from_dict({"objects": [_obj(**obj)]})
+    assert err.value.key == key
+
+
+def test_a_scene_file_with_a_400_digit_size_is_refused_with_its_key(tmp_path: Path):
+    p = tmp_path / "big.yaml"
+    p.write_text(
+        "objects:\n  - {mesh: {primitive: sphere, radius: 1" + "0" * 400 + "},"
+        " material: {type: diffuse}}\n"
+    )
+    with pytest.raises(SceneError, match=r"big\.yaml: objects\[0\]\.mesh\.radius: expected a fin"):
+        Scene.load(p)
