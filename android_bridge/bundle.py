@@ -43,7 +43,7 @@ import stat
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
@@ -62,9 +62,12 @@ from andar_py.camera import CameraParams
 from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
 from andar_py.glsl.source import MANIFEST_PATH, ShaderSource, load_manifest, load_source
 from andar_py.glsl.validate import ProgramReport, analyze_program
-from andar_py.tracking import Pattern, parse_marker
+from andar_py.tracking import Pattern, marker_size_mm, parse_marker
 
 from .live import DEFAULT_MARKER_SIZE_MM, marker_value
+
+if TYPE_CHECKING:  # pragma: no cover
+    from andar_py.scene import Scene
 
 __all__ = [
     "BUNDLE_FORMAT",
@@ -98,11 +101,20 @@ class BundleFile:
 
 @dataclass(frozen=True)
 class MarkerEntry:
-    """A marker to ship: name, pattern file, printed size (mm)."""
+    """A marker to ship: name, pattern file, printed size (mm).
+
+    ``size_mm`` is checked as every marker size is (:func:`andar_py.tracking.marker_size_mm`:
+    a number in ``MIN_MARKER_SIZE_MM`` .. ``MAX_MARKER_SIZE_MM``), so that a bundle never
+    ships a size the tracker would refuse.
+    """
 
     name: str
     pattern: Path
     size_mm: float = DEFAULT_MARKER_SIZE_MM
+
+    def __post_init__(self) -> None:
+        size = marker_size_mm(self.size_mm, f"marker {brief(self.name)}", "size_mm")
+        object.__setattr__(self, "size_mm", size)
 
 
 @dataclass(frozen=True)
@@ -319,14 +331,21 @@ def _markers_from(
                 )
             out.append(MarkerEntry(str(name), Path(path), size))
         return out
+    if isinstance(markers, str | bytes) or not isinstance(markers, Iterable):
+        raise ConfigError(
+            "markers must be a mapping {name: pattern} or a list of MarkerEntry objects or "
+            f"NAME=PATT[:SIZE_MM] strings, got {type(markers).__name__} {brief(markers)}",
+            key="markers",
+            value=markers,
+        )
     return [m if isinstance(m, MarkerEntry) else parse_marker_arg(m) for m in markers]
 
 
-def _write_scene(w: _Writer, scene_path: Path, markers: dict[str, MarkerEntry]) -> None:
-    """Copy the scene, rewriting OBJ and pattern paths to the bundle's own files."""
-    from andar_py.scene import Scene
-
-    scene = Scene.load(scene_path)  # validates (SceneError names the key path)
+def _write_scene(
+    w: _Writer, scene_path: Path, scene: Scene, markers: dict[str, MarkerEntry]
+) -> None:
+    """Copy the scene (read from ``scene_path`` and validated as ``scene``), rewriting OBJ and
+    pattern paths to the bundle's own files."""
     data = load_yaml(scene_path, what="scene file", error=SceneError) or {}
     base = scene_path.parent
     for name in scene.marker_names:
@@ -401,13 +420,18 @@ def build_bundle(
         (:func:`andar_py._io.check_output_dir` says which).
     """
     from andar_py.glsl.validate import resolve_profile
+    from andar_py.scene import Scene
 
     dest = as_path(out, what="bundle folder", key="out")
     check_output_dir(dest, kind=OUTPUT_KIND)  # before any validation or copying
+    loaded: tuple[Path, Scene] | None = None
     if scene is not None:
-        from andar_py.scene import Scene
-
-        Scene.load(scene)  # a bad scene fails before seconds of shader validation
+        scene_path = as_path(scene, what="scene file", key="path")
+        # read once, here: a bad scene fails before seconds of shader validation
+        loaded = (scene_path, Scene.load(scene_path))
+    manifest_path = (
+        None if programs is None else as_path(programs, what="programs file", key="programs")
+    )
     profile = resolve_profile(device)
     cam = camera if isinstance(camera, CameraParams) else _load_camera(camera)
     entries: dict[str, MarkerEntry] = {}
@@ -418,9 +442,7 @@ def build_bundle(
         entries[m.name] = m
     with atomic_dir(dest, kind=OUTPUT_KIND) as tmp:
         w = _Writer(tmp)
-        n_prog, n_var, n_skip = _shader_files(
-            w, profile, Path(programs) if programs is not None else None
-        )
+        n_prog, n_var, n_skip = _shader_files(w, profile, manifest_path)
         dev = profile.to_dict()
         dev.pop("path", None)  # a path on this machine means nothing on the phone
         w.json("device.json", dev)
@@ -428,8 +450,8 @@ def build_bundle(
         if cam.model.artoolkit_version == 1:
             w.bytes("camera/camera_para_v1.dat", cam.to_dat_bytes(1))
         w.json("camera/camera.json", cam.to_dict())
-        if scene is not None:
-            _write_scene(w, Path(scene), entries)
+        if loaded is not None:
+            _write_scene(w, *loaded, entries)
         if not entries:
             from andar_py.data import data_path
 
@@ -447,9 +469,7 @@ def build_bundle(
                 }
             )
         w.json("markers.json", {"markers": marker_json})
-        if scene is not None:
-            from andar_py.scene import Scene
-
+        if loaded is not None:
             Scene.load(tmp / "scene.yaml")  # the rewritten scene must load from the bundle
         files = tuple(sorted(w.files.values(), key=lambda f: f.path))
         manifest = {

@@ -16,7 +16,7 @@ from andar_py.data import data_path
 from andar_py.errors import ConfigError, FormatError, ShaderError
 from andar_py.glsl.validate import validate_shader
 from andar_py.tracking import Pattern
-from android_bridge.bundle import build_bundle, parse_marker_arg, verify_bundle
+from android_bridge.bundle import MarkerEntry, build_bundle, parse_marker_arg, verify_bundle
 
 VERT = """#version 100
 attribute vec4 a_position;
@@ -247,6 +247,44 @@ def test_bad_marker_mappings_raise_config_error(
     with pytest.raises(ConfigError, match=pattern):
         build_bundle(tmp_path / "b", "xoom", markers=markers)
     assert not (tmp_path / "b").exists()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "pattern"),
+    [
+        ({"markers": 5}, r"markers must be a mapping .* got int 5"),
+        ({"markers": "hiro=patt.hiro"}, r"markers must be a mapping .* got str 'hiro=patt\.hiro'"),
+        ({"programs": 5}, r"programs file must be a path .*got int 5"),
+    ],
+    ids=["markers-int", "markers-str", "programs-int"],
+)
+def test_bad_bundle_arguments_raise_config_error_before_any_work(
+    tmp_path: Path, kwargs: dict, pattern: str
+) -> None:
+    with pytest.raises(ConfigError, match=pattern):
+        build_bundle(tmp_path / "b", "xoom", **kwargs)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("size", "pattern"),
+    [
+        (-5.0, r"marker 'hiro': size_mm must be > 0 mm, got -5\.0"),
+        (1e9, r"marker 'hiro': size_mm 1000000000\.0 is outside .*MAX_MARKER_SIZE_MM"),
+    ],
+)
+def test_a_marker_entry_refuses_a_size_the_tracker_would_refuse(size, pattern) -> None:
+    with pytest.raises(ConfigError, match=pattern):
+        MarkerEntry("hiro", data_path("patt.hiro"), size)
+
+
+def test_a_scene_given_as_bytes_is_bundled(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scene.yaml").write_text(
+        "objects:\n  - {name: b, mesh: {primitive: cube}, material: {type: diffuse}}\n"
+    )
+    build_bundle(tmp_path / "b", "xoom", scene=b"scene.yaml")
+    assert "scene.yaml" in {f["path"] for f in verify_bundle(tmp_path / "b")["files"]}
 
 
 @pytest.mark.parametrize(
