@@ -512,7 +512,7 @@ def _bundle_file(root: Path, rel: str, mpath: str, i: int) -> Path:
     return root.joinpath(*parts)
 
 
-def _check_entry(root: Path, real_root: str, p: Path, f: dict[str, Any]) -> str | None:
+def _check_entry(real_root: str, p: Path, f: dict[str, Any]) -> str | None:
     """What is wrong with the bundle file ``p`` (manifest entry ``f``), or None."""
     rel = f["path"]
     try:
@@ -531,8 +531,9 @@ def _check_entry(root: Path, real_root: str, p: Path, f: dict[str, Any]) -> str 
         return f"{rel!r} is {st.st_size} bytes, manifest says {size}"
     with open(p, "rb") as fh:
         data = fh.read(size + 1)
-    if _sha256(data) != f.get("sha256"):
-        return f"{rel!r} sha256 {_sha256(data)} != manifest {brief(f.get('sha256'))}"
+    digest = _sha256(data)
+    if digest != f.get("sha256"):
+        return f"{rel!r} sha256 {digest} != manifest {brief(f.get('sha256'))}"
     return None
 
 
@@ -579,7 +580,7 @@ def verify_bundle(path: str | os.PathLike[str]) -> dict[str, Any]:
             )
         p = _bundle_file(root, f["path"], where, i)
         listed.add(f["path"])
-        problem = _check_entry(root, real_root, p, f)
+        problem = _check_entry(real_root, p, f)
         if problem is not None:
             problems.append(problem)
     present = {
