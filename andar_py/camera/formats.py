@@ -40,7 +40,6 @@ native model.
 
 from __future__ import annotations
 
-import json
 import os
 import struct
 from collections.abc import Mapping
@@ -57,6 +56,7 @@ from .._io import (
     parse_yaml,
     read_limited,
     write_bytes_atomic,
+    write_json_atomic,
     write_text_atomic,
 )
 from ..errors import ConfigError, FormatError
@@ -374,7 +374,7 @@ def save(cam: CameraParams, path: str | os.PathLike[str], *, version: int | None
                 f"version={brief(version)} applies to .dat files, not {str(p)!r}", key="version"
             )
         if suffix == ".json":
-            return write_text_atomic(p, json.dumps(to_dict(cam), indent=2) + "\n")
+            return write_json_atomic(p, to_dict(cam))
         import yaml
 
         return write_text_atomic(p, yaml.safe_dump(to_dict(cam), sort_keys=False))
