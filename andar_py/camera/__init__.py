@@ -19,9 +19,8 @@ Modules
 
 from __future__ import annotations
 
-# ``_as_points`` / ``_float_array`` stay importable here under their old names: the tracking
-# package validates its arrays with them.
-from ._checks import as_points as _as_points  # noqa: F401
+# ``_float_array`` stays importable here under its old name: the tracking package validates
+# its arrays with it.
 from ._checks import float_array as _float_array  # noqa: F401
 from .constants import DAT_SIZES, FAR_MM, NEAR_MM, UNDISTORT_MAX_ITERATIONS, UNDISTORT_TOL_PX
 from .distortion import DistortionModel
