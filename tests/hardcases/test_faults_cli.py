@@ -13,10 +13,8 @@ point of the work. Every case must end with:
 - nothing changed outside ``--out`` (the inputs and the working folder as they were) and
   nothing left in ``TMPDIR``.
 
-The cases run a few at a time (they are processes; the CPUs do the rest). Cases marked
-``xfail(strict=True)`` are known faults in modules owned elsewhere, each reason naming it; the
-mark must go when the fault is fixed (the strict mark fails the suite until it does). The stop
-signal lands at a point drawn by hypothesis: two draws per command in the ``ci`` profile, more
+The cases run a few at a time (they are processes; the CPUs do the rest). The stop signal
+lands at a point drawn by hypothesis: two draws per command in the ``ci`` profile, more
 with ``HYPOTHESIS_PROFILE=thorough``.
 """
 
@@ -150,7 +148,6 @@ class Case:
     id: str
     argv: tuple[str | bytes, ...]
     env: dict[str, str] = field(default_factory=dict)
-    fault: str | None = None  # a known fault elsewhere: the reason of its strict xfail
     expect: bytes | None = None  # exit 2 with this in the error (the limit that must refuse it)
     timeout_s: float = 60.0  # a refused input takes well under a second of work
 
@@ -238,8 +235,6 @@ def check(outcome: Outcome, statuses: Sequence[int] = (0, 1, 2)) -> None:
 
 
 # --------------------------------------------------------------------------- the cases
-
-TRACK = ("track", "--camera", CAMERA, "--marker", f"hiro={HIRO}")
 
 
 def _track(
@@ -341,19 +336,7 @@ def outcomes(inputs, tmp_path_factory) -> Iterator[dict[str, Outcome]]:
     assert _snapshot(inputs) == before, "a case changed its inputs"
 
 
-@pytest.mark.parametrize(
-    "case",
-    [
-        pytest.param(
-            c,
-            id=c.id,
-            marks=[pytest.mark.xfail(strict=True, reason=f"known fault: {c.fault}")]
-            if c.fault
-            else [],
-        )
-        for c in CASES
-    ],
-)
+@pytest.mark.parametrize("case", [pytest.param(c, id=c.id) for c in CASES])
 def test_a_hostile_input_ends_in_one_line_and_leaves_nothing_behind(case, outcomes):
     check(outcomes[case.id])
 

@@ -6,10 +6,6 @@ says what it got — never a ``TypeError`` / ``AttributeError`` from deep inside
 ``open(5)`` reading file descriptor 5. ``bytes`` names are paths too (the OS's own type for
 names that are not UTF-8): a reader given the name of a missing file fails as for any missing
 file, a writer writes the file.
-
-Entries marked ``xfail(strict=True)`` are known faults in modules owned elsewhere (each reason
-says where the argument is used before any check); the strict mark turns into a failure the
-moment one is fixed, so that its mark is removed and the probe guards it from then on.
 """
 
 from __future__ import annotations
@@ -19,7 +15,6 @@ import re
 from collections.abc import Callable
 from typing import Any
 
-import numpy as np
 import pytest
 
 import andar_py as ar
@@ -51,14 +46,6 @@ def _needle(value: Any) -> str:
     if value == NUL:
         return r"NUL|\\x00|null"
     return f"{re.escape(type(value).__name__)}|{re.escape(brief(value))}"
-
-
-def _fault(where: str, *types: type[BaseException]) -> pytest.MarkDecorator:
-    return pytest.mark.xfail(
-        strict=True,
-        raises=types or (TypeError, AttributeError),
-        reason=f"known fault, not in this room: {where}",
-    )
 
 
 def _camera():
@@ -99,47 +86,23 @@ WRITERS = {
     "_io.check_output_dir": [],
 }
 
-# (id, call, {value id: known-fault reason}) for every loader that takes a path
-PATH_TAKERS: list[tuple[str, Callable[[Any], Any], dict[str, str]]] = [
-    (
-        "CameraParams.load",
-        ar.CameraParams.load,
-        {},
-    ),
-    (
-        "CameraParams.save",
-        lambda v: _camera().save(v),
-        {},
-    ),
-    (
-        "Pattern.load",
-        ar.Pattern.load,
-        {},
-    ),
-    ("Pattern.save", lambda v: _pattern().save(v), {}),
-    ("Scene.load", ar.Scene.load, {}),
-    ("load_profile", ar.load_profile, {}),
-    (
-        "FrameTrace.load",
-        ar.FrameTrace.load,
-        {},
-    ),
-    (
-        "FrameTrace.save",
-        lambda v: _trace().save(v),
-        {},
-    ),
-    (
-        "validate_shader",
-        ar.validate_shader,
-        {},
-    ),
-    ("verify_bundle", _bundle_verify, {}),
-    ("build_bundle", _bundle_build, {}),
-    ("_io.load_yaml", lambda v: _io.load_yaml(v, what="scene file"), {}),
-    ("_io.load_json", lambda v: _io.load_json(v, what="trace"), {}),
-    ("_io.write_bytes_atomic", lambda v: _io.write_bytes_atomic(v, b"x"), {}),
-    ("_io.check_output_dir", _io.check_output_dir, {}),
+# (id, call) for every loader that takes a path
+PATH_TAKERS: list[tuple[str, Callable[[Any], Any]]] = [
+    ("CameraParams.load", ar.CameraParams.load),
+    ("CameraParams.save", lambda v: _camera().save(v)),
+    ("Pattern.load", ar.Pattern.load),
+    ("Pattern.save", lambda v: _pattern().save(v)),
+    ("Scene.load", ar.Scene.load),
+    ("load_profile", ar.load_profile),
+    ("FrameTrace.load", ar.FrameTrace.load),
+    ("FrameTrace.save", lambda v: _trace().save(v)),
+    ("validate_shader", ar.validate_shader),
+    ("verify_bundle", _bundle_verify),
+    ("build_bundle", _bundle_build),
+    ("_io.load_yaml", lambda v: _io.load_yaml(v, what="scene file")),
+    ("_io.load_json", lambda v: _io.load_json(v, what="trace")),
+    ("_io.write_bytes_atomic", lambda v: _io.write_bytes_atomic(v, b"x")),
+    ("_io.check_output_dir", _io.check_output_dir),
 ]
 
 
@@ -157,18 +120,17 @@ def _load_source(v: Any) -> Any:
 
 PATH_TAKERS += [
     # None is load_manifest's default (the shipped programs.yaml), not a wrong type
-    ("load_manifest", _load_manifest, {}),
-    ("load_source", _load_source, {}),
+    ("load_manifest", _load_manifest),
+    ("load_source", _load_source),
 ]
 
 
 def _path_cases():
-    for name, fn, faults in PATH_TAKERS:
+    for name, fn in PATH_TAKERS:
         for vid, value in PATH_VALUES.items():
             if name == "load_manifest" and value is None:
                 continue
-            marks = [_fault(faults[vid])] if vid in faults else []
-            yield pytest.param(name, fn, value, id=f"{name}({vid})", marks=marks)
+            yield pytest.param(name, fn, value, id=f"{name}({vid})")
 
 
 @pytest.mark.parametrize("name, call, value", list(_path_cases()))
@@ -186,89 +148,48 @@ def test_a_loader_given_something_that_is_not_a_usable_path_raises_an_andar_erro
     assert not any(p.startswith(".") for p in os.listdir(tmp_path))
 
 
-def _frame():
-    return np.zeros((48, 64, 3), np.uint8)
-
-
-# (id, call, known fault or None) for the other entry points' arguments
-OTHER_CASES: list[tuple[str, Callable[[], Any], str | None]] = [
-    (
-        "estimate(None)",
-        lambda: ar.estimate(None, "droid"),
-        None,
-    ),
-    (
-        "estimate(int)",
-        lambda: ar.estimate(5, "droid"),
-        None,
-    ),
-    ("estimate(profile=int)", lambda: ar.estimate(_trace(), 5), None),
-    ("Tracker(camera=None)", lambda: ar.Tracker(None, []), None),
-    ("Tracker(specs=[int])", lambda: ar.Tracker(_camera(), [5]), None),
+# (id, call) for the other entry points' arguments
+OTHER_CASES: list[tuple[str, Callable[[], Any]]] = [
+    ("estimate(None)", lambda: ar.estimate(None, "droid")),
+    ("estimate(int)", lambda: ar.estimate(5, "droid")),
+    ("estimate(profile=int)", lambda: ar.estimate(_trace(), 5)),
+    ("Tracker(camera=None)", lambda: ar.Tracker(None, [])),
+    ("Tracker(specs=[int])", lambda: ar.Tracker(_camera(), [5])),
     (
         "Tracker.process(None)",
         lambda: ar.Tracker(_camera(), [ar.MarkerSpec("hiro", _pattern())]).process(None),
-        None,
     ),
     (
         "Tracker.process(str)",
         lambda: ar.Tracker(_camera(), [ar.MarkerSpec("hiro", _pattern())]).process("frame.png"),
-        None,
     ),
-    ("MarkerSpec(name=None)", lambda: ar.MarkerSpec(None, _pattern()), None),
-    ("MarkerSpec(pattern=None)", lambda: ar.MarkerSpec("hiro", None), None),
-    ("MarkerSpec(size_mm=str)", lambda: ar.MarkerSpec("hiro", _pattern(), size_mm="big"), None),
-    (
-        "Pattern.parse(None)",
-        lambda: ar.Pattern.parse(None),
-        None,
-    ),
-    (
-        "Pattern.image(str)",
-        lambda: _pattern().image("x"),
-        None,
-    ),
-    (
-        "Pattern.image(None)",
-        lambda: _pattern().image(None),
-        None,
-    ),
-    ("Scene.from_dict(None)", lambda: ar.Scene.from_dict(None), None),
-    ("Scene.from_dict(int)", lambda: ar.Scene.from_dict(5), None),
-    (
-        "CameraParams.from_dat_bytes(None)",
-        lambda: ar.CameraParams.from_dat_bytes(None),
-        None,
-    ),
-    ("CameraParams.from_dict(None)", lambda: ar.CameraParams.from_dict(None), None),
-    ("CameraParams.resized(str)", lambda: _camera().resized("a", 1), None),
-    ("FrameTrace.loads(None)", lambda: ar.FrameTrace.loads(None), None),
-    ("FrameTrace.loads(int)", lambda: ar.FrameTrace.loads(5), None),
-    ("FrameTrace.from_json(None)", lambda: ar.FrameTrace.from_json(None), None),
-    ("validate_shader(device=int)", lambda: ar.validate_shader("reflection.frag", device=5), None),
-    (
-        "validate_shader(defines=int)",
-        lambda: ar.validate_shader("reflection.frag", defines=5),
-        None,
-    ),
-    ("_io.parse_yaml(None)", lambda: _io.parse_yaml(None, "<x>"), None),
-    ("_io.parse_json(int)", lambda: _io.parse_json(5, "<x>"), None),
-    ("Renderer(device=int)", lambda: ar.Renderer(device=5, size=(64, 48)), None),
-    ("Renderer(size=None)", lambda: ar.Renderer(device="desktop", size=None), None),
-    (
-        "Renderer(ctx=str)",
-        lambda: ar.Renderer(device="desktop", size=(64, 48), ctx="x"),
-        None,
-    ),
+    ("MarkerSpec(name=None)", lambda: ar.MarkerSpec(None, _pattern())),
+    ("MarkerSpec(pattern=None)", lambda: ar.MarkerSpec("hiro", None)),
+    ("MarkerSpec(size_mm=str)", lambda: ar.MarkerSpec("hiro", _pattern(), size_mm="big")),
+    ("Pattern.parse(None)", lambda: ar.Pattern.parse(None)),
+    ("Pattern.image(str)", lambda: _pattern().image("x")),
+    ("Pattern.image(None)", lambda: _pattern().image(None)),
+    ("Scene.from_dict(None)", lambda: ar.Scene.from_dict(None)),
+    ("Scene.from_dict(int)", lambda: ar.Scene.from_dict(5)),
+    ("CameraParams.from_dat_bytes(None)", lambda: ar.CameraParams.from_dat_bytes(None)),
+    ("CameraParams.from_dict(None)", lambda: ar.CameraParams.from_dict(None)),
+    ("CameraParams.resized(str)", lambda: _camera().resized("a", 1)),
+    ("FrameTrace.loads(None)", lambda: ar.FrameTrace.loads(None)),
+    ("FrameTrace.loads(int)", lambda: ar.FrameTrace.loads(5)),
+    ("FrameTrace.from_json(None)", lambda: ar.FrameTrace.from_json(None)),
+    ("validate_shader(device=int)", lambda: ar.validate_shader("reflection.frag", device=5)),
+    ("validate_shader(defines=int)", lambda: ar.validate_shader("reflection.frag", defines=5)),
+    ("_io.parse_yaml(None)", lambda: _io.parse_yaml(None, "<x>")),
+    ("_io.parse_json(int)", lambda: _io.parse_json(5, "<x>")),
+    ("Renderer(device=int)", lambda: ar.Renderer(device=5, size=(64, 48))),
+    ("Renderer(size=None)", lambda: ar.Renderer(device="desktop", size=None)),
+    ("Renderer(ctx=str)", lambda: ar.Renderer(device="desktop", size=(64, 48), ctx="x")),
 ]
 
 
 @pytest.mark.parametrize(
     "call",
-    [
-        pytest.param(fn, id=name, marks=[_fault(fault)] if fault else [])
-        for name, fn, fault in OTHER_CASES
-    ],
+    [pytest.param(fn, id=name) for name, fn in OTHER_CASES],
 )
 def test_an_entry_point_given_a_wrong_type_raises_an_andar_error(call):
     with time_limit(30.0, what="entry point"), pytest.raises(AndarError, match=r"\w{3}") as err:
