@@ -1,40 +1,11 @@
-"""Shared test utilities: synthetic marker frames and their ground truth.
+"""Shared test utilities: synthetic marker poses, glare and marker images.
 
-The renderer itself lives in the library (:mod:`andar_py.bench.synth`, also used by the demo
-and the benchmarks); it is re-exported here with the test-only utilities.
+The synthetic frames themselves come from the library (:mod:`andar_py.bench.synth`, also used
+by the demo and the benchmarks); tests import them from there.
 """
 
 from __future__ import annotations
 
-from andar_py.bench.synth import (
-    SynthFrame,
-    default_camera,
-    default_frame,
-    hiro_image,
-    look_at,
-    marker_corners_3d,
-    render_marker_frame,
-)
+from .frames import add_glare, marker_image_from_pattern, pose_at, rotation_error_deg
 
-from .frames import (
-    add_glare,
-    frontal_canvas,
-    marker_image_from_pattern,
-    pose_at,
-    rotation_error_deg,
-)
-
-__all__ = [
-    "SynthFrame",
-    "add_glare",
-    "default_camera",
-    "default_frame",
-    "frontal_canvas",
-    "hiro_image",
-    "look_at",
-    "marker_corners_3d",
-    "marker_image_from_pattern",
-    "pose_at",
-    "render_marker_frame",
-    "rotation_error_deg",
-]
+__all__ = ["add_glare", "marker_image_from_pattern", "pose_at", "rotation_error_deg"]

@@ -43,8 +43,3 @@ def marker_image_from_pattern(pattern: Pattern, side_px: int = 200) -> np.ndarra
     o = (side_px - inner) // 2
     img[o : o + inner, o : o + inner] = interior
     return img
-
-
-def frontal_canvas(size=(640, 480), grey: int = 235) -> np.ndarray:
-    """A plain paper-coloured BGR canvas."""
-    return np.full((size[1], size[0], 3), grey, np.uint8)
