@@ -476,7 +476,7 @@ def test_bridge_options_are_checked_at_construction_naming_the_option(kwargs, ke
 
 def test_tracker_options_reach_the_tracker_and_bad_values_fail_at_construction() -> None:
     assert Bridge(min_confidence=0.7).tracker_for(640, 480).min_confidence == 0.7
-    with pytest.raises(ConfigError):
+    with pytest.raises(ConfigError, match=r"unknown estimator 'nonsense'"):
         Bridge(estimator="nonsense")
 
 
