@@ -341,16 +341,10 @@ def _markers_from(
     return [m if isinstance(m, MarkerEntry) else parse_marker_arg(m) for m in markers]
 
 
-def _write_scene(
-    w: _Writer, scene_path: Path, scene: Scene, markers: dict[str, MarkerEntry]
-) -> None:
-    """Copy the scene (read from ``scene_path`` and validated as ``scene``), rewriting OBJ and
-    pattern paths to the bundle's own files."""
+def _write_scene(w: _Writer, scene_path: Path, markers: Mapping[str, MarkerEntry]) -> None:
+    """Copy the scene, rewriting OBJ and pattern paths to the bundle's own files."""
     data = load_yaml(scene_path, what="scene file", error=SceneError) or {}
     base = scene_path.parent
-    for name in scene.marker_names:
-        ref = scene.markers[name]
-        markers.setdefault(name, MarkerEntry(name, ref.pattern, ref.size_mm))
     if isinstance(data.get("markers"), dict):
         for name, spec in data["markers"].items():
             if isinstance(spec, dict) and str(name) in markers:
@@ -380,6 +374,14 @@ def _write_scene(
         else:
             obj["mesh"] = meshes[key]
     w.bytes("scene.yaml", yaml.safe_dump(data, sort_keys=False).encode("utf-8"))
+
+
+def _scene_markers(scene: Scene) -> list[MarkerEntry]:
+    """The markers ``scene``'s objects are bound to, to ship with it."""
+    return [
+        MarkerEntry(name, scene.markers[name].pattern, scene.markers[name].size_mm)
+        for name in scene.marker_names
+    ]
 
 
 def build_bundle(
@@ -424,11 +426,9 @@ def build_bundle(
 
     dest = as_path(out, what="bundle folder", key="out")
     check_output_dir(dest, kind=OUTPUT_KIND)  # before any validation or copying
-    loaded: tuple[Path, Scene] | None = None
-    if scene is not None:
-        scene_path = as_path(scene, what="scene file", key="path")
-        # read once, here: a bad scene fails before seconds of shader validation
-        loaded = (scene_path, Scene.load(scene_path))
+    scene_path = None if scene is None else as_path(scene, what="scene file", key="path")
+    # read here: a bad scene fails before seconds of shader validation
+    scene_markers = () if scene_path is None else _scene_markers(Scene.load(scene_path))
     manifest_path = (
         None if programs is None else as_path(programs, what="programs file", key="programs")
     )
@@ -440,6 +440,14 @@ def build_bundle(
         if m.name in entries:
             raise ConfigError(f"marker {m.name!r} given twice")
         entries[m.name] = m
+    for m in scene_markers:  # a --marker of the same name wins
+        _check_name(m.name, f"scene {str(scene_path)!r}: markers")  # it names a bundle file
+        entries.setdefault(m.name, m)
+    if not entries:
+        from andar_py.data import data_path
+
+        entries["hiro"] = MarkerEntry("hiro", data_path("patt.hiro"), DEFAULT_MARKER_SIZE_MM)
+    patterns = {name: Pattern.load(m.pattern) for name, m in sorted(entries.items())}
     with atomic_dir(dest, kind=OUTPUT_KIND) as tmp:
         w = _Writer(tmp)
         n_prog, n_var, n_skip = _shader_files(w, profile, manifest_path)
@@ -450,15 +458,11 @@ def build_bundle(
         if cam.model.artoolkit_version == 1:
             w.bytes("camera/camera_para_v1.dat", cam.to_dat_bytes(1))
         w.json("camera/camera.json", cam.to_dict())
-        if loaded is not None:
-            _write_scene(w, *loaded, entries)
-        if not entries:
-            from andar_py.data import data_path
-
-            entries["hiro"] = MarkerEntry("hiro", data_path("patt.hiro"), DEFAULT_MARKER_SIZE_MM)
+        if scene_path is not None:
+            _write_scene(w, scene_path, entries)
         marker_json = []
-        for name, m in sorted(entries.items()):
-            pattern = Pattern.load(m.pattern)
+        for name, pattern in patterns.items():
+            m = entries[name]
             rel = w.bytes(f"patterns/{name}.patt", pattern.to_text().encode("ascii"))
             marker_json.append(
                 {
@@ -469,7 +473,7 @@ def build_bundle(
                 }
             )
         w.json("markers.json", {"markers": marker_json})
-        if loaded is not None:
+        if scene_path is not None:
             Scene.load(tmp / "scene.yaml")  # the rewritten scene must load from the bundle
         files = tuple(sorted(w.files.values(), key=lambda f: f.path))
         manifest = {

@@ -299,3 +299,36 @@ def test_verify_names_a_malformed_manifest(tmp_path: Path, manifest: bytes, patt
     (tmp_path / "manifest.json").write_bytes(manifest)
     with pytest.raises(FormatError, match=pattern):
         verify_bundle(tmp_path)
+
+
+def test_a_scene_marker_name_that_is_no_file_name_is_refused_and_nothing_is_written(
+    tmp_path: Path,
+) -> None:
+    # the name becomes patterns/NAME.patt: once patterns/ exists (made for '-a', which sorts
+    # first), patterns/../../evil.patt lands beside the output folder
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "scene.yaml").write_text(
+        'markers:\n  "-a": {pattern: patt.kanji}\n  "../../evil": {pattern: patt.kanji}\n'
+        "objects:\n"
+        '  - {name: b, marker: "../../evil", mesh: {primitive: cube}, material: {type: diffuse}}\n'
+        '  - {name: c, marker: "-a", mesh: {primitive: cube}, material: {type: diffuse}}\n'
+    )
+    with pytest.raises(ConfigError, match=r"scene .*scene\.yaml.*marker name '\.\./\.\./evil'"):
+        build_bundle(work / "out", "xoom", scene=work / "scene.yaml")
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["scene.yaml", "work"]
+
+
+def test_an_unreadable_pattern_fails_before_the_shaders_are_validated(
+    tmp_path: Path, monkeypatch
+) -> None:
+    import android_bridge.bundle as bundle
+
+    def must_not_run(*args, **kwargs):
+        raise AssertionError("the shaders were validated before the pattern was read")
+
+    monkeypatch.setattr(bundle, "analyze_program", must_not_run)
+    (tmp_path / "bad.patt").write_text("not a pattern\n")
+    with pytest.raises(FormatError, match=r"bad\.patt"):
+        build_bundle(tmp_path / "b", "xoom", markers=[f"k={tmp_path / 'bad.patt'}"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.patt"]
