@@ -74,23 +74,19 @@ class _Parser(argparse.ArgumentParser):
     json_mode = False
 
     def error(self, message: str) -> NoReturn:
-        _fail(f"{self.prog}: error: {message}", "UsageError", message, json_mode=self.json_mode)
+        raise SystemExit(
+            _report(f"{self.prog}: error: {message}", "UsageError", message, self.json_mode, {})
+        )
 
 
-def _fail(
-    line: str,
-    etype: str,
-    message: str,
-    *,
-    json_mode: bool,
-    fields: dict[str, Any] | None = None,
-) -> NoReturn:
+def _report(line: str, etype: str, message: str, json_mode: bool, fields: dict[str, Any]) -> int:
+    """Print an error as one stderr line (and the JSON object with ``json_mode``); return 2."""
     if json_mode:
-        error = {"type": etype, "message": message, **(fields or {})}
+        error = {"type": etype, "message": message, **fields}
         print(json.dumps({"error": error}), flush=True)
     # One line whatever the message holds (str.splitlines also splits on \r, \x0b, \u2028...).
     print(" ".join(line.splitlines()), file=sys.stderr, flush=True)
-    raise SystemExit(2)
+    return 2
 
 
 def _commands() -> dict[str, str]:
@@ -265,14 +261,6 @@ def _main(args_list: list[str]) -> int:
         # andar_py.limits are meant to refuse hostile inputs long before this.
         message = f"out of memory{f' ({exc})' if str(exc) else ''}"
         return _report(f"andar {cmd}: error: {message}", "MemoryError", message, json_mode, {})
-
-
-def _report(line: str, etype: str, message: str, json_mode: bool, fields: dict[str, Any]) -> int:
-    try:
-        _fail(line, etype, message, json_mode=json_mode, fields=fields)
-    except SystemExit:
-        pass
-    return 2
 
 
 if __name__ == "__main__":  # pragma: no cover
