@@ -39,7 +39,7 @@ from types import FrameType, ModuleType
 from typing import Any, NoReturn
 
 from ._atomic import raise_after_commit
-from .errors import AndarError
+from .errors import AndarError, printable_path
 
 __all__ = ["NATIVE_LOG_LEVELS", "build_parser", "main"]
 
@@ -249,7 +249,7 @@ def _main(args_list: list[str]) -> int:
     except OSError as exc:
         # Last line of defence: the library turns file errors into AndarErrors, but a
         # reading or writing failure the OS reports must still be one line, not a traceback.
-        name = None if exc.filename is None else os.fsdecode(exc.filename)
+        name = None if exc.filename is None else printable_path(exc.filename)
         where = f"{name!r}: " if name else ""
         message = f"{where}{exc.strerror or exc}"
         fields = {"path": name} if name else {}

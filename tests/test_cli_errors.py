@@ -556,3 +556,19 @@ def test_a_refused_output_folder_reports_its_path_as_a_field(tmp_path, capsys):
     assert main(["bundle", "--json", "--device", "xoom", "--out", str(user)]) == 2
     error = json.loads(capsys.readouterr().out)["error"]
     assert error["type"] == "FileAccessError" and error["path"] == str(user)
+
+
+@pytest.mark.parametrize(
+    ("filename", "shown"),
+    [(b"/srv/caf\xe9.yaml", r"'/srv/caf\\xe9.yaml'"), (5, "'5'")],
+    ids=["latin1-bytes", "file-descriptor"],
+)
+def test_an_os_error_names_any_file_printably(monkeypatch, capsys, filename, shown):
+    import andar_py.commands.devices as devices
+
+    def failing(args):
+        raise OSError(9, "Bad file descriptor", filename)
+
+    monkeypatch.setattr(devices, "run", failing)
+    assert main(["devices"]) == 2
+    assert capsys.readouterr().err == f"andar devices: error: {shown}: Bad file descriptor\n"
