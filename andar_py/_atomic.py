@@ -37,7 +37,6 @@ from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any, BinaryIO
 
-from . import limits
 from .errors import AndarError, FileAccessError, printable_path
 
 __all__ = [
@@ -337,7 +336,7 @@ def _write_marker(folder: Path, kind: str | None) -> None:
 
 def _read_marker(folder: Path) -> tuple[dict[str, Any] | None, str]:
     """The marker's document, or None and why it is not a usable marker."""
-    from ._io import parse_json, read_limited
+    from ._io import load_json
 
     marker = folder / OUTPUT_MARKER
     if not os.path.lexists(marker):
@@ -348,13 +347,7 @@ def _read_marker(folder: Path) -> tuple[dict[str, Any] | None, str]:
     if not stat.S_ISREG(os.lstat(marker).st_mode):
         return None, f"its {OUTPUT_MARKER!r} is not a plain file"
     try:
-        raw = read_limited(
-            marker,
-            what="output marker",
-            limit=limits.MAX_CONFIG_FILE_BYTES,
-            limit_name="MAX_CONFIG_FILE_BYTES",
-        )
-        doc = parse_json(raw.decode("utf-8", "replace"), _text(marker), what="output marker")
+        doc = load_json(marker, what="output marker")  # at most MAX_CONFIG_FILE_BYTES
     except AndarError as exc:
         return None, f"its {OUTPUT_MARKER!r} is unreadable ({exc})"
     files = doc.get("files") if isinstance(doc, dict) else None
