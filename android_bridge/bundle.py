@@ -47,7 +47,7 @@ from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from andar_py import __version__
+from andar_py import __version__, limits
 from andar_py._io import (
     OUTPUT_MARKER,
     as_path,
@@ -56,6 +56,7 @@ from andar_py._io import (
     check_output_dir,
     load_json,
     load_yaml,
+    read_limited,
     write_bytes_atomic,
 )
 from andar_py.camera import CameraParams
@@ -365,9 +366,20 @@ def _write_scene(w: _Writer, scene_path: Path, markers: Mapping[str, MarkerEntry
                 n += 1
                 target = f"meshes/{stem}_{n}.obj"
             try:
-                w.bytes(target, src.read_bytes())
-            except OSError as exc:
-                raise SceneError(f"{str(scene_path)!r}: objects[{i}].mesh: {exc}") from None
+                data_obj = read_limited(
+                    src,
+                    what="OBJ file",
+                    limit=limits.MAX_OBJ_BYTES,
+                    limit_name="MAX_OBJ_BYTES",
+                    error=SceneError,
+                )
+            except SceneError as exc:
+                raise SceneError(
+                    f"{str(scene_path)!r}: objects[{i}].mesh: {exc}",
+                    path=scene_path,
+                    key=f"objects[{i}].mesh",
+                ) from None
+            w.bytes(target, data_obj)
             meshes[key] = target
         if isinstance(mesh, dict):
             mesh["obj"] = meshes[key]

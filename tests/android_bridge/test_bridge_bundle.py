@@ -13,7 +13,7 @@ from andar_py._io import OUTPUT_MARKER
 from andar_py.camera import CameraParams
 from andar_py.cli import main as andar_main
 from andar_py.data import data_path
-from andar_py.errors import ConfigError, FormatError, ShaderError
+from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
 from andar_py.glsl.validate import validate_shader
 from andar_py.tracking import Pattern
 from android_bridge.bundle import MarkerEntry, build_bundle, parse_marker_arg, verify_bundle
@@ -332,3 +332,25 @@ def test_an_unreadable_pattern_fails_before_the_shaders_are_validated(
     with pytest.raises(FormatError, match=r"bad\.patt"):
         build_bundle(tmp_path / "b", "xoom", markers=[f"k={tmp_path / 'bad.patt'}"])
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.patt"]
+
+
+def test_a_mesh_that_cannot_be_read_when_copied_is_a_scene_error_naming_the_object(
+    tmp_path: Path, monkeypatch
+) -> None:
+    import android_bridge.bundle as bundle
+
+    (tmp_path / "tri.obj").write_text("v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1 2 3\n")
+    (tmp_path / "s.yaml").write_text(
+        "objects:\n  - {name: t, mesh: tri.obj, material: {type: diffuse}}\n"
+    )
+    validate = bundle._shader_files
+
+    def then_the_mesh_goes(*args, **kwargs):  # removed after the scene was checked
+        result = validate(*args, **kwargs)
+        (tmp_path / "tri.obj").unlink()
+        return result
+
+    monkeypatch.setattr(bundle, "_shader_files", then_the_mesh_goes)
+    with pytest.raises(SceneError, match=r"s\.yaml': objects\[0\]\.mesh: cannot read OBJ file"):
+        build_bundle(tmp_path / "out", "xoom", scene=tmp_path / "s.yaml")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
