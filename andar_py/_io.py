@@ -22,8 +22,10 @@ from __future__ import annotations
 
 import contextlib
 import json
+import math
 import os
 import reprlib
+import sys
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -101,6 +103,12 @@ class _BriefRepr(reprlib.Repr):
         self.maxstring = 60
         self.maxlong = 40
         self.maxother = 60
+
+    def repr_int(self, x: int, level: int) -> str:
+        try:
+            return super().repr_int(x, level)
+        except ValueError:  # more digits than int -> str converts (sys.get_int_max_str_digits)
+            return f"<int of about {int(x.bit_length() * math.log10(2)) + 1} digits>"
 
     def repr1(self, x: Any, level: int) -> str:
         import numpy as np
@@ -247,6 +255,13 @@ def _text_arg(text: Any, source: str, what: str, error: type[AndarError]) -> str
     )
 
 
+def _value_reason(exc: ValueError) -> str:
+    """Why a scalar could not be converted, in a file's terms (not Python's remedy)."""
+    if "integer string conversion" in str(exc):  # int() past sys.get_int_max_str_digits()
+        return f"an integer of more than {sys.get_int_max_str_digits()} digits"
+    return str(exc)
+
+
 def _yaml_loader(
     source: str,
     error: type[AndarError],
@@ -273,6 +288,20 @@ def _yaml_loader(
                 return super().compose_node(parent, index)
             finally:
                 self._depth -= 1
+
+        def construct_object(self, node: Any, deep: bool = False) -> Any:
+            # A scalar the safe constructors cannot convert (``2020-13-45``, ``!!int x``, an
+            # int of more than 4300 digits) raises a bare ValueError: name the file and line.
+            try:
+                return super().construct_object(node, deep)
+            except AndarError:
+                raise
+            except ValueError as exc:
+                raise error(
+                    f"{source}:{node.start_mark.line + 1}: cannot read the value "
+                    f"{brief(node.value)} ({_value_reason(exc)})",
+                    value=node.value if isinstance(node.value, str) else None,
+                ) from None
 
         def construct_mapping(self, node: Any, deep: bool = False) -> Any:
             if isinstance(node, yaml.MappingNode):
@@ -481,6 +510,12 @@ def parse_json(
     except json.JSONDecodeError as exc:
         raise error(
             f"{source}:{exc.lineno}: invalid JSON ({exc.msg}, column {exc.colno}) in this {what}"
+        ) from None
+    except AndarError:
+        raise
+    except ValueError as exc:  # a number int() refuses: more than 4300 digits
+        raise error(
+            f"{source}: cannot read a value of this {what} ({_value_reason(exc)})"
         ) from None
     except RecursionError:
         obj = None

@@ -572,3 +572,11 @@ def test_an_os_error_names_any_file_printably(monkeypatch, capsys, filename, sho
     monkeypatch.setattr(devices, "run", failing)
     assert main(["devices"]) == 2
     assert capsys.readouterr().err == f"andar devices: error: {shown}: Bad file descriptor\n"
+
+
+def test_a_yaml_value_python_cannot_convert_is_one_error_line(tmp_path, capsys):
+    profile = tmp_path / "phone.yaml"
+    profile.write_text("name: phone\nlimits:\n  max_texture_size: 1" + "0" * 5000 + "\n")
+    assert main(["devices", str(profile)]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "phone.yaml:3: cannot read the value" in err, err

@@ -139,3 +139,27 @@ def test_parsers_refuse_what_is_not_text(text):
     with pytest.raises(ConfigError, match=r"<x>: the JSON file text must be str or bytes, got"):
         parse_json(text, "<x>")
     assert parse_json(b'{"a": 1}', "<x>") == {"a": 1}
+
+
+@pytest.mark.parametrize(
+    ("text", "line", "reason"),
+    [
+        ("a: 1\nday: 2020-13-45\n", 2, r"'2020-13-45' \(month must be in 1\.\.12\)"),
+        ("a:\n  - !!int x\n", 2, r"'x' \(invalid literal for int"),
+        ("a: 1" + "0" * 5000 + "\n", 1, r"\(an integer of more than \d+ digits\)"),
+    ],
+    ids=["date", "int-tag", "5000-digits"],
+)
+def test_a_yaml_value_no_safe_type_can_hold_is_an_error_naming_its_line(text, line, reason):
+    with pytest.raises(SceneError, match=rf"s\.yaml:{line}: cannot read the value .*{reason}"):
+        parse_yaml(text, "s.yaml", error=SceneError)
+
+
+def test_a_json_integer_of_5000_digits_is_an_error_naming_the_file():
+    with pytest.raises(FormatError, match=r"t\.json: cannot read a value .*more than \d+ digits"):
+        parse_json('{"a": 1' + "0" * 5000 + "}", "t.json")
+
+
+def test_brief_of_an_integer_too_long_to_print_says_its_size():
+    assert brief(10**5000) == "<int of about 5001 digits>"
+    assert brief(12345) == "12345"
