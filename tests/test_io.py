@@ -34,6 +34,19 @@ def _names(folder: Path) -> list[str]:
     return sorted(p.name for p in folder.iterdir())
 
 
+def _unchanged_state(folder: Path) -> dict[str, tuple[int, int, int, int]]:
+    """Each entry's (inode, mode, size, mtime): what a write, a rename or a delete changes.
+
+    Not the access time: the check reads the marker (and hashes files), which under relatime
+    may move st_atime once a clock tick has passed since the write.
+    """
+    return {
+        p.name: (st.st_ino, st.st_mode, st.st_size, st.st_mtime_ns)
+        for p in folder.iterdir()
+        for st in [p.lstat()]
+    }
+
+
 def test_a_previous_output_is_replaced_whole(tmp_path):
     out = tmp_path / "bundle"
     _make_output(out, files=("manifest.json", "data.txt", "stale.txt"))  # the last run's files
@@ -91,10 +104,10 @@ def test_a_previous_output_changed_since_is_refused_and_kept(edit, needle, tmp_p
     out = tmp_path / "bundle"
     _make_output(out)
     edit(out)
-    before = {p.name: p.lstat() for p in out.iterdir()}
+    before = _unchanged_state(out)
     with pytest.raises(FileAccessError, match=f"refusing to replace .*{needle}"):
         _make_output(out)
-    assert {p.name: p.lstat() for p in out.iterdir()} == before
+    assert _unchanged_state(out) == before
     assert _names(tmp_path) == ["bundle"]
 
 
