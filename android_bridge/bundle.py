@@ -43,11 +43,11 @@ import stat
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from andar_py import __version__
+from andar_py import __version__, limits
 from andar_py._io import (
     OUTPUT_MARKER,
     as_path,
@@ -56,15 +56,19 @@ from andar_py._io import (
     check_output_dir,
     load_json,
     load_yaml,
+    read_limited,
     write_bytes_atomic,
 )
 from andar_py.camera import CameraParams
 from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
 from andar_py.glsl.source import MANIFEST_PATH, ShaderSource, load_manifest, load_source
 from andar_py.glsl.validate import ProgramReport, analyze_program
-from andar_py.tracking import Pattern, parse_marker
+from andar_py.tracking import Pattern, marker_size_mm, parse_marker
 
 from .live import DEFAULT_MARKER_SIZE_MM, marker_value
+
+if TYPE_CHECKING:  # pragma: no cover
+    from andar_py.scene import Scene
 
 __all__ = [
     "BUNDLE_FORMAT",
@@ -98,11 +102,20 @@ class BundleFile:
 
 @dataclass(frozen=True)
 class MarkerEntry:
-    """A marker to ship: name, pattern file, printed size (mm)."""
+    """A marker to ship: name, pattern file, printed size (mm).
+
+    ``size_mm`` is checked as every marker size is (:func:`andar_py.tracking.marker_size_mm`:
+    a number in ``MIN_MARKER_SIZE_MM`` .. ``MAX_MARKER_SIZE_MM``), so that a bundle never
+    ships a size the tracker would refuse.
+    """
 
     name: str
     pattern: Path
     size_mm: float = DEFAULT_MARKER_SIZE_MM
+
+    def __post_init__(self) -> None:
+        size = marker_size_mm(self.size_mm, f"marker {brief(self.name)}", "size_mm")
+        object.__setattr__(self, "size_mm", size)
 
 
 @dataclass(frozen=True)
@@ -319,19 +332,20 @@ def _markers_from(
                 )
             out.append(MarkerEntry(str(name), Path(path), size))
         return out
+    if isinstance(markers, str | bytes) or not isinstance(markers, Iterable):
+        raise ConfigError(
+            "markers must be a mapping {name: pattern} or a list of MarkerEntry objects or "
+            f"NAME=PATT[:SIZE_MM] strings, got {type(markers).__name__} {brief(markers)}",
+            key="markers",
+            value=markers,
+        )
     return [m if isinstance(m, MarkerEntry) else parse_marker_arg(m) for m in markers]
 
 
-def _write_scene(w: _Writer, scene_path: Path, markers: dict[str, MarkerEntry]) -> None:
+def _write_scene(w: _Writer, scene_path: Path, markers: Mapping[str, MarkerEntry]) -> None:
     """Copy the scene, rewriting OBJ and pattern paths to the bundle's own files."""
-    from andar_py.scene import Scene
-
-    scene = Scene.load(scene_path)  # validates (SceneError names the key path)
     data = load_yaml(scene_path, what="scene file", error=SceneError) or {}
     base = scene_path.parent
-    for name in scene.marker_names:
-        ref = scene.markers[name]
-        markers.setdefault(name, MarkerEntry(name, ref.pattern, ref.size_mm))
     if isinstance(data.get("markers"), dict):
         for name, spec in data["markers"].items():
             if isinstance(spec, dict) and str(name) in markers:
@@ -352,15 +366,34 @@ def _write_scene(w: _Writer, scene_path: Path, markers: dict[str, MarkerEntry]) 
                 n += 1
                 target = f"meshes/{stem}_{n}.obj"
             try:
-                w.bytes(target, src.read_bytes())
-            except OSError as exc:
-                raise SceneError(f"{str(scene_path)!r}: objects[{i}].mesh: {exc}") from None
+                data_obj = read_limited(
+                    src,
+                    what="OBJ file",
+                    limit=limits.MAX_OBJ_BYTES,
+                    limit_name="MAX_OBJ_BYTES",
+                    error=SceneError,
+                )
+            except SceneError as exc:
+                raise SceneError(
+                    f"{str(scene_path)!r}: objects[{i}].mesh: {exc}",
+                    path=scene_path,
+                    key=f"objects[{i}].mesh",
+                ) from None
+            w.bytes(target, data_obj)
             meshes[key] = target
         if isinstance(mesh, dict):
             mesh["obj"] = meshes[key]
         else:
             obj["mesh"] = meshes[key]
     w.bytes("scene.yaml", yaml.safe_dump(data, sort_keys=False).encode("utf-8"))
+
+
+def _scene_markers(scene: Scene) -> list[MarkerEntry]:
+    """The markers ``scene``'s objects are bound to, to ship with it."""
+    return [
+        MarkerEntry(name, scene.markers[name].pattern, scene.markers[name].size_mm)
+        for name in scene.marker_names
+    ]
 
 
 def build_bundle(
@@ -401,13 +434,16 @@ def build_bundle(
         (:func:`andar_py._io.check_output_dir` says which).
     """
     from andar_py.glsl.validate import resolve_profile
+    from andar_py.scene import Scene
 
     dest = as_path(out, what="bundle folder", key="out")
     check_output_dir(dest, kind=OUTPUT_KIND)  # before any validation or copying
-    if scene is not None:
-        from andar_py.scene import Scene
-
-        Scene.load(scene)  # a bad scene fails before seconds of shader validation
+    scene_path = None if scene is None else as_path(scene, what="scene file", key="path")
+    # read here: a bad scene fails before seconds of shader validation
+    scene_markers = () if scene_path is None else _scene_markers(Scene.load(scene_path))
+    manifest_path = (
+        None if programs is None else as_path(programs, what="programs file", key="programs")
+    )
     profile = resolve_profile(device)
     cam = camera if isinstance(camera, CameraParams) else _load_camera(camera)
     entries: dict[str, MarkerEntry] = {}
@@ -416,11 +452,17 @@ def build_bundle(
         if m.name in entries:
             raise ConfigError(f"marker {m.name!r} given twice")
         entries[m.name] = m
+    for m in scene_markers:  # a --marker of the same name wins
+        _check_name(m.name, f"scene {str(scene_path)!r}: markers")  # it names a bundle file
+        entries.setdefault(m.name, m)
+    if not entries:
+        from andar_py.data import data_path
+
+        entries["hiro"] = MarkerEntry("hiro", data_path("patt.hiro"), DEFAULT_MARKER_SIZE_MM)
+    patterns = {name: Pattern.load(m.pattern) for name, m in sorted(entries.items())}
     with atomic_dir(dest, kind=OUTPUT_KIND) as tmp:
         w = _Writer(tmp)
-        n_prog, n_var, n_skip = _shader_files(
-            w, profile, Path(programs) if programs is not None else None
-        )
+        n_prog, n_var, n_skip = _shader_files(w, profile, manifest_path)
         dev = profile.to_dict()
         dev.pop("path", None)  # a path on this machine means nothing on the phone
         w.json("device.json", dev)
@@ -428,15 +470,11 @@ def build_bundle(
         if cam.model.artoolkit_version == 1:
             w.bytes("camera/camera_para_v1.dat", cam.to_dat_bytes(1))
         w.json("camera/camera.json", cam.to_dict())
-        if scene is not None:
-            _write_scene(w, Path(scene), entries)
-        if not entries:
-            from andar_py.data import data_path
-
-            entries["hiro"] = MarkerEntry("hiro", data_path("patt.hiro"), DEFAULT_MARKER_SIZE_MM)
+        if scene_path is not None:
+            _write_scene(w, scene_path, entries)
         marker_json = []
-        for name, m in sorted(entries.items()):
-            pattern = Pattern.load(m.pattern)
+        for name, pattern in patterns.items():
+            m = entries[name]
             rel = w.bytes(f"patterns/{name}.patt", pattern.to_text().encode("ascii"))
             marker_json.append(
                 {
@@ -447,9 +485,7 @@ def build_bundle(
                 }
             )
         w.json("markers.json", {"markers": marker_json})
-        if scene is not None:
-            from andar_py.scene import Scene
-
+        if scene_path is not None:
             Scene.load(tmp / "scene.yaml")  # the rewritten scene must load from the bundle
         files = tuple(sorted(w.files.values(), key=lambda f: f.path))
         manifest = {
@@ -492,7 +528,7 @@ def _bundle_file(root: Path, rel: str, mpath: str, i: int) -> Path:
     return root.joinpath(*parts)
 
 
-def _check_entry(root: Path, real_root: str, p: Path, f: dict[str, Any]) -> str | None:
+def _check_entry(real_root: str, p: Path, f: dict[str, Any]) -> str | None:
     """What is wrong with the bundle file ``p`` (manifest entry ``f``), or None."""
     rel = f["path"]
     try:
@@ -511,8 +547,9 @@ def _check_entry(root: Path, real_root: str, p: Path, f: dict[str, Any]) -> str 
         return f"{rel!r} is {st.st_size} bytes, manifest says {size}"
     with open(p, "rb") as fh:
         data = fh.read(size + 1)
-    if _sha256(data) != f.get("sha256"):
-        return f"{rel!r} sha256 {_sha256(data)} != manifest {brief(f.get('sha256'))}"
+    digest = _sha256(data)
+    if digest != f.get("sha256"):
+        return f"{rel!r} sha256 {digest} != manifest {brief(f.get('sha256'))}"
     return None
 
 
@@ -559,7 +596,7 @@ def verify_bundle(path: str | os.PathLike[str]) -> dict[str, Any]:
             )
         p = _bundle_file(root, f["path"], where, i)
         listed.add(f["path"])
-        problem = _check_entry(root, real_root, p, f)
+        problem = _check_entry(real_root, p, f)
         if problem is not None:
             problems.append(problem)
     present = {

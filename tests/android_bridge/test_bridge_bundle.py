@@ -13,10 +13,10 @@ from andar_py._io import OUTPUT_MARKER
 from andar_py.camera import CameraParams
 from andar_py.cli import main as andar_main
 from andar_py.data import data_path
-from andar_py.errors import ConfigError, FormatError, ShaderError
+from andar_py.errors import ConfigError, FormatError, SceneError, ShaderError
 from andar_py.glsl.validate import validate_shader
 from andar_py.tracking import Pattern
-from android_bridge.bundle import build_bundle, parse_marker_arg, verify_bundle
+from android_bridge.bundle import MarkerEntry, build_bundle, parse_marker_arg, verify_bundle
 
 VERT = """#version 100
 attribute vec4 a_position;
@@ -250,6 +250,44 @@ def test_bad_marker_mappings_raise_config_error(
 
 
 @pytest.mark.parametrize(
+    ("kwargs", "pattern"),
+    [
+        ({"markers": 5}, r"markers must be a mapping .* got int 5"),
+        ({"markers": "hiro=patt.hiro"}, r"markers must be a mapping .* got str 'hiro=patt\.hiro'"),
+        ({"programs": 5}, r"programs file must be a path .*got int 5"),
+    ],
+    ids=["markers-int", "markers-str", "programs-int"],
+)
+def test_bad_bundle_arguments_raise_config_error_before_any_work(
+    tmp_path: Path, kwargs: dict, pattern: str
+) -> None:
+    with pytest.raises(ConfigError, match=pattern):
+        build_bundle(tmp_path / "b", "xoom", **kwargs)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("size", "pattern"),
+    [
+        (-5.0, r"marker 'hiro': size_mm must be > 0 mm, got -5\.0"),
+        (1e9, r"marker 'hiro': size_mm 1000000000\.0 is outside .*MAX_MARKER_SIZE_MM"),
+    ],
+)
+def test_a_marker_entry_refuses_a_size_the_tracker_would_refuse(size, pattern) -> None:
+    with pytest.raises(ConfigError, match=pattern):
+        MarkerEntry("hiro", data_path("patt.hiro"), size)
+
+
+def test_a_scene_given_as_bytes_is_bundled(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "scene.yaml").write_text(
+        "objects:\n  - {name: b, mesh: {primitive: cube}, material: {type: diffuse}}\n"
+    )
+    build_bundle(tmp_path / "b", "xoom", scene=b"scene.yaml")
+    assert "scene.yaml" in {f["path"] for f in verify_bundle(tmp_path / "b")["files"]}
+
+
+@pytest.mark.parametrize(
     ("manifest", "pattern"),
     [
         (b"\xff\xfe", r"manifest\.json': not UTF-8 text"),
@@ -261,3 +299,58 @@ def test_verify_names_a_malformed_manifest(tmp_path: Path, manifest: bytes, patt
     (tmp_path / "manifest.json").write_bytes(manifest)
     with pytest.raises(FormatError, match=pattern):
         verify_bundle(tmp_path)
+
+
+def test_a_scene_marker_name_that_is_no_file_name_is_refused_and_nothing_is_written(
+    tmp_path: Path,
+) -> None:
+    # the name becomes patterns/NAME.patt: once patterns/ exists (made for '-a', which sorts
+    # first), patterns/../../evil.patt lands beside the output folder
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "scene.yaml").write_text(
+        'markers:\n  "-a": {pattern: patt.kanji}\n  "../../evil": {pattern: patt.kanji}\n'
+        "objects:\n"
+        '  - {name: b, marker: "../../evil", mesh: {primitive: cube}, material: {type: diffuse}}\n'
+        '  - {name: c, marker: "-a", mesh: {primitive: cube}, material: {type: diffuse}}\n'
+    )
+    with pytest.raises(ConfigError, match=r"scene .*scene\.yaml.*marker name '\.\./\.\./evil'"):
+        build_bundle(work / "out", "xoom", scene=work / "scene.yaml")
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["scene.yaml", "work"]
+
+
+def test_an_unreadable_pattern_fails_before_the_shaders_are_validated(
+    tmp_path: Path, monkeypatch
+) -> None:
+    import android_bridge.bundle as bundle
+
+    def must_not_run(*args, **kwargs):
+        raise AssertionError("the shaders were validated before the pattern was read")
+
+    monkeypatch.setattr(bundle, "analyze_program", must_not_run)
+    (tmp_path / "bad.patt").write_text("not a pattern\n")
+    with pytest.raises(FormatError, match=r"bad\.patt"):
+        build_bundle(tmp_path / "b", "xoom", markers=[f"k={tmp_path / 'bad.patt'}"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.patt"]
+
+
+def test_a_mesh_that_cannot_be_read_when_copied_is_a_scene_error_naming_the_object(
+    tmp_path: Path, monkeypatch
+) -> None:
+    import android_bridge.bundle as bundle
+
+    (tmp_path / "tri.obj").write_text("v 0 0 0\nv 10 0 0\nv 0 10 0\nf 1 2 3\n")
+    (tmp_path / "s.yaml").write_text(
+        "objects:\n  - {name: t, mesh: tri.obj, material: {type: diffuse}}\n"
+    )
+    validate = bundle._shader_files
+
+    def then_the_mesh_goes(*args, **kwargs):  # removed after the scene was checked
+        result = validate(*args, **kwargs)
+        (tmp_path / "tri.obj").unlink()
+        return result
+
+    monkeypatch.setattr(bundle, "_shader_files", then_the_mesh_goes)
+    with pytest.raises(SceneError, match=r"s\.yaml': objects\[0\]\.mesh: cannot read OBJ file"):
+        build_bundle(tmp_path / "out", "xoom", scene=tmp_path / "s.yaml")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
