@@ -20,6 +20,7 @@ __all__ = [
     "MAX_FRAME_PIXELS",
     "MAX_FRAME_SIDE_PX",
     "MAX_IMAGE_FILE_BYTES",
+    "MAX_IMAGE_SIDE_PX",
     "MAX_MACRO_NESTING",
     "MAX_MARKER_SIZE_MM",
     "MAX_NESTING_DEPTH",
@@ -131,3 +132,7 @@ MAX_MARKER_SIZE_MM = 100_000.0  # mm (100 m)
 #: The side assumed when none is given: AndAR's sample markers (``ARObject``'s markerWidth),
 #: the bundled Hiro print.
 DEFAULT_MARKER_SIZE_MM = 80.0  # mm
+
+#: Width and height a camera file (``camera_para.dat``, YAML, JSON) may state; larger sizes are
+#: refused as corrupt (``andar track`` further bounds what it builds by MAX_FRAME_PIXELS).
+MAX_IMAGE_SIDE_PX = 1 << 16  # px

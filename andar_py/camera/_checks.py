@@ -114,8 +114,8 @@ def check_size(
         or not (2 <= w <= MAX_IMAGE_SIDE_PX and 2 <= h <= MAX_IMAGE_SIDE_PX)
     ):
         raise exc(
-            f"{where}: image size must be integers in [2, {MAX_IMAGE_SIDE_PX}], "
-            f"got {brief(width)} x {brief(height)}",
+            f"{where}: image size must be integers in [2, {MAX_IMAGE_SIDE_PX}] "
+            f"(andar_py.limits.MAX_IMAGE_SIDE_PX), got {brief(width)} x {brief(height)}",
             key="size",
             value=(width, height),
         )

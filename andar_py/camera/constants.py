@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..limits import MAX_IMAGE_SIDE_PX  # px, documented with the other limits
+
 __all__ = [
     "DAT_SIZES",
     "FAR_MM",
@@ -22,7 +24,6 @@ NEAR_MM = 50.0  # mm, default GL near plane (ARToolKit AR_GL_CLIP_NEAR)
 FAR_MM = 5000.0  # mm, default GL far plane (ARToolKit AR_GL_CLIP_FAR)
 UNDISTORT_TOL_PX = 1e-9  # px, observed→ideal stops when the re-distorted point is this close
 UNDISTORT_MAX_ITERATIONS = 50  # Newton steps at most (quadratic convergence needs < 10 in practice)
-MAX_IMAGE_SIDE_PX = 1 << 16  # px, larger sizes are rejected as corrupt
 MAX_ABS_PARAM = 1e9  # px (or unitless factor), larger magnitudes are rejected as corrupt
 MIN_FOCAL_PX = 1e-3  # px, smaller focal lengths are rejected as corrupt
 MIN_DIST_SCALE = 1e-6  # ARToolKit's distortion scale s below this is rejected as corrupt
