@@ -36,12 +36,14 @@ from __future__ import annotations
 
 import enum
 import math
+import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 
+from .._io import brief
 from ..errors import ConfigError
 from .edges import (
     EDGE_SEARCH_PX,
@@ -106,6 +108,7 @@ MAX_OUTLINE_PER_SQRT_AREA = 6.0
 MAX_DETECT_SCALE = 4  # largest shrink factor of the detection image
 HALF_SCALE_MIN_SIDE_PX = 480  # frames at least this tall (and wide) are labelled at half size
 MIN_CANDIDATE_AREA_FRACTION = 0.5  # of min_area: a refined quad smaller than this is dropped
+_INTEGER = re.compile(r"[+-]?[0-9]+\Z")  # a threshold typed as a number
 
 
 class ThresholdMode(enum.Enum):
@@ -124,14 +127,20 @@ def parse_threshold(threshold: int | str | ThresholdMode) -> int | ThresholdMode
         for mode in ThresholdMode:
             if key == mode.value:
                 return mode
-        if key.lstrip("+-").isdigit():
+        # ASCII digits and one sign only: str.isdigit() also takes "²" and lstrip("+-") takes
+        # "--5", which int() then refused with a ValueError.
+        if not _INTEGER.match(key):
+            raise ConfigError(
+                f"threshold must be 0..255, 'otsu' or 'adaptive', got {brief(threshold)}"
+            )
+        try:
             threshold = int(key)
-        else:
-            raise ConfigError(f"threshold must be 0..255, 'otsu' or 'adaptive', got {threshold!r}")
+        except ValueError:  # more digits than int() converts (sys.get_int_max_str_digits)
+            raise ConfigError(f"threshold must be 0..255, got {brief(threshold)}") from None
     if isinstance(threshold, bool) or not isinstance(threshold, (int, np.integer)):
-        raise ConfigError(f"threshold must be 0..255, 'otsu' or 'adaptive', got {threshold!r}")
+        raise ConfigError(f"threshold must be 0..255, 'otsu' or 'adaptive', got {brief(threshold)}")
     if not 0 <= int(threshold) <= 255:
-        raise ConfigError(f"threshold must be 0..255, got {threshold!r}")
+        raise ConfigError(f"threshold must be 0..255, got {brief(threshold)}")
     return int(threshold)
 
 
@@ -142,10 +151,10 @@ def parse_detect_scale(scale: int | None) -> int | None:
     if isinstance(scale, bool) or not isinstance(scale, (int, np.integer)):
         raise ConfigError(
             f"detect_scale must be None (automatic) or an integer 1..{MAX_DETECT_SCALE}, "
-            f"got {scale!r}"
+            f"got {brief(scale)}"
         )
     if not 1 <= int(scale) <= MAX_DETECT_SCALE:
-        raise ConfigError(f"detect_scale must be 1..{MAX_DETECT_SCALE}, got {scale!r}")
+        raise ConfigError(f"detect_scale must be 1..{MAX_DETECT_SCALE}, got {brief(scale)}")
     return int(scale)
 
 

@@ -36,6 +36,16 @@ def test_bad_thresholds_are_rejected(bad) -> None:
         C.parse_threshold(bad)
 
 
+@pytest.mark.parametrize("bad", ["\u00b2", "--5", "+-5", "9" * 5000])
+def test_thresholds_that_only_look_like_numbers_are_config_errors_with_a_short_message(
+    bad,
+) -> None:
+    # "²" passes str.isdigit(), "--5" passes lstrip("+-"), 5000 digits are past int()'s limit.
+    with pytest.raises(ConfigError, match="threshold must be 0..255") as err:
+        C.parse_threshold(bad)
+    assert len(str(err.value)) < 200
+
+
 @given(
     x0=st.floats(40, 120),
     y0=st.floats(30, 90),
