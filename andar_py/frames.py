@@ -48,7 +48,6 @@ __all__ = [
     "Video",
     "check_frame_size",
     "declared_image_size",
-    "display_name",
     "is_image_file",
     "read_image",
     "to_uint8",
@@ -61,11 +60,6 @@ ACCEPTED_IMAGES = (
     "PNG, JPEG, BMP, TIFF, WebP or PNM with 8- or 16-bit samples, or float samples in 0..1"
 )
 _NATIVE_LOG_BYTES = 4096  # of a codec's captured output, kept for the error message
-
-
-def display_name(path: str | os.PathLike[str]) -> str:
-    """A printable, valid-UTF-8 name for ``path`` (undecodable bytes as ``\\xNN``)."""
-    return printable_path(path)
 
 
 # ---------------------------------------------------------------------- declared sizes
@@ -321,7 +315,7 @@ def read_image(path: str | os.PathLike[str]) -> np.ndarray:
     """
     import cv2
 
-    name = display_name(path)
+    name = printable_path(path)
     data = read_limited(
         path, what="image", limit=limits.MAX_IMAGE_FILE_BYTES, limit_name="MAX_IMAGE_FILE_BYTES"
     )
@@ -382,7 +376,7 @@ class Video:
 
     def __init__(self, path: str | os.PathLike[str]) -> None:
         self.path = Path(path)
-        self.name = display_name(path)
+        self.name = printable_path(path)
         self.width = self.height = self.frame_count = 0
         self.fps = 0.0
         self._cap: Any = None

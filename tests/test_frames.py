@@ -13,7 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from andar_py import frames, limits
-from andar_py.errors import FormatError
+from andar_py.errors import FormatError, printable_path
 
 IMG = (np.random.default_rng(0).random((48, 64, 3)) * 255).astype(np.uint8)
 
@@ -100,7 +100,7 @@ def test_image_names_that_are_not_utf8_are_read(tmp_path) -> None:
     cv2.imencode(".png", IMG)[1].tofile(p)
     out = frames.read_image(p)
     assert out.shape == (48, 64, 3)
-    assert frames.display_name(p).endswith("caf\\xe9.png")
+    assert printable_path(p).endswith("caf\\xe9.png")
 
 
 def _video(path: str, n: int = 3) -> None:

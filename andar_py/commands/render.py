@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from .._io import is_file
-from ..errors import ConfigError, FormatError
+from ..errors import ConfigError, FormatError, printable_path
 
 HELP = "track a frame, render a scene's reflective/refractive objects on it, write a PNG"
 
@@ -50,11 +50,11 @@ def load_frame(path: str | Path) -> np.ndarray:
     (:mod:`andar_py.frames`: its declared size checked before decoding), grey made BGR."""
     import cv2
 
-    from ..frames import display_name, read_image
+    from ..frames import read_image
 
     p = Path(path)
     if not is_file(p):
-        raise FormatError(f"frame {display_name(p)!r}: no such file", path=display_name(p))
+        raise FormatError(f"frame {printable_path(p)!r}: no such file", path=printable_path(p))
     img = read_image(p)
     return cv2.cvtColor(img, cv2.COLOR_GRAY2BGR) if img.ndim == 2 else img
 

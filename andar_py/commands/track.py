@@ -37,14 +37,13 @@ import numpy as np
 
 from .. import limits
 from .._io import is_dir, is_file, read_limited
-from ..errors import AndarError, ConfigError, FormatError
+from ..errors import AndarError, ConfigError, FormatError, printable_path
 from ..frames import (
     IMAGE_SUFFIXES,
     RAW_SUFFIXES,
     VIDEO_SUFFIXES,
     Video,
     check_frame_size,
-    display_name,
     is_image_file,
     read_image,
 )
@@ -140,14 +139,14 @@ def _expand(frames: list[str], raw: bool) -> list[Path]:
             )
             if not files:
                 raise ConfigError(
-                    f"folder {display_name(p)!r} holds no {kind} ({', '.join(suffixes)})",
-                    path=display_name(p),
+                    f"folder {printable_path(p)!r} holds no {kind} ({', '.join(suffixes)})",
+                    path=printable_path(p),
                 )
             out += files
         elif is_file(p):
             out.append(p)
         else:
-            raise ConfigError(f"frame {display_name(p)!r} does not exist", path=display_name(p))
+            raise ConfigError(f"frame {printable_path(p)!r} does not exist", path=printable_path(p))
     return out
 
 
@@ -200,7 +199,7 @@ def _read_frames(
     if len(files) >= PROGRESS_MIN_FRAMES:
         progress.start(len(files), "file")
     for p in files:
-        name = display_name(p)
+        name = printable_path(p)
         suffix = p.suffix.lower()
         if decode is not None and raw is not None:
             data = read_limited(
@@ -246,7 +245,7 @@ def run(args: argparse.Namespace) -> int:
     from ..tracking.candidates import parse_threshold
 
     camera = CameraParams.load(args.camera)
-    check_frame_size(int(camera.width), int(camera.height), f"camera {display_name(args.camera)}")
+    check_frame_size(int(camera.width), int(camera.height), f"camera {printable_path(args.camera)}")
     specs = _specs(args.marker)
     threshold = parse_threshold(args.threshold)  # refused here, before any frame is read
     raw = parse_size(args.nv21) if args.nv21 else None
