@@ -595,6 +595,3 @@ def duplicate(cand: Candidate, found: list[Candidate]) -> bool:
         if np.all(diff.min(axis=1) < 2.0):
             return True
     return False
-
-
-_quad_area = quad_area  # the name the tests of the contour stage use

@@ -61,7 +61,7 @@ def test_subpixel_corners_of_an_axis_aligned_square(x0: float, y0: float, side: 
     exp = np.array([[x0, y0], [x0 + side, y0], [x0 + side, y0 + side], [x0, y0 + side]])
     d = np.linalg.norm(c.corners[:, None] - exp[None], axis=2).min(axis=1)
     assert np.all(d < 0.05)
-    assert C._quad_area(c.corners) > 0  # screen-clockwise
+    assert C.quad_area(c.corners) > 0  # screen-clockwise
 
 
 def test_max_candidates_keeps_the_largest() -> None:
