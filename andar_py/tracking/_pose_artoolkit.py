@@ -12,12 +12,12 @@ import numpy as np
 from ..errors import TrackingError
 from ._posemath import _translation_lsq
 
+# ARToolKit constants (config.h / arGetTransMat.c)
 AR_GET_TRANS_MAT_MAX_LOOP_COUNT = 5
 AR_GET_TRANS_MAT_MAX_FIT_ERROR = 1.0  # px², mean squared reprojection error
 AR_GET_TRANS_CONT_MAT_MAX_FIT_ERROR = 1.0  # px²
 MODIFY_MATRIX_STEP_DEG = 10.0  # arModifyMatrix's initial step, degrees
 MODIFY_MATRIX_ITERATIONS = 10
-# Levenberg–Marquardt
 
 
 def _ar_get_rot(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
