@@ -400,8 +400,7 @@ class Tracker:
         n = _ALIGN_PX
         t = lo + span * (np.arange(n) + 0.5) / n
         u, v = np.meshgrid(t, t)
-        unit = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
-        h_unit = cv2.getPerspectiveTransform(unit, cand.ideal.astype(np.float32))
+        h_unit = cv2.getPerspectiveTransform(_UNIT, cand.ideal.astype(np.float32))
         g = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1) @ h_unit.T
         obs = self._lens.to_observed(g[:, :2] / g[:, 2:3])
         mx = obs[:, 0].astype(np.float32).reshape(n, n)
