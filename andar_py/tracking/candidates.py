@@ -37,6 +37,7 @@ from __future__ import annotations
 import enum
 import math
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -81,6 +82,7 @@ __all__ = [
     "parse_threshold",
     "refine_edges",
     "refine_quad",
+    "refine_quads",
 ]
 
 ANDAR_THRESHOLD = 100  # grey level; AndAR's fixed `thresh` (AR_DEFAULT_LABELING_THRESH)
@@ -578,11 +580,31 @@ def find_candidates(
     mask = binarize(detection_image(gray, scale), threshold)
     quads = find_quads(mask, min_area=min_area, max_area=max_area, scale=scale)
     gf = (gray.astype(np.float32) if gray_f32 is None else gray_f32) if subpixel else None
+    return refine_quads(
+        quads, lens, gf, min_area=min_area, max_candidates=max_candidates, frame_size=(w, h)
+    )
+
+
+def refine_quads(
+    quads: Iterable[Quad],
+    lens: Lens,
+    gray_f32: np.ndarray | None,
+    *,
+    min_area: float,
+    max_candidates: int,
+    frame_size: tuple[int, int],
+) -> list[Candidate]:
+    """:func:`refine_quad` on each quad in the order given, until ``max_candidates`` distinct
+    candidates are found (a candidate whose corners repeat an earlier one's is dropped).
+
+    ``find_candidates`` passes the quads largest first, the tracker those that pass the screen,
+    best coarse score first; the other parameters are :func:`refine_quad`'s.
+    """
     out: list[Candidate] = []
     for quad in quads:
         if len(out) >= max_candidates:
             break
-        cand = refine_quad(quad, lens, gf, min_area=min_area, frame_size=(w, h))
+        cand = refine_quad(quad, lens, gray_f32, min_area=min_area, frame_size=frame_size)
         if cand is not None and not duplicate(cand, out):
             out.append(cand)
     return out

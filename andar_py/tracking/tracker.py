@@ -523,17 +523,14 @@ class Tracker:
             self._screen_templates,
             grey_interior=self.match_mode is not MatchMode.COLOR,
         )
-        gf = gray if self.subpixel else None  # refine_quad converts around each quad
-        out: list[_cand.Candidate] = []
-        for i in verdict.order():
-            if len(out) >= self.max_candidates:
-                break
-            cand = _cand.refine_quad(
-                quads[i], self._lens, gf, min_area=self.min_area, frame_size=(w, h)
-            )
-            if cand is not None and not _cand.duplicate(cand, out):
-                out.append(cand)
-        return out
+        return _cand.refine_quads(
+            (quads[i] for i in verdict.order()),
+            self._lens,
+            gray if self.subpixel else None,  # refine_quad converts around each quad
+            min_area=self.min_area,
+            max_candidates=self.max_candidates,
+            frame_size=(w, h),
+        )
 
     def _smooth(self, mk: MarkerPose, t_s: float) -> MarkerPose:
         assert self.smoothing is not None
