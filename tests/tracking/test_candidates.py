@@ -41,7 +41,7 @@ def test_thresholds_that_only_look_like_numbers_are_config_errors_with_a_short_m
     bad,
 ) -> None:
     # "²" passes str.isdigit(), "--5" passes lstrip("+-"), 5000 digits are past int()'s limit.
-    with pytest.raises(ConfigError, match="threshold must be 0..255") as err:
+    with pytest.raises(ConfigError, match=r"threshold must be 0\.\.255") as err:
         C.parse_threshold(bad)
     assert len(str(err.value)) < 200
 
