@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from .. import limits
-from .._io import is_dir, is_file, read_limited
+from .._io import brief, is_dir, is_file, read_limited
 from ..errors import AndarError, ConfigError, FormatError, printable_path
 from ..frames import (
     IMAGE_SUFFIXES,
@@ -99,7 +99,7 @@ def parse_size(text: str) -> tuple[int, int]:
     except ValueError:
         w = h = 0
     if not sep or w <= 0 or h <= 0 or w % 2 or h % 2:
-        raise ConfigError(f"--nv21 must be WxH with even positive sizes, got {text!r}")
+        raise ConfigError(f"--nv21 must be WxH with even positive sizes, got {brief(text)}")
     try:
         check_frame_size(w, h, f"--nv21 {text}")
     except FormatError as exc:

@@ -45,6 +45,7 @@ from typing import Any
 
 import numpy as np
 
+from .._io import brief
 from ..camera import CameraParams, _float_array
 from ..errors import AndarError, ConfigError, TrackingError
 from ._pose_artoolkit import _solve_artoolkit
@@ -363,7 +364,7 @@ def _as_previous(previous: Any) -> tuple[np.ndarray, np.ndarray] | None:
             R, t = previous
         except (TypeError, ValueError):
             raise ConfigError(
-                f"previous must be (rotation, translation) or a pose object, got {previous!r}"
+                f"previous must be (rotation, translation) or a pose object, got {brief(previous)}"
             ) from None
     R = _float_array(R, "previous rotation")
     t = _float_array(t, "previous translation").reshape(-1)
@@ -447,7 +448,7 @@ def estimate_pose(
         m = PoseMethod(method)
     except ValueError:
         raise ConfigError(
-            f"unknown pose estimator {method!r} (choose from {ESTIMATORS!r})"
+            f"unknown pose estimator {brief(method)} (choose from {ESTIMATORS!r})"
         ) from None
     if not isinstance(camera, CameraParams):
         raise ConfigError(f"camera must be a CameraParams, got {type(camera).__name__}")
@@ -461,7 +462,7 @@ def estimate_pose(
     except (TypeError, ValueError):
         size = math.nan
     if not (math.isfinite(size) and size > 0.0):
-        raise ConfigError(f"size_mm must be a finite number > 0, got {size_mm!r}")
+        raise ConfigError(f"size_mm must be a finite number > 0, got {brief(size_mm)}")
     prev = _as_previous(previous)
     try:
         with np.errstate(all="ignore"):

@@ -148,8 +148,8 @@ class MarkerSpec:
             raise ConfigError(f"marker name must be a non-empty string, got {brief(self.name)}")
         if not isinstance(self.pattern, Pattern):
             raise ConfigError(
-                f"marker {self.name!r}: pattern must be a Pattern, "
+                f"marker {brief(self.name)}: pattern must be a Pattern, "
                 f"got {type(self.pattern).__name__}"
             )
-        size = marker_size_mm(self.size_mm, f"marker {self.name!r}", "size_mm")
+        size = marker_size_mm(self.size_mm, f"marker {brief(self.name)}", "size_mm")
         object.__setattr__(self, "size_mm", size)

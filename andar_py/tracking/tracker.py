@@ -34,6 +34,7 @@ import cv2
 import numpy as np
 
 from .. import limits
+from .._io import brief
 from ..errors import ConfigError, TrackingError
 from ..geometry import gl_column_major, modelview_from_pose
 from . import candidates as _cand
@@ -283,7 +284,7 @@ class Tracker:
         if isinstance(specs, MarkerSpec):
             raise ConfigError(
                 f"specs must be a sequence of MarkerSpec (e.g. [spec]), got the single "
-                f"MarkerSpec {specs.name!r}"
+                f"MarkerSpec {brief(specs.name)}"
             )
         try:
             self.specs: tuple[MarkerSpec, ...] = tuple(specs)
@@ -297,10 +298,10 @@ class Tracker:
         names = [s.name for s in self.specs]
         dup = {n for n in names if names.count(n) > 1}
         if dup:
-            raise ConfigError(f"marker names must be unique, repeated: {sorted(dup)!r}")
+            raise ConfigError(f"marker names must be unique, repeated: {brief(sorted(dup))}")
         if estimator not in ESTIMATORS:
             raise ConfigError(
-                f"unknown estimator {estimator!r}; expected one of {list(ESTIMATORS)!r}"
+                f"unknown estimator {brief(estimator)}; expected one of {list(ESTIMATORS)!r}"
             )
         self.estimator = estimator
         self.continuous = bool(continuous)
@@ -313,19 +314,21 @@ class Tracker:
         except (TypeError, ValueError):
             mc = math.nan
         if not -1.0 <= mc <= 1.0:
-            raise ConfigError(f"min_confidence must be in [-1, 1], got {min_confidence!r}")
+            raise ConfigError(f"min_confidence must be in [-1, 1], got {brief(min_confidence)}")
         self.min_confidence = mc
         if isinstance(max_candidates, bool) or not isinstance(max_candidates, (int, np.integer)):
-            raise ConfigError(f"max_candidates must be an integer >= 1, got {max_candidates!r}")
+            raise ConfigError(
+                f"max_candidates must be an integer >= 1, got {brief(max_candidates)}"
+            )
         if max_candidates < 1:
-            raise ConfigError(f"max_candidates must be >= 1, got {max_candidates!r}")
+            raise ConfigError(f"max_candidates must be >= 1, got {brief(max_candidates)}")
         self.max_candidates = int(max_candidates)
         try:
             ma = float(min_area)
         except (TypeError, ValueError):
             ma = math.nan
         if not (math.isfinite(ma) and ma >= 16.0):
-            raise ConfigError(f"min_area must be >= 16 px², got {min_area!r}")
+            raise ConfigError(f"min_area must be >= 16 px², got {brief(min_area)}")
         self.min_area = ma
         self._lens = as_lens(camera)
         if self._lens.distorted:
@@ -480,7 +483,7 @@ class Tracker:
                 ts_ok = False
             if not ts_ok:
                 raise ConfigError(
-                    f"timestamp_s must be a finite number of seconds, got {timestamp_s!r}"
+                    f"timestamp_s must be a finite number of seconds, got {brief(timestamp_s)}"
                 )
         gray, bgr = as_gray_frame(frame)
         h, w = gray.shape
