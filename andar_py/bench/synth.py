@@ -19,20 +19,21 @@ image spans the square exactly: its pixel ``(x, y)`` covers ``[x - 0.5, x + 0.5]
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import cv2
 import numpy as np
 
+from .._io import brief
+from ..camera import CameraParams
+from ..camera._checks import as_points, check_size, float_array
 from ..errors import ConfigError
 from ..limits import DEFAULT_MARKER_SIZE_MM
 from ..tracking.lens import as_lens
 from ..tracking.pose import marker_points
-
-if TYPE_CHECKING:
-    from ..camera import CameraParams
 
 __all__ = [
     "DEFAULT_SIZE_MM",
@@ -54,6 +55,43 @@ PAPER_GREY = 236  # grey level of the paper
 SUPERSAMPLE = 2  # samples per output pixel per axis
 BACKGROUND_GREY = 128  # grey level of the plain background
 _LUT_STEP = 8  # px, spacing of the coarse undistortion grid for non-table-size frames
+
+
+def _as_float(value: Any) -> float:
+    """``float(value)`` for a real number (not a bool or a string), else NaN."""
+    if isinstance(value, (bool, str, bytes)):
+        return math.nan
+    try:
+        return float(value)
+    except (TypeError, ValueError, OverflowError):
+        return math.nan
+
+
+def _number(value: Any, name: str, *, minimum: float = -math.inf) -> float:
+    """``value`` as a finite float ``>= minimum``; a ConfigError naming ``name`` otherwise."""
+    x = _as_float(value)
+    if not (math.isfinite(x) and x >= minimum):
+        bound = "" if minimum == -math.inf else f" >= {minimum:g}"
+        raise ConfigError(f"{name} must be a finite number{bound}, got {brief(value)}")
+    return x
+
+
+def _whole(value: Any, name: str, low: int, high: float = math.inf) -> int:
+    """``value`` as an int in ``low..high`` (an integral float counts); a ConfigError else."""
+    x = _as_float(value)
+    if not (math.isfinite(x) and x == int(x) and low <= x <= high):
+        span = f"an integer >= {low}" if high == math.inf else f"{low}..{high:g}"
+        raise ConfigError(f"{name} must be {span}, got {brief(value)}")
+    return int(x)
+
+
+def _frame_size(size: Any, where: str) -> tuple[int, int]:
+    """A ``(width, height)`` argument as two ints in ``[2, MAX_IMAGE_SIDE_PX]``."""
+    try:
+        width, height = size
+    except (TypeError, ValueError):
+        raise ConfigError(f"{where}: size must be (width, height), got {brief(size)}") from None
+    return check_size(width, height, where)
 
 
 @dataclass(frozen=True)
@@ -94,16 +132,16 @@ def look_at(
     ``up`` (marker frame) appears upward in the image. Returns ``(rotation (3, 3), translation
     (3,))`` float64 with ``p_cam = rotation @ p_marker + translation``.
     """
-    eye = np.asarray(eye_mm, dtype=np.float64)
-    z = np.asarray(target_mm, dtype=np.float64) - eye
+    eye = as_points(eye_mm, "look_at: eye_mm", 3)[0]
+    z = as_points(target_mm, "look_at: target_mm", 3)[0] - eye
     nz = np.linalg.norm(z)
     if not nz > 0:
         raise ConfigError(f"look_at: eye {eye.tolist()!r} equals the target")
     z = z / nz
-    x = np.cross(z, np.asarray(up, dtype=np.float64))
+    x = np.cross(z, as_points(up, "look_at: up", 3)[0])
     nx = np.linalg.norm(x)
     if nx < 1e-9:
-        raise ConfigError(f"look_at: up {up!r} is parallel to the viewing direction")
+        raise ConfigError(f"look_at: up {brief(up)} is parallel to the viewing direction")
     x = x / nx
     y = np.cross(z, x)
     rot = np.stack([x, y, z])
@@ -159,7 +197,7 @@ def _observed_grid(
     gx, gy = np.meshgrid(xs, ys)
     gx = gx + rng.uniform(-0.5, 0.5, gx.shape) / ss
     gy = gy + rng.uniform(-0.5, 0.5, gy.shape) / ss
-    if not getattr(camera, "has_distortion", True):
+    if not camera.has_distortion:
         return gx, gy
     if (w, h) == (int(camera.width), int(camera.height)):
         return as_lens(camera).ideal_grid(gx, gy)
@@ -192,8 +230,8 @@ def _as_bgr(image: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
 
 
 def _pose_arrays(rotation: Any, translation: Any) -> tuple[np.ndarray, np.ndarray]:
-    rot = np.asarray(rotation, dtype=np.float64)
-    tr = np.asarray(translation, dtype=np.float64).reshape(-1)
+    rot = float_array(rotation, "rotation")
+    tr = float_array(translation, "translation").reshape(-1)
     if (
         rot.shape != (3, 3)
         or tr.shape != (3,)
@@ -253,7 +291,9 @@ def _background_layer(
     px, py, front = planes
     if isinstance(background, str):
         if background != "table":
-            raise ConfigError(f"background must be an image, 'table' or None, got {background!r}")
+            raise ConfigError(
+                f"background must be an image, 'table' or None, got {brief(background)}"
+            )
         wall_top = np.array([92.0, 84.0, 78.0], dtype=np.float32)
         wall_low = np.array([150.0, 146.0, 140.0], dtype=np.float32)
         t = np.linspace(0.0, 1.0, hs, dtype=np.float32)[:, None, None]
@@ -327,6 +367,27 @@ class Exposure:
     gradient_span_px: float | None = None
     gradient_centre: tuple[float, float] | None = None
     gain: float = 1.0
+
+    def __post_init__(self) -> None:
+        gradient = _number(self.gradient, "Exposure: gradient", minimum=0.0)
+        gain = _number(self.gain, "Exposure: gain")
+        if not (gradient <= 1.0 and gain > 0.0):
+            raise ConfigError(f"exposure must have gradient 0..1 and gain > 0, got {brief(self)}")
+        object.__setattr__(self, "gradient", gradient)
+        object.__setattr__(self, "gain", gain)
+        if self.gradient_span_px is not None:
+            span = _number(self.gradient_span_px, "Exposure: gradient_span_px")
+            if not span > 0.0:
+                raise ConfigError(f"Exposure: gradient_span_px must be > 0, got {span:g}")
+            object.__setattr__(self, "gradient_span_px", span)
+        if self.gradient_centre is not None:
+            centre = as_points(self.gradient_centre, "Exposure: gradient_centre")
+            if centre.shape != (1, 2):
+                raise ConfigError(
+                    f"Exposure: gradient_centre must be one (x, y) pixel, got "
+                    f"{brief(self.gradient_centre)}"
+                )
+            object.__setattr__(self, "gradient_centre", (float(centre[0, 0]), float(centre[0, 1])))
 
 
 def _camera_effects(
@@ -417,7 +478,9 @@ def render_marker_frame(
     -------
     SynthFrame
     """
-    light = exposure if exposure is not None else Exposure(gradient=float(gradient))
+    if exposure is not None and not isinstance(exposure, Exposure):
+        raise ConfigError(f"exposure must be an Exposure or None, got {type(exposure).__name__}")
+    light = exposure if exposure is not None else Exposure(gradient=gradient)
     (frame_f,) = render_marker_frames(
         camera,
         marker_image,
@@ -458,19 +521,24 @@ def render_marker_frames(
     from ``seed`` afresh, so the frames differ only by their light. Other parameters as in
     :func:`render_marker_frame`.
     """
+    if not isinstance(camera, CameraParams):
+        raise ConfigError(f"camera must be a CameraParams, got {type(camera).__name__}")
     rot, tr = _pose_arrays(rotation, translation)
-    if not float(size_mm) > 0:
-        raise ConfigError(f"size_mm must be > 0, got {size_mm!r}")
-    if not 1 <= int(supersample) <= 4:
-        raise ConfigError(f"supersample must be 1..4, got {supersample!r}")
-    w, h = (int(camera.width), int(camera.height)) if size is None else map(int, size)
-    if w <= 0 or h <= 0:
-        raise ConfigError(f"size must be positive, got {size!r}")
-    for light in exposures:
-        if not (0.0 <= light.gradient <= 1.0 and light.gain > 0.0):
-            raise ConfigError(f"exposure must have gradient 0..1 and gain > 0, got {light!r}")
-    ss = int(supersample)
-    s = float(size_mm)
+    s = _number(size_mm, "size_mm")
+    if not s > 0:
+        raise ConfigError(f"size_mm must be > 0, got {brief(size_mm)}")
+    ss = _whole(supersample, "supersample", 1, 4)
+    w, h = (
+        (int(camera.width), int(camera.height))
+        if size is None
+        else _frame_size(size, "render_marker_frames")
+    )
+    if not isinstance(exposures, Sequence) or not all(isinstance(e, Exposure) for e in exposures):
+        raise ConfigError(f"exposures must be a sequence of Exposure, got {brief(exposures)}")
+    paper_margin = _number(paper_margin, "paper_margin", minimum=0.0)
+    noise_sigma = _number(noise_sigma, "noise_sigma", minimum=0.0)
+    blur_sigma = _number(blur_sigma, "blur_sigma", minimum=0.0)
+    seed = _whole(seed, "seed", 0)
     marker_bgr, alpha = _as_bgr(marker_image)
     corners = camera.project((marker_corners_3d(s) @ rot.T) + tr)
     side_px = float(np.max(np.linalg.norm(np.roll(corners, -1, 0) - corners, axis=1))) * ss
@@ -519,9 +587,14 @@ def photo_background(
         BGR background.
     """
     img, _ = _as_bgr(np.asarray(photo))
-    w, h = int(size[0]), int(size[1])
+    w, h = _frame_size(size, "photo_background")
+    if not isinstance(rng, np.random.Generator):
+        raise ConfigError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    zoom_px = as_points(zoom, "photo_background: zoom")
+    if zoom_px.shape != (1, 2) or not 0.0 < zoom_px[0, 0] <= zoom_px[0, 1]:
+        raise ConfigError(f"zoom must be (low, high) with 0 < low <= high, got {brief(zoom)}")
     ph, pw = img.shape[:2]
-    scale = rng.uniform(*zoom) * min(pw / w, ph / h)
+    scale = rng.uniform(zoom_px[0, 0], zoom_px[0, 1]) * min(pw / w, ph / h)
     ang = rng.uniform(-np.pi, np.pi)
     cx, cy = rng.uniform(0.25, 0.75) * pw, rng.uniform(0.25, 0.75) * ph
     c, s = np.cos(ang) * scale, np.sin(ang) * scale

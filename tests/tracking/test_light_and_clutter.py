@@ -169,3 +169,34 @@ def test_every_vendored_photo_is_listed_with_its_origin_and_licence(fixtures_dir
     on_disk = {p.name for p in folder.iterdir() if p.name != "SOURCES.md"}
     assert set(listed) == on_disk
     assert all(("CC0" in lic or "public domain" in lic) for lic in listed.values())
+
+
+_POSE = pose_at(20.0, 0.0, 450.0)
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, "abc"), r"size_mm must be a fin"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, np.inf), r"size_mm must be a fin"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, supersample="x"), r"supersample"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, supersample=2.5), r"1\.\.4"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, size=(10,)), r"\(width, height\)"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, exposure="x"), r"an Exposure"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, gradient="x"), r"gradient must"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, seed=-1), r"seed must be an int"),
+        (lambda c: render_marker_frame(c, hiro_image(), *_POSE, noise_sigma="x"), r"noise_sigma"),
+        (lambda c: render_marker_frame(c, hiro_image(), _POSE[0], "abc"), r"translation must h"),
+        (lambda c: render_marker_frame(None, hiro_image(), *_POSE), r"camera must be a Camera"),
+        (lambda c: render_marker_frames(c, hiro_image(), *_POSE, 80.0, [1]), r"sequence of Expo"),
+        (lambda c: Exposure(gain="x"), r"Exposure: gain must be a finite number"),
+        (lambda c: Exposure(gain=-1.0), r"gradient 0\.\.1 and gain > 0"),
+        (lambda c: photo_background(hiro_image(), (0, 0), np.random.default_rng(0)), r"size"),
+        (lambda c: photo_background(hiro_image(), (64, 48), None), r"numpy\.random\.Generator"),
+    ],
+)
+def test_wrong_synthetic_frame_arguments_are_config_errors_naming_the_argument(
+    camera, call, match
+) -> None:
+    with pytest.raises(ConfigError, match=match):
+        call(camera)
