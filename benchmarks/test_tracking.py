@@ -18,7 +18,7 @@ the median and 90th percentile of those per-frame times, ms, and their ratios ou
 with one OpenCV thread each (AndAR tracks in one thread; the Droid has one core) and with
 OpenCV's thread pool. Accuracy: median rotation error (deg) and translation error (% of
 distance) against the rendered ground truth, detection rate, identity swaps in the two-marker
-frames. Targets (issue): median ratio <= 0.8 and p90 ratio <= 1.5 on the cluttered frames in
+frames. Targets: median ratio <= 0.8 and p90 ratio <= 1.5 on the cluttered frames in
 normal light, detection >= 99 %, rotation <= 0.1 deg, translation <= 0.05 %, no swap, >= 95 %
 found by default in dim, over-exposed and gradient light. Targets are reported in
 ``extra_info``; the assertions check that the outputs are right.
@@ -35,21 +35,16 @@ import cv2
 import numpy as np
 import pytest
 
-from andar_py.bench.synth import (
-    default_camera,
-    hiro_image,
-    look_at,
-    marker_corners_3d,
-    render_marker_frame,
-)
+from andar_py.bench.synth import hiro_image, look_at, marker_corners_3d, render_marker_frame
 from andar_py.camera import CameraParams
 from andar_py.data import data_path
 from andar_py.tracking import MarkerSpec, Pattern, Tracker
+from andar_py.tracking.pose import rotation_angle_deg
 
 N_POSES = 40  # smooth table
 N_CLUTTER = 48
 N_TWO = 12
-SIZE_MM = 80.0
+SIZE_MM = CL.SIZE_MM
 ARUCO_ID = CL.ARUCO_IDS[0]
 ROUNDS = 3  # timing repetitions per frame (the fastest counts)
 SWAP_PX = 10.0  # px: a reported marker whose centre is farther than this from its truth
@@ -71,8 +66,7 @@ def _aruco_detector() -> Any:
 
 
 def _aruco_poses(detector: Any, cam: CameraParams, image: np.ndarray) -> dict[int, tuple]:
-    h = SIZE_MM / 2
-    obj = np.array([[-h, h, 0], [h, h, 0], [h, -h, 0], [-h, -h, 0]], dtype=np.float64)
+    obj = marker_corners_3d(SIZE_MM)
     corners, ids, _ = detector.detectMarkers(image)
     out: dict[int, tuple] = {}
     if ids is None:
@@ -86,8 +80,7 @@ def _aruco_poses(detector: Any, cam: CameraParams, image: np.ndarray) -> dict[in
 
 
 def _errors(rot: np.ndarray, tr: np.ndarray, frame: Any) -> tuple[float, float]:
-    c = (np.trace(rot @ frame.rotation.T) - 1) / 2
-    r_err = float(np.degrees(np.arccos(np.clip(c, -1, 1))))
+    r_err = rotation_angle_deg(frame.rotation, rot)
     t_err = float(np.linalg.norm(tr - frame.translation) / np.linalg.norm(frame.translation))
     return r_err, t_err
 
@@ -263,11 +256,6 @@ def test_light_variants_default_against_andar_threshold(benchmark, clutter) -> N
 
 
 # ---------------------------------------------------------------------- smooth table
-def _camera() -> CameraParams:
-    base = default_camera()
-    return CameraParams(640, 480, base.K, base.dist)  # OpenCV model: both sides see the same lens
-
-
 def _poses(cam: CameraParams):
     rng = np.random.default_rng(2024)
     out = []
@@ -308,7 +296,7 @@ def _render(cam, marker, poses):
 
 @pytest.fixture(scope="module")
 def smooth():
-    cam = _camera()
+    cam = CL.camera()  # OpenCV model: both sides see the same lens
     poses = _poses(cam)
     ours = _render(cam, hiro_image(), poses)
     theirs = _render(cam, CL.aruco_image(ARUCO_ID), poses)
