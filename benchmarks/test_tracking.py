@@ -247,12 +247,17 @@ def test_light_variants_default_against_andar_threshold(benchmark, clutter) -> N
         )
         info.update(_timing_info(f"{light}_", ms_o, ms_t))
     dim_imgs = [p.ours["dim"].image for p in pairs]
-    benchmark.pedantic(lambda: [default.process(i) for i in dim_imgs], rounds=1, iterations=1)
+    dim_results = benchmark.pedantic(
+        lambda: [default.process(i) for i in dim_imgs], rounds=1, iterations=1
+    )
     benchmark.extra_info.update(info)
     print(info)
     for light in CL.LIGHTS:
         assert info[light]["found_ours"] >= 0.95, (light, info[light])
         assert info[light]["rotation_deg_ours"] < 0.5, (light, info[light])
+    # The timed run's own output: the marker in the dim frames, and never the absent Kanji.
+    assert sum(r.get("hiro") is not None for r in dim_results) >= 0.95 * len(pairs)
+    assert all(r.get("kanji") is None for r in dim_results)
 
 
 # ---------------------------------------------------------------------- smooth table
