@@ -18,8 +18,6 @@ from andar_py.cli import main
 from andar_py.data import data_path
 from andar_py.errors import FormatError
 
-REPO = Path(__file__).resolve().parents[1]
-
 
 @pytest.fixture
 def frames(tmp_path: Path) -> Path:
@@ -31,7 +29,7 @@ def frames(tmp_path: Path) -> Path:
     return d
 
 
-def _args(*extra: str) -> list[str]:
+def _args(*extra: str | bytes) -> list:
     return [
         "track",
         *extra,
@@ -159,12 +157,11 @@ def _andar() -> list[str]:
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "andar_py.cli"]
 
 
-def _run(*argv: str, cwd: Path | None = None, timeout: float = 120) -> subprocess.CompletedProcess:
+def _run(*argv: str, timeout: float = 120) -> subprocess.CompletedProcess:
     return subprocess.run(
         [*_andar(), *argv],
         capture_output=True,
         timeout=timeout,
-        cwd=cwd,
         env={**os.environ, "PYTHONFAULTHANDLER": "1"},
     )
 
@@ -174,15 +171,7 @@ def _latin1(folder: Path, name: str) -> bytes:
 
 
 def _track_args(*frames: str | bytes) -> list:
-    return [
-        "track",
-        *frames,
-        "--camera",
-        str(data_path("camera_para.dat")),
-        "--marker",
-        f"hiro={data_path('patt.hiro')}:80",
-        "--json",
-    ]
+    return [*_args(*frames), "--json"]
 
 
 def _write_video(path: bytes | str, n: int = 3) -> None:
