@@ -103,6 +103,16 @@ def test_missing_frame_and_bad_estimator_exit_2(tmp_path: Path, capsys) -> None:
     assert main([*_args(str(tmp_path)), "--estimator", "pnp"]) == 2
 
 
+def test_an_empty_name_and_a_pipe_are_refused_as_frames(tmp_path: Path, capsys) -> None:
+    # "" is not the current folder, and a pipe is never opened (reading it would block).
+    assert main(_args("")) == 2
+    assert "frame is an empty name" in capsys.readouterr().err
+    fifo = tmp_path / "frames.fifo"
+    os.mkfifo(fifo)
+    assert main(_args(str(fifo))) == 2
+    assert "frames.fifo' is neither a file nor a folder" in capsys.readouterr().err
+
+
 def test_unreadable_image_is_a_format_error(tmp_path: Path, capsys) -> None:
     bad = tmp_path / "bad.png"
     bad.write_bytes(b"not a png")

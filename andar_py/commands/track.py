@@ -36,8 +36,8 @@ from typing import Any
 import numpy as np
 
 from .. import limits
-from .._io import brief, is_dir, is_file, read_limited
-from ..errors import AndarError, ConfigError, FormatError, printable_path
+from .._io import as_path, brief, is_dir, is_file, read_limited
+from ..errors import AndarError, ConfigError, FileAccessError, FormatError, printable_path
 from ..frames import (
     IMAGE_SUFFIXES,
     RAW_SUFFIXES,
@@ -130,23 +130,31 @@ def _expand(frames: list[str], raw: bool) -> list[Path]:
     kind = "raw buffers" if raw else "images"
     out: list[Path] = []
     for f in frames:
-        p = Path(f)
+        p = as_path(f, what="frame")  # "" would otherwise be the current folder
+        name = printable_path(p)
         if is_dir(p):
+            try:
+                entries = list(p.iterdir())
+            except OSError as exc:
+                raise FileAccessError(
+                    f"cannot list folder {name!r}: {exc.strerror or exc}", path=name
+                ) from None
             files = sorted(
                 q
-                for q in p.iterdir()
-                if not q.name.startswith(".") and q.is_file() and q.suffix.lower() in suffixes
+                for q in entries
+                if not q.name.startswith(".") and q.suffix.lower() in suffixes and is_file(q)
             )
             if not files:
                 raise ConfigError(
-                    f"folder {printable_path(p)!r} holds no {kind} ({', '.join(suffixes)})",
-                    path=printable_path(p),
+                    f"folder {name!r} holds no {kind} ({', '.join(suffixes)})", path=name
                 )
             out += files
         elif is_file(p):
             out.append(p)
+        elif os.path.exists(p):  # a device or a pipe: reading it could block or never end
+            raise ConfigError(f"frame {name!r} is neither a file nor a folder", path=name)
         else:
-            raise ConfigError(f"frame {printable_path(p)!r} does not exist", path=printable_path(p))
+            raise ConfigError(f"frame {name!r} does not exist", path=name)
     return out
 
 
