@@ -378,3 +378,15 @@ def test_long_videos_show_a_progress_bar_on_a_terminal(tmp_path: Path, monkeypat
         monkeypatch.setattr(track, "PROGRESS_MIN_S", min_s)
         assert main([*_args(str(path)), "--json"]) == 0
         assert ("/4 [" in term.getvalue()) is shown, term.getvalue()  # "n/4 [elapsed<eta"
+
+
+def test_render_refuses_an_empty_frame_name_and_a_folder_as_its_frame(tmp_path: Path) -> None:
+    from andar_py.commands.render import load_frame
+    from andar_py.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="frame is an empty name"):
+        load_frame("")
+    with pytest.raises(FormatError, match=r"frame '.*': not a regular file"):
+        load_frame(tmp_path)
+    with pytest.raises(FormatError, match=r"frame '.*none\.png': no such file"):
+        load_frame(tmp_path / "none.png")

@@ -14,12 +14,13 @@ declares otherwise); ``--marker NAME=PATT[:SIZE]`` adds one or replaces its patt
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._io import is_file
+from .._io import as_path, is_file
 from ..errors import ConfigError, FormatError, printable_path
 
 HELP = "track a frame, render a scene's reflective/refractive objects on it, write a PNG"
@@ -52,9 +53,11 @@ def load_frame(path: str | Path) -> np.ndarray:
 
     from ..frames import read_image
 
-    p = Path(path)
+    p = as_path(path, what="frame")  # "" would otherwise be the current folder
     if not is_file(p):
-        raise FormatError(f"frame {printable_path(p)!r}: no such file", path=printable_path(p))
+        # A folder, a device or a pipe exists but is no image file (a pipe would block).
+        reason = "not a regular file" if os.path.exists(p) else "no such file"
+        raise FormatError(f"frame {printable_path(p)!r}: {reason}", path=printable_path(p))
     img = read_image(p)
     return cv2.cvtColor(img, cv2.COLOR_GRAY2BGR) if img.ndim == 2 else img
 
