@@ -281,7 +281,9 @@ def to_uint8(image: np.ndarray, name: str) -> np.ndarray:
     elif img.ndim == 3 and img.shape[2] == 4:
         img = img[..., :3]  # BGRA: alpha dropped
     elif not (img.ndim == 2 or (img.ndim == 3 and img.shape[2] == 3)):
-        raise FormatError(f"{name}: an image of shape {img.shape!r} is not a camera frame")
+        raise FormatError(
+            f"{name}: an image of shape {img.shape!r} is not a camera frame", path=name
+        )
     if img.dtype == np.uint8:
         return np.ascontiguousarray(img)
     if img.dtype == np.uint16:
@@ -416,7 +418,9 @@ class Video:
                 self._cap = None
         if self._cap is None or not self._cap.isOpened():
             self.close()
-            raise FormatError(_with_native(f"cannot open video {self.name!r}", self._log))
+            raise FormatError(
+                _with_native(f"cannot open video {self.name!r}", self._log), path=self.name
+            )
         self.width = int(self._cap.get(cv2.CAP_PROP_FRAME_WIDTH))
         self.height = int(self._cap.get(cv2.CAP_PROP_FRAME_HEIGHT))
         self.frame_count = max(0, int(self._cap.get(cv2.CAP_PROP_FRAME_COUNT)))

@@ -390,3 +390,13 @@ def test_render_refuses_an_empty_frame_name_and_a_folder_as_its_frame(tmp_path: 
         load_frame(tmp_path)
     with pytest.raises(FormatError, match=r"frame '.*none\.png': no such file"):
         load_frame(tmp_path / "none.png")
+
+
+def test_a_video_that_cannot_be_opened_names_its_file_in_the_json_error(
+    tmp_path: Path, capsys
+) -> None:
+    broken = tmp_path / "broken.mp4"
+    broken.write_bytes(b"not a video")
+    assert main([*_args(str(broken)), "--json"]) == 2
+    err = json.loads(capsys.readouterr().out)["error"]
+    assert err["type"] == "FormatError" and Path(err["path"]).name == "broken.mp4"
