@@ -45,7 +45,7 @@ import cv2
 import numpy as np
 
 from .._io import brief
-from ..errors import ConfigError
+from ..errors import ConfigError, TrackingError
 from .edges import (
     EDGE_SEARCH_PX,
     intersect_lines,
@@ -574,6 +574,21 @@ def find_candidates(
     list of Candidate
         Corners finite, screen-clockwise, inside a generous neighbourhood of the frame.
     """
+    # The frame checks of Tracker.process (as_gray_frame), for callers of this stage alone.
+    if not (
+        isinstance(gray, np.ndarray)
+        and gray.dtype == np.uint8
+        and gray.ndim == 2
+        and min(gray.shape) >= 3
+    ):
+        got = (
+            f"{gray.dtype} array of shape {gray.shape!r}"
+            if isinstance(gray, np.ndarray)
+            else type(gray).__name__
+        )
+        raise TrackingError(
+            f"find_candidates: gray must be an (H, W) uint8 frame of at least 3x3, got {got}"
+        )
     h, w = gray.shape[:2]
     lens = as_lens(camera)
     scale = parse_detect_scale(detect_scale) or 1

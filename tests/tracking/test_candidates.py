@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from andar_py.errors import ConfigError
+from andar_py.errors import ConfigError, TrackingError
 from andar_py.tracking import candidates as C
 
 
@@ -76,3 +76,11 @@ def test_regions_touching_the_frame_are_not_candidates() -> None:
     img = np.full((120, 160), 230, np.uint8)
     img[0:50, 20:70] = 10
     assert C.find_candidates(img) == []
+
+
+@pytest.mark.parametrize(
+    "bad", [[[1, 2], [3, 4]], np.zeros((40, 40), np.float32), np.zeros((0, 5), np.uint8)]
+)
+def test_find_candidates_refuses_what_is_not_a_grey_uint8_frame(bad) -> None:
+    with pytest.raises(TrackingError, match=r"gray must be an \(H, W\) uint8 frame"):
+        C.find_candidates(bad)
