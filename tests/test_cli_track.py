@@ -18,8 +18,6 @@ from andar_py.cli import main
 from andar_py.data import data_path
 from andar_py.errors import FormatError
 
-REPO = Path(__file__).resolve().parents[1]
-
 
 @pytest.fixture
 def frames(tmp_path: Path) -> Path:
@@ -31,7 +29,7 @@ def frames(tmp_path: Path) -> Path:
     return d
 
 
-def _args(*extra: str) -> list[str]:
+def _args(*extra: str | bytes) -> list:
     return [
         "track",
         *extra,
@@ -105,6 +103,16 @@ def test_missing_frame_and_bad_estimator_exit_2(tmp_path: Path, capsys) -> None:
     assert main([*_args(str(tmp_path)), "--estimator", "pnp"]) == 2
 
 
+def test_an_empty_name_and_a_pipe_are_refused_as_frames(tmp_path: Path, capsys) -> None:
+    # "" is not the current folder, and a pipe is never opened (reading it would block).
+    assert main(_args("")) == 2
+    assert "frame is an empty name" in capsys.readouterr().err
+    fifo = tmp_path / "frames.fifo"
+    os.mkfifo(fifo)
+    assert main(_args(str(fifo))) == 2
+    assert "frames.fifo' is neither a file nor a folder" in capsys.readouterr().err
+
+
 def test_unreadable_image_is_a_format_error(tmp_path: Path, capsys) -> None:
     bad = tmp_path / "bad.png"
     bad.write_bytes(b"not a png")
@@ -159,12 +167,11 @@ def _andar() -> list[str]:
     return [str(exe)] if exe.exists() else [sys.executable, "-m", "andar_py.cli"]
 
 
-def _run(*argv: str, cwd: Path | None = None, timeout: float = 120) -> subprocess.CompletedProcess:
+def _run(*argv: str, timeout: float = 120) -> subprocess.CompletedProcess:
     return subprocess.run(
         [*_andar(), *argv],
         capture_output=True,
         timeout=timeout,
-        cwd=cwd,
         env={**os.environ, "PYTHONFAULTHANDLER": "1"},
     )
 
@@ -174,15 +181,7 @@ def _latin1(folder: Path, name: str) -> bytes:
 
 
 def _track_args(*frames: str | bytes) -> list:
-    return [
-        "track",
-        *frames,
-        "--camera",
-        str(data_path("camera_para.dat")),
-        "--marker",
-        f"hiro={data_path('patt.hiro')}:80",
-        "--json",
-    ]
+    return [*_args(*frames), "--json"]
 
 
 def _write_video(path: bytes | str, n: int = 3) -> None:
@@ -379,3 +378,25 @@ def test_long_videos_show_a_progress_bar_on_a_terminal(tmp_path: Path, monkeypat
         monkeypatch.setattr(track, "PROGRESS_MIN_S", min_s)
         assert main([*_args(str(path)), "--json"]) == 0
         assert ("/4 [" in term.getvalue()) is shown, term.getvalue()  # "n/4 [elapsed<eta"
+
+
+def test_render_refuses_an_empty_frame_name_and_a_folder_as_its_frame(tmp_path: Path) -> None:
+    from andar_py.commands.render import load_frame
+    from andar_py.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="frame is an empty name"):
+        load_frame("")
+    with pytest.raises(FormatError, match=r"frame '.*': not a regular file"):
+        load_frame(tmp_path)
+    with pytest.raises(FormatError, match=r"frame '.*none\.png': no such file"):
+        load_frame(tmp_path / "none.png")
+
+
+def test_a_video_that_cannot_be_opened_names_its_file_in_the_json_error(
+    tmp_path: Path, capsys
+) -> None:
+    broken = tmp_path / "broken.mp4"
+    broken.write_bytes(b"not a video")
+    assert main([*_args(str(broken)), "--json"]) == 2
+    err = json.loads(capsys.readouterr().out)["error"]
+    assert err["type"] == "FormatError" and Path(err["path"]).name == "broken.mp4"

@@ -36,15 +36,14 @@ from typing import Any
 import numpy as np
 
 from .. import limits
-from .._io import is_dir, is_file, read_limited
-from ..errors import AndarError, ConfigError, FormatError
+from .._io import as_path, brief, is_dir, is_file, read_limited
+from ..errors import AndarError, ConfigError, FileAccessError, FormatError, printable_path
 from ..frames import (
     IMAGE_SUFFIXES,
     RAW_SUFFIXES,
     VIDEO_SUFFIXES,
     Video,
     check_frame_size,
-    display_name,
     is_image_file,
     read_image,
 )
@@ -100,7 +99,7 @@ def parse_size(text: str) -> tuple[int, int]:
     except ValueError:
         w = h = 0
     if not sep or w <= 0 or h <= 0 or w % 2 or h % 2:
-        raise ConfigError(f"--nv21 must be WxH with even positive sizes, got {text!r}")
+        raise ConfigError(f"--nv21 must be WxH with even positive sizes, got {brief(text)}")
     try:
         check_frame_size(w, h, f"--nv21 {text}")
     except FormatError as exc:
@@ -131,23 +130,31 @@ def _expand(frames: list[str], raw: bool) -> list[Path]:
     kind = "raw buffers" if raw else "images"
     out: list[Path] = []
     for f in frames:
-        p = Path(f)
+        p = as_path(f, what="frame")  # "" would otherwise be the current folder
+        name = printable_path(p)
         if is_dir(p):
+            try:
+                entries = list(p.iterdir())
+            except OSError as exc:
+                raise FileAccessError(
+                    f"cannot list folder {name!r}: {exc.strerror or exc}", path=name
+                ) from None
             files = sorted(
                 q
-                for q in p.iterdir()
-                if not q.name.startswith(".") and q.is_file() and q.suffix.lower() in suffixes
+                for q in entries
+                if not q.name.startswith(".") and q.suffix.lower() in suffixes and is_file(q)
             )
             if not files:
                 raise ConfigError(
-                    f"folder {display_name(p)!r} holds no {kind} ({', '.join(suffixes)})",
-                    path=display_name(p),
+                    f"folder {name!r} holds no {kind} ({', '.join(suffixes)})", path=name
                 )
             out += files
         elif is_file(p):
             out.append(p)
+        elif os.path.exists(p):  # a device or a pipe: reading it could block or never end
+            raise ConfigError(f"frame {name!r} is neither a file nor a folder", path=name)
         else:
-            raise ConfigError(f"frame {display_name(p)!r} does not exist", path=display_name(p))
+            raise ConfigError(f"frame {name!r} does not exist", path=name)
     return out
 
 
@@ -200,7 +207,7 @@ def _read_frames(
     if len(files) >= PROGRESS_MIN_FRAMES:
         progress.start(len(files), "file")
     for p in files:
-        name = display_name(p)
+        name = printable_path(p)
         suffix = p.suffix.lower()
         if decode is not None and raw is not None:
             data = read_limited(
@@ -246,7 +253,7 @@ def run(args: argparse.Namespace) -> int:
     from ..tracking.candidates import parse_threshold
 
     camera = CameraParams.load(args.camera)
-    check_frame_size(int(camera.width), int(camera.height), f"camera {display_name(args.camera)}")
+    check_frame_size(int(camera.width), int(camera.height), f"camera {printable_path(args.camera)}")
     specs = _specs(args.marker)
     threshold = parse_threshold(args.threshold)  # refused here, before any frame is read
     raw = parse_size(args.nv21) if args.nv21 else None

@@ -36,13 +36,16 @@ from __future__ import annotations
 
 import enum
 import math
+import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 
-from ..errors import ConfigError
+from .._io import brief
+from ..errors import ConfigError, TrackingError
 from .edges import (
     EDGE_SEARCH_PX,
     intersect_lines,
@@ -79,6 +82,7 @@ __all__ = [
     "parse_threshold",
     "refine_edges",
     "refine_quad",
+    "refine_quads",
 ]
 
 ANDAR_THRESHOLD = 100  # grey level; AndAR's fixed `thresh` (AR_DEFAULT_LABELING_THRESH)
@@ -106,6 +110,7 @@ MAX_OUTLINE_PER_SQRT_AREA = 6.0
 MAX_DETECT_SCALE = 4  # largest shrink factor of the detection image
 HALF_SCALE_MIN_SIDE_PX = 480  # frames at least this tall (and wide) are labelled at half size
 MIN_CANDIDATE_AREA_FRACTION = 0.5  # of min_area: a refined quad smaller than this is dropped
+_INTEGER = re.compile(r"[+-]?[0-9]+\Z")  # a threshold typed as a number
 
 
 class ThresholdMode(enum.Enum):
@@ -124,14 +129,20 @@ def parse_threshold(threshold: int | str | ThresholdMode) -> int | ThresholdMode
         for mode in ThresholdMode:
             if key == mode.value:
                 return mode
-        if key.lstrip("+-").isdigit():
+        # ASCII digits and one sign only: str.isdigit() also takes "²" and lstrip("+-") takes
+        # "--5", which int() then refused with a ValueError.
+        if not _INTEGER.match(key):
+            raise ConfigError(
+                f"threshold must be 0..255, 'otsu' or 'adaptive', got {brief(threshold)}"
+            )
+        try:
             threshold = int(key)
-        else:
-            raise ConfigError(f"threshold must be 0..255, 'otsu' or 'adaptive', got {threshold!r}")
+        except ValueError:  # more digits than int() converts (sys.get_int_max_str_digits)
+            raise ConfigError(f"threshold must be 0..255, got {brief(threshold)}") from None
     if isinstance(threshold, bool) or not isinstance(threshold, (int, np.integer)):
-        raise ConfigError(f"threshold must be 0..255, 'otsu' or 'adaptive', got {threshold!r}")
+        raise ConfigError(f"threshold must be 0..255, 'otsu' or 'adaptive', got {brief(threshold)}")
     if not 0 <= int(threshold) <= 255:
-        raise ConfigError(f"threshold must be 0..255, got {threshold!r}")
+        raise ConfigError(f"threshold must be 0..255, got {brief(threshold)}")
     return int(threshold)
 
 
@@ -142,10 +153,10 @@ def parse_detect_scale(scale: int | None) -> int | None:
     if isinstance(scale, bool) or not isinstance(scale, (int, np.integer)):
         raise ConfigError(
             f"detect_scale must be None (automatic) or an integer 1..{MAX_DETECT_SCALE}, "
-            f"got {scale!r}"
+            f"got {brief(scale)}"
         )
     if not 1 <= int(scale) <= MAX_DETECT_SCALE:
-        raise ConfigError(f"detect_scale must be 1..{MAX_DETECT_SCALE}, got {scale!r}")
+        raise ConfigError(f"detect_scale must be 1..{MAX_DETECT_SCALE}, got {brief(scale)}")
     return int(scale)
 
 
@@ -563,17 +574,52 @@ def find_candidates(
     list of Candidate
         Corners finite, screen-clockwise, inside a generous neighbourhood of the frame.
     """
+    # The frame checks of Tracker.process (as_gray_frame), for callers of this stage alone.
+    if not (
+        isinstance(gray, np.ndarray)
+        and gray.dtype == np.uint8
+        and gray.ndim == 2
+        and min(gray.shape) >= 3
+    ):
+        got = (
+            f"{gray.dtype} array of shape {gray.shape!r}"
+            if isinstance(gray, np.ndarray)
+            else type(gray).__name__
+        )
+        raise TrackingError(
+            f"find_candidates: gray must be an (H, W) uint8 frame of at least 3x3, got {got}"
+        )
     h, w = gray.shape[:2]
     lens = as_lens(camera)
     scale = parse_detect_scale(detect_scale) or 1
     mask = binarize(detection_image(gray, scale), threshold)
     quads = find_quads(mask, min_area=min_area, max_area=max_area, scale=scale)
     gf = (gray.astype(np.float32) if gray_f32 is None else gray_f32) if subpixel else None
+    return refine_quads(
+        quads, lens, gf, min_area=min_area, max_candidates=max_candidates, frame_size=(w, h)
+    )
+
+
+def refine_quads(
+    quads: Iterable[Quad],
+    lens: Lens,
+    gray_f32: np.ndarray | None,
+    *,
+    min_area: float,
+    max_candidates: int,
+    frame_size: tuple[int, int],
+) -> list[Candidate]:
+    """:func:`refine_quad` on each quad in the order given, until ``max_candidates`` distinct
+    candidates are found (a candidate whose corners repeat an earlier one's is dropped).
+
+    ``find_candidates`` passes the quads largest first, the tracker those that pass the screen,
+    best coarse score first; the other parameters are :func:`refine_quad`'s.
+    """
     out: list[Candidate] = []
     for quad in quads:
         if len(out) >= max_candidates:
             break
-        cand = refine_quad(quad, lens, gf, min_area=min_area, frame_size=(w, h))
+        cand = refine_quad(quad, lens, gray_f32, min_area=min_area, frame_size=frame_size)
         if cand is not None and not duplicate(cand, out):
             out.append(cand)
     return out
@@ -586,6 +632,3 @@ def duplicate(cand: Candidate, found: list[Candidate]) -> bool:
         if np.all(diff.min(axis=1) < 2.0):
             return True
     return False
-
-
-_quad_area = quad_area  # the name the tests of the contour stage use

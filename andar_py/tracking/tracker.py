@@ -34,6 +34,7 @@ import cv2
 import numpy as np
 
 from .. import limits
+from .._io import brief
 from ..errors import ConfigError, TrackingError
 from ..geometry import gl_column_major, modelview_from_pose
 from . import candidates as _cand
@@ -283,7 +284,7 @@ class Tracker:
         if isinstance(specs, MarkerSpec):
             raise ConfigError(
                 f"specs must be a sequence of MarkerSpec (e.g. [spec]), got the single "
-                f"MarkerSpec {specs.name!r}"
+                f"MarkerSpec {brief(specs.name)}"
             )
         try:
             self.specs: tuple[MarkerSpec, ...] = tuple(specs)
@@ -297,10 +298,10 @@ class Tracker:
         names = [s.name for s in self.specs]
         dup = {n for n in names if names.count(n) > 1}
         if dup:
-            raise ConfigError(f"marker names must be unique, repeated: {sorted(dup)!r}")
+            raise ConfigError(f"marker names must be unique, repeated: {brief(sorted(dup))}")
         if estimator not in ESTIMATORS:
             raise ConfigError(
-                f"unknown estimator {estimator!r}; expected one of {list(ESTIMATORS)!r}"
+                f"unknown estimator {brief(estimator)}; expected one of {list(ESTIMATORS)!r}"
             )
         self.estimator = estimator
         self.continuous = bool(continuous)
@@ -313,19 +314,21 @@ class Tracker:
         except (TypeError, ValueError):
             mc = math.nan
         if not -1.0 <= mc <= 1.0:
-            raise ConfigError(f"min_confidence must be in [-1, 1], got {min_confidence!r}")
+            raise ConfigError(f"min_confidence must be in [-1, 1], got {brief(min_confidence)}")
         self.min_confidence = mc
         if isinstance(max_candidates, bool) or not isinstance(max_candidates, (int, np.integer)):
-            raise ConfigError(f"max_candidates must be an integer >= 1, got {max_candidates!r}")
+            raise ConfigError(
+                f"max_candidates must be an integer >= 1, got {brief(max_candidates)}"
+            )
         if max_candidates < 1:
-            raise ConfigError(f"max_candidates must be >= 1, got {max_candidates!r}")
+            raise ConfigError(f"max_candidates must be >= 1, got {brief(max_candidates)}")
         self.max_candidates = int(max_candidates)
         try:
             ma = float(min_area)
         except (TypeError, ValueError):
             ma = math.nan
         if not (math.isfinite(ma) and ma >= 16.0):
-            raise ConfigError(f"min_area must be >= 16 px², got {min_area!r}")
+            raise ConfigError(f"min_area must be >= 16 px², got {brief(min_area)}")
         self.min_area = ma
         self._lens = as_lens(camera)
         if self._lens.distorted:
@@ -400,8 +403,7 @@ class Tracker:
         n = _ALIGN_PX
         t = lo + span * (np.arange(n) + 0.5) / n
         u, v = np.meshgrid(t, t)
-        unit = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)
-        h_unit = cv2.getPerspectiveTransform(unit, cand.ideal.astype(np.float32))
+        h_unit = cv2.getPerspectiveTransform(_UNIT, cand.ideal.astype(np.float32))
         g = np.stack([u.ravel(), v.ravel(), np.ones(u.size)], axis=1) @ h_unit.T
         obs = self._lens.to_observed(g[:, :2] / g[:, 2:3])
         mx = obs[:, 0].astype(np.float32).reshape(n, n)
@@ -481,7 +483,7 @@ class Tracker:
                 ts_ok = False
             if not ts_ok:
                 raise ConfigError(
-                    f"timestamp_s must be a finite number of seconds, got {timestamp_s!r}"
+                    f"timestamp_s must be a finite number of seconds, got {brief(timestamp_s)}"
                 )
         gray, bgr = as_gray_frame(frame)
         h, w = gray.shape
@@ -524,17 +526,14 @@ class Tracker:
             self._screen_templates,
             grey_interior=self.match_mode is not MatchMode.COLOR,
         )
-        gf = gray if self.subpixel else None  # refine_quad converts around each quad
-        out: list[_cand.Candidate] = []
-        for i in verdict.order():
-            if len(out) >= self.max_candidates:
-                break
-            cand = _cand.refine_quad(
-                quads[i], self._lens, gf, min_area=self.min_area, frame_size=(w, h)
-            )
-            if cand is not None and not _cand.duplicate(cand, out):
-                out.append(cand)
-        return out
+        return _cand.refine_quads(
+            (quads[i] for i in verdict.order()),
+            self._lens,
+            gray if self.subpixel else None,  # refine_quad converts around each quad
+            min_area=self.min_area,
+            max_candidates=self.max_candidates,
+            frame_size=(w, h),
+        )
 
     def _smooth(self, mk: MarkerPose, t_s: float) -> MarkerPose:
         assert self.smoothing is not None

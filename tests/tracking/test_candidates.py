@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from andar_py.errors import ConfigError
+from andar_py.errors import ConfigError, TrackingError
 from andar_py.tracking import candidates as C
 
 
@@ -36,6 +36,16 @@ def test_bad_thresholds_are_rejected(bad) -> None:
         C.parse_threshold(bad)
 
 
+@pytest.mark.parametrize("bad", ["\u00b2", "--5", "+-5", "9" * 5000])
+def test_thresholds_that_only_look_like_numbers_are_config_errors_with_a_short_message(
+    bad,
+) -> None:
+    # "²" passes str.isdigit(), "--5" passes lstrip("+-"), 5000 digits are past int()'s limit.
+    with pytest.raises(ConfigError, match=r"threshold must be 0\.\.255") as err:
+        C.parse_threshold(bad)
+    assert len(str(err.value)) < 200
+
+
 @given(
     x0=st.floats(40, 120),
     y0=st.floats(30, 90),
@@ -51,7 +61,7 @@ def test_subpixel_corners_of_an_axis_aligned_square(x0: float, y0: float, side: 
     exp = np.array([[x0, y0], [x0 + side, y0], [x0 + side, y0 + side], [x0, y0 + side]])
     d = np.linalg.norm(c.corners[:, None] - exp[None], axis=2).min(axis=1)
     assert np.all(d < 0.05)
-    assert C._quad_area(c.corners) > 0  # screen-clockwise
+    assert C.quad_area(c.corners) > 0  # screen-clockwise
 
 
 def test_max_candidates_keeps_the_largest() -> None:
@@ -66,3 +76,11 @@ def test_regions_touching_the_frame_are_not_candidates() -> None:
     img = np.full((120, 160), 230, np.uint8)
     img[0:50, 20:70] = 10
     assert C.find_candidates(img) == []
+
+
+@pytest.mark.parametrize(
+    "bad", [[[1, 2], [3, 4]], np.zeros((40, 40), np.float32), np.zeros((0, 5), np.uint8)]
+)
+def test_find_candidates_refuses_what_is_not_a_grey_uint8_frame(bad) -> None:
+    with pytest.raises(TrackingError, match=r"gray must be an \(H, W\) uint8 frame"):
+        C.find_candidates(bad)
