@@ -152,13 +152,25 @@ def test_raw_buffers_go_through_the_registered_decoder(tmp_path: Path, capsys) -
     gray = cv2.cvtColor(np.array(default_frame().image), cv2.COLOR_BGR2GRAY)
     raw = tmp_path / "frame.nv21"
     raw.write_bytes(gray.tobytes() + bytes([128]) * (640 * 240))
+    # android_bridge installs with andar_py and registers the decoder: it must be found
     code = main([*_args(str(raw)), "--nv21", "640x480", "--json"])
     out = capsys.readouterr()
-    if code == 0:
-        obj = json.loads(out.out)
-        assert obj["markers"] and obj["markers"][0]["name"] == "hiro"
-    else:  # no decoder installed: a clear configuration error naming android_bridge
-        assert code == 2 and "android_bridge" in out.err
+    assert code == 0, out.err
+    obj = json.loads(out.out)
+    assert obj["markers"] and obj["markers"][0]["name"] == "hiro"
+
+
+def test_raw_buffers_without_a_registered_decoder_are_a_config_error_naming_android_bridge(
+    tmp_path: Path, capsys, monkeypatch
+) -> None:
+    import andar_py.commands.track as track
+
+    monkeypatch.setattr(track, "entry_points", lambda group: [])
+    raw = tmp_path / "frame.nv21"
+    raw.write_bytes(bytes(640 * 480 * 3 // 2))
+    assert main([*_args(str(raw)), "--nv21", "640x480"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.splitlines()) == 1 and "android_bridge" in err
 
 
 # ---------------------------------------------------------------------- faults, in a process
