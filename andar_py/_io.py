@@ -25,6 +25,7 @@ import json
 import math
 import os
 import reprlib
+import stat
 import sys
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
@@ -193,8 +194,9 @@ def read_limited(
 ) -> bytes:
     """The bytes of ``path``, refusing more than ``limit`` of them before reading them all.
 
-    Works on regular files and on devices or pipes (``/dev/zero`` is refused after ``limit + 1``
-    bytes, not read until memory runs out).
+    Works on regular files and on devices (``/dev/zero`` is refused after ``limit + 1`` bytes, not
+    read until memory runs out). Pipes and sockets are refused at once: one that nobody writes
+    to would otherwise block forever.
 
     Parameters
     ----------
@@ -211,7 +213,18 @@ def read_limited(
     p = as_path(path, what=what)
     name = _path_text(p)
     try:
-        with open(p, "rb") as fh:
+        # O_NONBLOCK: opening a pipe nobody writes to returns at once instead of waiting forever
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with open(fd, "rb") as fh:
+            mode = os.fstat(fd).st_mode
+            if stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode):
+                raise error(
+                    f"cannot read {what} {name!r}: it is a pipe, not a file; save what it "
+                    "carries into a file and give that",
+                    path=name,
+                )
+            if hasattr(os, "set_blocking"):
+                os.set_blocking(fd, True)  # devices (/dev/zero) read as usual, up to the limit
             data = fh.read(limit + 1)
     except IsADirectoryError:
         raise error(f"cannot read {what} {name!r}: it is a folder, not a file", path=name) from None

@@ -163,3 +163,12 @@ def test_a_json_integer_of_5000_digits_is_an_error_naming_the_file():
 def test_brief_of_an_integer_too_long_to_print_says_its_size():
     assert brief(10**5000) == "<int of about 5001 digits>"
     assert brief(12345) == "12345"
+
+
+def test_a_pipe_is_refused_at_once_instead_of_waiting_for_a_writer(tmp_path):
+    fifo = tmp_path / "camera.yaml"
+    os.mkfifo(fifo)
+    start = time.perf_counter()
+    with pytest.raises(FormatError, match=r"camera\.yaml': it is a pipe, not a file"):
+        load_yaml(fifo, what="camera file")
+    assert time.perf_counter() - start < 5.0
